@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(filtersynth VERSION 0.1.0 LANGUAGES CXX)
+
+option(FILTERSYNTH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FILTERSYNTH_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(FILTERSYNTH_BUILD_EXAMPLES "Build the examples" ON)
+option(FILTERSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(CHOLMOD REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Project-wide compile settings live on an interface target, never in global flags.
+add_library(filtersynth_options INTERFACE)
+target_compile_features(filtersynth_options INTERFACE cxx_std_20)
+target_compile_options(filtersynth_options INTERFACE
+  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+if(FILTERSYNTH_SANITIZE)
+  target_compile_options(filtersynth_options INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(filtersynth_options INTERFACE -fsanitize=address,undefined)
+endif()
+install(TARGETS filtersynth_options EXPORT filtersynthTargets)
+
+add_subdirectory(synthesis)
+add_subdirectory(models)
+add_subdirectory(filters)
+add_subdirectory(cli)
+
+if(FILTERSYNTH_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(FILTERSYNTH_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(FILTERSYNTH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/filtersynthConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfig.cmake"
+  INSTALL_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/filtersynth")
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(EXPORT filtersynthTargets NAMESPACE filtersynth::
+  DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/filtersynth")
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfigVersion.cmake" cmake/FindCHOLMOD.cmake
+  DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/filtersynth")

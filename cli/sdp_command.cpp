@@ -1,0 +1,59 @@
+#include "sdp_command.hpp"
+
+#include "atomic_file.hpp"
+#include "result_json.hpp"
+
+#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
+#include "filtersynth/synthesis/sdpa.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace filtersynth::cli {
+
+void add_sdp_command(CLI::App& app, int* exit_code) {
+  struct Args {
+    std::string file, json;
+    double rel_tol = 1e-9;
+    int verbosity = 0;
+    bool no_scale = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "sdp", "Solve an SDPA sparse file (min c'x s.t. sum x_i F_i - F_0 >= 0) with the Ipopt log-det barrier back-end");
+  cmd->add_option("file", args->file, "SDPA sparse (.dat-s) file")->required();
+  cmd->add_option("--json", args->json, "Write the full result as JSON to this file");
+  cmd->add_option("--rel-tol", args->rel_tol, "Relative suboptimality target")->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-scale", args->no_scale, "Disable automatic scaling");
+  cmd->add_option("-v,--verbosity", args->verbosity, "0 quiet, 1 per centering step, 2 with Ipopt output");
+  cmd->callback([args, exit_code] {
+    const synthesis::SdpProblem p = synthesis::read_sdpa_file(args->file);
+    synthesis::IpoptLogDetSolver::Options o;
+    o.rel_gap_tol = args->rel_tol;
+    o.verbosity = args->verbosity;
+    o.scale = !args->no_scale;
+    const synthesis::SdpResult r = synthesis::IpoptLogDetSolver(o).solve(p);
+    std::printf("status: %s\n", synthesis::to_string(r.status).c_str());
+    std::printf("message: %s\n", r.message.c_str());
+    if (r.is_success()) {
+      std::printf("objective: %.12e\n", r.objective);
+      std::printf("suboptimality bound: %.3e\n", r.suboptimality);
+    }
+    double worst = -1e300;
+    std::string where;
+    for (const auto& mg : r.margins)
+      if (mg.max_eigenvalue > worst) {
+        worst = mg.max_eigenvalue;
+        where = mg.name;
+      }
+    if (!r.margins.empty()) {
+      std::printf("margin: %.3e (largest eigenvalue of F_0 - sum x_i F_i, in %s)\n", worst, where.c_str());
+    }
+    std::printf("iterations: %d  seconds: %.3f\n", r.iterations, r.seconds);
+    if (!args->json.empty()) write_file_atomically(args->json, to_json(r).dump(2) + "\n");
+    *exit_code = exit_status(r.status);
+  });
+}
+
+}  // namespace filtersynth::cli

@@ -1,0 +1,53 @@
+#pragma once
+// Interior-point SDP back-end: a primal log-det barrier method whose centering problems are
+// solved by Ipopt with exact gradients and Hessians. See docs/solver.md for the derivation.
+//
+//   Phase I  : minimise s subject to F_j(x) - s I < 0, from x = 0, s = lambda_max + 1; stops as
+//              soon as a centred point has s < 0, or certifies infeasibility by a dual bound > 0.
+//   Phase II : for t = t0, mu t0, mu^2 t0, ... minimise t c'x - sum_j log det(-F_j(x)) (Ipopt),
+//              then certify a dual point Y_j = (Z_j + Z_j dF_j Z_j)/t from the Newton step, which
+//              bounds the suboptimality by c'x - sum_j tr(Y_j F_j0).
+//
+// Blocks are factorised densely with Eigen below `sparse_threshold` rows (or when the union
+// sparsity pattern is denser than `sparse_density`), and by CHOLMOD otherwise, with one symbolic
+// analysis per solve reused by every evaluation.
+
+#include "filtersynth/synthesis/solver.hpp"
+
+namespace filtersynth::synthesis {
+
+/// Log-det barrier SDP solver on top of Ipopt.
+class IpoptLogDetSolver final : public SdpSolver {
+ public:
+  /// Options; every field has a default. Stopping rule: objective - dual_bound <=
+  /// max(abs_gap_tol, rel_gap_tol * max(1, |objective|)).
+  struct Options {
+    double rel_gap_tol = 1e-9;       ///< Relative suboptimality target.
+    double abs_gap_tol = 1e-12;      ///< Absolute suboptimality target (user's units).
+    double mu = 20.0;                ///< Growth factor of t between centering steps (> 1).
+    int max_centering_steps = 200;   ///< Outer iterations, both phases together.
+    int max_inner_iterations = 100;  ///< Ipopt iterations per centering.
+    double time_limit = 3600.0;      ///< Seconds for the whole solve.
+    bool scale = true;               ///< Automatic variable and congruence scaling.
+    int scaling_passes = 10;         ///< Ruiz equilibration passes.
+    int sparse_threshold = 200;      ///< Blocks with at least this many rows may use CHOLMOD...
+    double sparse_density = 0.05;    ///< ...when their union pattern has at most this density.
+    double unbounded_threshold = 1e12;  ///< |scaled objective| beyond which a ray is tested.
+    int verbosity = 0;               ///< 0 silent, 1 one line per centering, 2 plus Ipopt output.
+
+    /// @return true if every field is in range; otherwise false, with `error` naming the field.
+    bool is_valid(std::string* error) const;
+  };
+
+  IpoptLogDetSolver() = default;
+  explicit IpoptLogDetSolver(Options options) : options_(std::move(options)) {}
+
+  std::string name() const override { return "ipopt-logdet"; }
+  SdpResult solve(const SdpProblem& p) const override;
+  const Options& options() const { return options_; }
+
+ private:
+  Options options_;
+};
+
+}  // namespace filtersynth::synthesis

@@ -1,0 +1,96 @@
+#pragma once
+// phi(x) = -sum_j log det(-F_j(x)) with exact gradient and Hessian (internal; see docs/solver.md).
+//
+//   d phi / dx_i        = sum_j tr(Z_j F_ji),              Z_j = (-F_j(x))^{-1}
+//   d2 phi / dx_i dx_k  = sum_j tr(Z_j F_ji Z_j F_jk)
+//
+// Hessian entries use, per variable and block, the cheaper of two formulas (the choice Fujisawa,
+// Kojima and Nakata made for SDPA):
+//   dense : W = Z F_i Z from the columns F_i touches (cost N^2 k + N k^2), then <W, F_k>;
+//   sparse: sum over entry pairs, 2 (Z_bc Z_ad + Z_bd Z_ac) for entries (a,b) of F_i, (c,d) of F_k.
+
+#include "filtersynth/synthesis/sdp.hpp"
+
+#include <Eigen/Dense>
+
+#include <memory>
+#include <vector>
+
+namespace filtersynth::synthesis::internal {
+
+class CholmodBlock;  // CHOLMOD-backed factorisation, defined in barrier.cpp.
+
+/// How the barrier factorises blocks.
+struct BarrierOptions {
+  int sparse_threshold = 200;    ///< Blocks with at least this many rows...
+  double sparse_density = 0.05;  ///< ...and a union pattern at most this dense use CHOLMOD.
+};
+
+class LogDetBarrier {
+ public:
+  LogDetBarrier(const SdpProblem& p, const BarrierOptions& options);
+  ~LogDetBarrier();
+  LogDetBarrier(const LogDetBarrier&) = delete;
+  LogDetBarrier& operator=(const LogDetBarrier&) = delete;
+
+  int num_variables() const { return m_; }
+  /// Sum of the block sizes: the barrier parameter theta (gap at an exact centre is theta/t).
+  int theta() const { return theta_; }
+  /// Number of blocks factorised by CHOLMOD.
+  int num_sparse_blocks() const;
+
+  /// phi(x); false if some F_j(x) is not negative definite (x outside the domain).
+  bool value(const Eigen::VectorXd& x, double* phi);
+  /// Gradient and (if hess != nullptr) the full symmetric Hessian at x; false outside the domain.
+  bool derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad, Eigen::MatrixXd* hess);
+
+  /// Dual point from a Newton step dx at x (after derivatives(x)):
+  ///   Y_j = (Z_j + Z_j dF_j Z_j) / t,  dF_j = sum_i dx_i F_ji.
+  /// Returns false if some Y_j is not positive semidefinite. On success, *bound = sum_j tr(Y_j F_j0)
+  /// and *residual = max_i |c_i + sum_j tr(Y_j F_ji)|.
+  bool dual_bound(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* bound,
+                  double* residual);
+
+  /// lambda_max of sum_i d_i F_ji over blocks, relative to ||d||-weighted coefficient norms
+  /// (used to verify a recession direction).
+  double ray_max_eigenvalue(const Eigen::VectorXd& d) const;
+
+ private:
+  struct Entry {
+    int r, c;  // r <= c
+    double v;
+  };
+  struct Block {
+    int N = 0;
+    bool diagonal = false;
+    std::unique_ptr<CholmodBlock> sparse;
+    Eigen::MatrixXd F0;  // dense symmetric (dense/sparse kinds)
+    Eigen::VectorXd f0;  // diagonal kind
+    // Variables touching the block, their entries (CSR over local variables).
+    std::vector<int> vars;
+    std::vector<int> start;
+    std::vector<Entry> entries;
+    // Hessian plan: local variables in decreasing nnz; per position, dense formula or not.
+    std::vector<int> order;
+    std::vector<char> dense_formula;
+    std::vector<std::vector<int>> touched;  // sorted indices a row/column of F_i touches
+    // State at the last evaluated x.
+    Eigen::MatrixXd S;  // -F(x) (dense kinds)
+    Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt;
+    Eigen::VectorXd s;  // -f(x) (diagonal kind)
+    Eigen::MatrixXd Z;  // (-F(x))^{-1}
+  };
+
+  bool factor(Block& b, const Eigen::VectorXd& x, double* logdet);
+  void inverse(Block& b);
+  void add_hessian(const Block& b, Eigen::MatrixXd& H) const;
+
+  int m_ = 0;
+  int theta_ = 0;
+  std::vector<Block> blocks_;
+  Eigen::VectorXd last_x_;
+  bool last_ok_ = false;
+  bool have_inverse_ = false;
+};
+
+}  // namespace filtersynth::synthesis::internal

@@ -1,0 +1,105 @@
+#include "filtersynth/synthesis/solver.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace filtersynth::synthesis {
+namespace {
+
+// lambda_max, rounding level and binding diagonal block of a symmetric matrix.
+LmiMargin margin_of(const std::string& name, const Matrix& F, const std::vector<int>& block_sizes, bool diagonal) {
+  LmiMargin mg;
+  mg.name = name;
+  mg.rounding = 64.0 * std::numeric_limits<double>::epsilon() * F.norm();
+  if (diagonal) {
+    Eigen::Index k = 0;
+    mg.max_eigenvalue = F.diagonal().maxCoeff(&k);
+    return mg;
+  }
+  Eigen::SelfAdjointEigenSolver<Matrix> es(F);
+  const Eigen::Index top = F.rows() - 1;
+  mg.max_eigenvalue = es.eigenvalues()[top];
+  const Vector v = es.eigenvectors().col(top);
+  double best = -1.0;
+  int off = 0;
+  for (size_t b = 0; b < block_sizes.size(); ++b) {
+    const double mass = v.segment(off, block_sizes[b]).squaredNorm();
+    if (mass > best) {
+      best = mass;
+      mg.binding_block = int(b);
+    }
+    off += block_sizes[b];
+  }
+  return mg;
+}
+
+}  // namespace
+
+std::string to_string(SolutionStatus s) {
+  switch (s) {
+    case SolutionStatus::kNotSolved: return "not-solved";
+    case SolutionStatus::kSolved: return "solved";
+    case SolutionStatus::kSolvedInaccurate: return "solved-inaccurate";
+    case SolutionStatus::kInfeasible: return "infeasible";
+    case SolutionStatus::kUnbounded: return "unbounded";
+    case SolutionStatus::kIterationLimit: return "iteration-limit";
+    case SolutionStatus::kNumericalError: return "numerical-error";
+    case SolutionStatus::kInvalidInput: return "invalid-input";
+  }
+  return "unknown";
+}
+
+std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorXd& x) {
+  std::vector<LmiMargin> out;
+  for (const auto& b : p.blocks) out.push_back(margin_of(b.name, b.value(x), {b.size}, b.diagonal));
+  return out;
+}
+
+Matrix ProgramResult::value(const Variable& v) const {
+  if (!is_success()) {
+    throw std::invalid_argument("variable '" + v.name() + "': no value, the solve ended with status " +
+                                to_string(sdp.status));
+  }
+  return layout.value(v, sdp.x);
+}
+
+ProgramResult solve(const Program& program, const SdpSolver& solver) {
+  ProgramResult out;
+  out.layout = program.layout();
+  SdpProblem p;
+  try {
+    p = program.canonicalize();
+  } catch (const std::invalid_argument& e) {
+    out.sdp.status = SolutionStatus::kInvalidInput;
+    out.sdp.message = e.what();
+    return out;
+  }
+  out.sdp = solver.solve(p);
+  if (out.sdp.x.size() != out.layout.num_scalars) return out;
+  // Re-check every LMI from the program's own expressions, in the canonical sign convention.
+  std::vector<LmiMargin> margins;
+  for (size_t k = 0; k < program.lmis().size(); ++k) {
+    const Lmi& l = program.lmis()[k];
+    Matrix E = program.evaluate_lmi(int(k), out.sdp.x);
+    const bool negative = l.sense == Sense::kNegativeDefinite || l.sense == Sense::kNegativeSemidefinite;
+    if (!negative) E = -E;
+    E.diagonal().array() += l.margin;
+    margins.push_back(margin_of(l.name, E, l.block_sizes, false));
+  }
+  if (out.sdp.is_success()) {
+    for (const auto& mg : margins) {
+      if (!(mg.max_eigenvalue < 0.0)) {
+        out.sdp.status = SolutionStatus::kNumericalError;
+        out.sdp.message = "independent check of LMI '" + mg.name + "' failed: lambda_max " +
+                          std::to_string(mg.max_eigenvalue) + " >= 0 (block " + std::to_string(mg.binding_block) + ")";
+      }
+    }
+  }
+  out.sdp.margins = std::move(margins);
+  const double obj = out.sdp.objective;
+  out.objective = program.is_maximization() ? -obj : obj;
+  return out;
+}
+
+}  // namespace filtersynth::synthesis
