@@ -20,7 +20,9 @@ find_package(CLI11 REQUIRED)
 add_library(filtersynth_options INTERFACE)
 target_compile_features(filtersynth_options INTERFACE cxx_std_20)
 target_compile_options(filtersynth_options INTERFACE
-  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>
+  # GCC 12 warns falsely on std::string copies at -O2 (GCC bug 105329).
+  $<BUILD_INTERFACE:$<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>>)
 if(FILTERSYNTH_SANITIZE)
   target_compile_options(filtersynth_options INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -16,6 +16,17 @@ namespace filtersynth::synthesis {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// Iterates beyond this fraction of the ball radius count as pressed against the ball; a pressed
+// ball grows to kBallGrowth times the iterate's norm, a ball beyond kBallSlack times it shrinks
+// to kBallShrinkTo times it.
+constexpr double kBallActive = 0.5;
+constexpr double kBallGrowth = 10.0;
+constexpr double kBallSlack = 30.0;
+constexpr double kBallShrinkTo = 3.0;
+// A certified gap above this (relative) is no answer at all: numerical error, not inaccuracy.
+constexpr double kLooseGap = 1e-4;
+// Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
+constexpr double kPhase1Zero = 1e-8;
 using internal::LogDetBarrier;
 using internal::IpoptCentering;
 
@@ -28,6 +39,10 @@ struct Path {
   double objective = 0.0;   // c'x (scaled units, without c0)
   double bound = -std::numeric_limits<double>::infinity();  // certified lower bound
   bool certified = false;
+  double floor = 0.0;    // rounding level of the last certified gap
+  bool pressed = false;  // the last centre lies against the ball
+  bool at_ball = false;  // ... and the ball has its largest allowed radius
+  std::vector<Eigen::VectorXd> centres;  // every centre reached, in order
   std::string detail;
 };
 
@@ -38,24 +53,44 @@ struct PathContext {
   Clock::time_point start;
   SdpResult& result;
   int phase;
-  int* steps;  // centering steps used so far (shared by both phases)
+  int* steps;          // centering steps used so far (shared by both phases)
+  bool ball_follows;   // phase II: the ball grows when pressed and shrinks when loose
 };
 
-// Ipopt's gradient tolerance for a centering at weight t: the gradient t c + grad(phi) has entries
-// of size t |c| away from the centre, so the tolerance is relative to that.
-double centering_tol(double t, const Eigen::VectorXd& c) { return 1e-9 * std::max(1.0, t * c.lpNorm<Eigen::Infinity>()); }
+// Ipopt's gradient tolerance in the Hessian-scaled variables (see IpoptCentering::run): there the
+// gradient is comparable to the Newton decrement, so an absolute tolerance is meaningful.
+constexpr double kCenteringTol = 1e-9;
 
-// t minimising || t c + grad phi(x) ||_{H^-1} (Boyd & Vandenberghe, 11.3.1), clamped.
-double initial_t(LogDetBarrier& barrier, const Eigen::VectorXd& c, const Eigen::VectorXd& x) {
+// sqrt(diag(H)) at x, the variable scaling handed to Ipopt; ones where the Hessian is unusable.
+Eigen::VectorXd hessian_scaling(LogDetBarrier& barrier, const Eigen::VectorXd& x) {
   Eigen::VectorXd g;
   Eigen::MatrixXd H;
-  if (!barrier.derivatives(x, &g, &H)) return 1.0;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-  if (ldlt.info() != Eigen::Success) return 1.0;
-  const Eigen::VectorXd u = ldlt.solve(c);
-  const double t = -u.dot(g) / u.dot(c);
-  if (!std::isfinite(t) || t <= 0.0) return 1.0;
-  return std::clamp(t, 1e-6, 1e6);
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(x.size());
+  if (barrier.derivatives(x, &g, &H)) {
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      if (H(i, i) > 0.0 && std::isfinite(H(i, i))) d[i] = std::sqrt(H(i, i));
+  }
+  return d;
+}
+
+// Initial weight: the larger of the t minimising || t c + grad phi(x) ||_{H^-1} (Boyd &
+// Vandenberghe, 11.3.1) and theta / (10 |c'x|), which puts the first centre's duality-gap
+// estimate theta/t at a tenth of the current objective. Without the second rule a small t sends
+// the first centre of a conic (homogeneous) problem far out along its recession cone.
+double initial_t(LogDetBarrier& barrier, const Eigen::VectorXd& c, const Eigen::VectorXd& x) {
+  const double t_gap = barrier.theta() / (10.0 * std::max(std::abs(c.dot(x)), 1e-12));
+  double t_ls = 0.0;
+  Eigen::VectorXd g;
+  Eigen::MatrixXd H;
+  if (barrier.derivatives(x, &g, &H)) {
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+    if (ldlt.info() == Eigen::Success) {
+      const Eigen::VectorXd u = ldlt.solve(c);
+      t_ls = -u.dot(g) / u.dot(c);
+    }
+  }
+  const double t = std::isfinite(t_ls) ? std::max(t_ls, t_gap) : t_gap;
+  return std::clamp(t, 1e-3, 1e12);
 }
 
 // Follows the central path of min c'x from the strictly feasible x0, starting at weight t0.
@@ -81,7 +116,8 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       return path;
     }
     ++*ctx.steps;
-    internal::CenteringResult cr = ctx.centering.run(c, t, x, centering_tol(t, c), o.max_inner_iterations, remaining, stop);
+    const Eigen::VectorXd scaling = hessian_scaling(ctx.barrier, x);
+    internal::CenteringResult cr = ctx.centering.run(c, t, x, scaling, kCenteringTol, o.max_inner_iterations, remaining, stop);
     x = cr.x;
     ctx.result.iterations += cr.iterations;
     path.x = x;
@@ -90,19 +126,30 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       path.kind = Path::kStopped;
       return path;
     }
+    // Pressed against the artificial ball: enlarge it and re-centre (docs/solver.md, "Bounded
+    // iterates"). The ball must be inactive for the dual bound to bound the unrestricted problem.
+    if (ctx.ball_follows && x.norm() > kBallActive * ctx.barrier.radius() && ctx.barrier.radius() < o.max_variable_bound) {
+      ctx.barrier.set_radius(std::min(o.max_variable_bound, kBallGrowth * std::max(x.norm(), ctx.barrier.radius())));
+      continue;
+    }
     // Certificate from the Newton step at x (docs/solver.md, "Dual bound").
     Eigen::VectorXd g;
     Eigen::MatrixXd H;
     bool certified = false;
-    double bound = -std::numeric_limits<double>::infinity(), residual = 0.0, decrement = 0.0;
+    double bound = -std::numeric_limits<double>::infinity(), residual = 0.0, decrement = 0.0, floor = 0.0;
     if (ctx.barrier.derivatives(x, &g, &H)) {
       g += t * c;
-      Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+      // Newton step in the Jacobi-scaled variables (D H D) y = -D g, dx = D y: the same step,
+      // computed on a unit-diagonal matrix.
+      Eigen::VectorXd D = H.diagonal().cwiseMax(std::numeric_limits<double>::min()).cwiseSqrt().cwiseInverse();
+      const Eigen::MatrixXd Hs = D.asDiagonal() * H * D.asDiagonal();
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(Hs);
       if (ldlt.info() == Eigen::Success) {
-        const Eigen::VectorXd dx = -ldlt.solve(g);
+        const Eigen::VectorXd dx = -(D.asDiagonal() * ldlt.solve(D.asDiagonal() * g)).eval();
         decrement = std::sqrt(std::max(0.0, -g.dot(dx)));
-        certified = ctx.barrier.dual_bound(c, dx, t, &bound, &residual) &&
-                    residual <= 1e-8 * std::max(1.0, c.lpNorm<Eigen::Infinity>()) && std::isfinite(bound);
+        double gap = 0.0;
+        certified = ctx.barrier.dual_gap(c, dx, t, &gap, &residual, &floor) && std::isfinite(gap);
+        bound = c.dot(x) - gap;
       }
     }
     IterationRecord rec;
@@ -119,19 +166,27 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     if (certified) {
       path.bound = std::max(path.bound, bound);
       path.certified = true;
+      path.floor = floor;
     }
+    path.centres.push_back(x);
     if (cr.failed && !certified) {
       if (retries++ < 2) continue;  // Ipopt gave up: one more try from the point it reached
       path.kind = Path::kFailed;
       path.detail = "Ipopt: " + cr.ipopt_status;
       return path;
     }
+    path.pressed = x.norm() > kBallActive * ctx.barrier.radius();
+    path.at_ball = path.pressed && ctx.barrier.radius() >= o.max_variable_bound;
     if (at_centre(path, certified, t)) {
       path.kind = Path::kCentre;
       return path;
     }
     if (!certified && decrement > 0.5 && retries++ < 2) continue;  // re-centre at the same t
     retries = 0;
+    // A ball much larger than the iterate only weakens the bound (it costs R ||r||): shrink it.
+    if (ctx.ball_follows && ctx.barrier.radius() > kBallSlack * x.norm() && ctx.barrier.radius() > o.variable_bound) {
+      ctx.barrier.set_radius(std::max(o.variable_bound, kBallShrinkTo * x.norm()));
+    }
     t *= o.mu;
   }
 }
@@ -153,7 +208,10 @@ bool IpoptLogDetSolver::Options::is_valid(std::string* error) const {
   if (scaling_passes < 0) return bad("scaling_passes: >= 0 expected");
   if (sparse_threshold < 1) return bad("sparse_threshold: >= 1 expected");
   if (!(sparse_density >= 0.0 && sparse_density <= 1.0)) return bad("sparse_density: value in [0, 1] expected");
-  if (!(unbounded_threshold > 0.0)) return bad("unbounded_threshold: > 0 expected");
+  if (!(variable_bound > 0.0) || !std::isfinite(variable_bound)) return bad("variable_bound: finite value > 0 expected");
+  if (!(max_variable_bound >= variable_bound) || !std::isfinite(max_variable_bound)) {
+    return bad("max_variable_bound: finite value >= variable_bound expected");
+  }
   return true;
 }
 
@@ -210,7 +268,7 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   const int mr = pr->num_variables();
   const internal::Scaling sc = options_.scale ? internal::equilibrate(*pr, options_.scaling_passes) : internal::identity_scaling(*pr);
   const SdpProblem ps = internal::apply_scaling(*pr, sc);
-  const internal::BarrierOptions bopt{options_.sparse_threshold, options_.sparse_density};
+  const internal::BarrierOptions bopt{options_.sparse_threshold, options_.sparse_density, options_.variable_bound};
 
   auto to_user = [&](const Eigen::VectorXd& xs) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(m);
@@ -244,19 +302,36 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
       b.data.resize(b.data.rows(), mr + 2);
       b.data.setFromTriplets(t.begin(), t.end());
     }
-    LogDetBarrier bar1(p1, bopt);
-    IpoptCentering cen1(bar1, options_.verbosity);
-    PathContext ctx{bar1, cen1, options_, start, res, 1, &steps};
+    // A small ball keeps the phase-I point moderate (phase I is often unbounded below: scaling a
+    // homogeneous LMI up improves its margin); it grows tenfold while a centre presses against it.
     Eigen::VectorXd x1 = Eigen::VectorXd::Zero(mr + 1);
     x1[mr] = std::max(lambda0, 0.0) + 1.0;
+    internal::BarrierOptions bopt1 = bopt;
+    bopt1.radius = std::max(options_.phase1_bound, kBallGrowth * (1.0 + x1[mr]));
+    LogDetBarrier bar1(p1, bopt1);
+    IpoptCentering cen1(bar1, options_.verbosity);
+    PathContext ctx{bar1, cen1, options_, start, res, 1, &steps, false};
     const double t1 = initial_t(bar1, p1.c, x1);
     const double target = 1e-3;  // stop Phase I once every block is below -1e-3 I (scaled units)
+    int zero_growths = 0;
     const Path ph1 = follow(
         ctx, p1.c, x1, t1, [&](const Eigen::VectorXd& xv) { return xv[mr] < -target; },
         [&](const Path& p, bool certified, double) {
-          if (p.objective < 0.0) return true;                // strictly feasible
-          if (certified && p.bound > 0.0) return true;       // certified infeasible
-          return certified && p.objective - p.bound <= 1e-10;  // optimum 0 within tolerance
+          if (p.objective < 0.0) return true;  // strictly feasible
+          // Infeasibility needs a bound clear of rounding; a gap at rounding level around 0 means
+          // the best margin is 0 to working accuracy.
+          const bool positive = certified && p.bound > 10.0 * p.floor;
+          const bool zero = certified && p.objective - p.bound <= kPhase1Zero + 10.0 * p.floor && p.objective <= kPhase1Zero;
+          if (!positive && !zero) return false;
+          if (!p.pressed) return true;    // certified infeasible: the ball is inactive
+          if (p.at_ball) return true;     // nothing feasible within the largest ball
+          // A margin of 0 along an unbounded ray (weak infeasibility) presses the ball however
+          // large it is: a few growths tell it apart from a feasible point further out.
+          if (zero && !positive && zero_growths++ >= 3) return true;
+          // Phase I is usually unbounded below (scaling a homogeneous LMI improves its margin), so
+          // its centres press against the ball; only when no feasible point fits does it grow.
+          bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
+          return false;
         });
     const double s_best = ph1.x[mr];
     if (ph1.kind == Path::kIterationLimit || ph1.kind == Path::kTimeLimit) {
@@ -266,6 +341,12 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
                         " limit in phase I (best max-eigenvalue margin " + std::to_string(s_best) + ", scaled units)");
     }
     if (ph1.kind == Path::kFailed) return finish(SolutionStatus::kNumericalError, "phase I: " + ph1.detail);
+    if (ph1.at_ball && !(ph1.x[mr] < 0.0) && zero_growths <= 3) {
+      // Not a proof of infeasibility: the margin might need a point beyond the largest ball.
+      return finish(SolutionStatus::kNumericalError,
+                    "phase I found no strictly feasible point with ||x_scaled|| <= max_variable_bound; the problem "
+                    "is infeasible or too badly scaled (best max-eigenvalue margin " + std::to_string(ph1.x[mr]) + ", scaled)");
+    }
     if (!(s_best < 0.0)) {
       // Best margin in the user's units, computed independently.
       res.margins = compute_margins(user, to_user(ph1.x.head(mr)));
@@ -274,11 +355,14 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
       for (const auto& mg : res.margins)
         if (mg.max_eigenvalue > worst) { worst = mg.max_eigenvalue; where = mg.name; }
       char buf[256];
-      if (ph1.bound > 0.0) {
-        std::snprintf(buf, sizeof buf, "infeasible: phase I certifies lambda_max >= %.3e (scaled) at every x; best point has "
+      if (ph1.at_ball) {
+        std::snprintf(buf, sizeof buf, "infeasible: no strictly feasible point with ||x_scaled|| <= %.1e (max_variable_bound); "
+                      "best point has lambda_max %.3e in block '%s'", options_.max_variable_bound, worst, where.c_str());
+      } else if (ph1.bound > 0.0) {
+        std::snprintf(buf, sizeof buf, "infeasible: phase I certifies lambda_max >= %.3e (scaled) everywhere; best point has "
                       "lambda_max %.3e in block '%s'", ph1.bound, worst, where.c_str());
       } else {
-        std::snprintf(buf, sizeof buf, "infeasible: no strictly feasible point (phase I optimum is 0 to within %.1e); best "
+        std::snprintf(buf, sizeof buf, "infeasible: no strictly feasible point (the largest margin is 0 to within %.1e, scaled); best "
                       "point has lambda_max %.3e in block '%s'", ph1.objective - ph1.bound, worst, where.c_str());
       }
       return finish(SolutionStatus::kInfeasible, buf);
@@ -287,9 +371,11 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   }
 
   // ---- Phase II.
-  LogDetBarrier bar(ps, bopt);
+  internal::BarrierOptions bopt2 = bopt;
+  bopt2.radius = std::min(options_.max_variable_bound, std::max(options_.variable_bound, kBallGrowth * x.norm()));
+  LogDetBarrier bar(ps, bopt2);
   IpoptCentering cen(bar, options_.verbosity);
-  PathContext ctx{bar, cen, options_, start, res, 2, &steps};
+  PathContext ctx{bar, cen, options_, start, res, 2, &steps, true};
   const Eigen::VectorXd x_start = x;
   const double sigma = sc.sigma;
   auto gap_target = [&](double obj_scaled) {
@@ -309,9 +395,10 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   } else {
     const double t0 = initial_t(bar, ps.c, x);
     ph2 = follow(
-        ctx, ps.c, x, t0, [&](const Eigen::VectorXd& xv) { return ps.c.dot(xv) < -options_.unbounded_threshold; },
+        ctx, ps.c, x, t0, [](const Eigen::VectorXd&) { return false; },
         [&](const Path& p, bool certified, double t) {
-          if (certified) return (p.objective - p.bound) / sigma <= gap_target(p.objective);
+          if (p.at_ball) return true;  // pressed against the largest ball
+          if (certified) return (p.objective - p.bound) / sigma <= std::max(gap_target(p.objective), p.floor / sigma);
           // Without a certificate the central-path estimate theta/t is all we have.
           if (theta / t / sigma <= 1e-2 * gap_target(p.objective)) {
             gave_up_certificate = true;
@@ -320,20 +407,35 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
           return false;
         });
   }
-  res.x = to_user(ph2.x);
+  // The last centre whose margins pass the independent check with room above rounding; near the
+  // optimum of a problem whose solution lies on the boundary, the very last centre can be within
+  // rounding of it. Dual bounds from later centres stay valid lower bounds.
+  Eigen::VectorXd chosen = ph2.x;
+  for (auto it = ph2.centres.rbegin(); it != ph2.centres.rend(); ++it) {
+    bool clear = true;
+    for (const auto& mg : compute_margins(user, to_user(*it))) clear = clear && -mg.max_eigenvalue > mg.rounding;
+    if (clear) {
+      chosen = *it;
+      break;
+    }
+  }
+  ph2.objective = ps.c.dot(chosen);
+  res.x = to_user(chosen);
   res.objective = user.c.dot(res.x) + user.c0;
   if (ph2.certified) {
     res.dual_bound = ph2.bound / sigma + user.c0;
     res.suboptimality = std::max(0.0, res.objective - res.dual_bound);
   }
-  if (ph2.kind == Path::kStopped) {
+  const bool at_ball = ph2.at_ball;
+  if (at_ball) {
+    // The iterates ran to the artificial ball: either a recession direction (unbounded), or the
+    // solution is larger than the bound allows.
     const Eigen::VectorXd d = ph2.x - x_start;
     const double ray = bar.ray_max_eigenvalue(d);
     if (ps.c.dot(d) < 0.0 && ray <= 1e-8) {
       return finish(SolutionStatus::kUnbounded, "unbounded: the objective decreases along a verified recession direction "
                                                 "(relative lambda_max of sum d_i F_i = " + std::to_string(ray) + ")");
     }
-    return finish(SolutionStatus::kNumericalError, "objective diverges but no recession direction could be verified");
   }
   res.margins = compute_margins(user, res.x);
   if (ph2.kind == Path::kIterationLimit || ph2.kind == Path::kTimeLimit) {
@@ -345,16 +447,23 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   // Independent verification: every block strictly negative definite in the user's data.
   bool near_zero = false;
   for (const auto& mg : res.margins) {
-    if (!(mg.max_eigenvalue < 0.0)) {
-      return finish(SolutionStatus::kNumericalError, "independent check failed: block '" + mg.name +
-                                                         "' has lambda_max " + std::to_string(mg.max_eigenvalue) + " >= 0");
+    if (mg.max_eigenvalue > mg.rounding) {
+      return finish(SolutionStatus::kNumericalError, "independent check failed: block '" + mg.name + "' has lambda_max " +
+                                                         std::to_string(mg.max_eigenvalue) + " > 0");
     }
     near_zero = near_zero || -mg.max_eigenvalue <= mg.rounding;
   }
   const bool gap_ok = ph2.certified && res.suboptimality <= gap_target(ph2.objective) * 1.0000001;
-  if (!gap_ok || near_zero || gave_up_certificate) {
+  if (!ph2.certified || res.suboptimality > kLooseGap * std::max(1.0, std::abs(res.objective))) {
+    return finish(SolutionStatus::kNumericalError,
+                  "no dual certificate: the suboptimality of the returned point is unknown (best bound " +
+                      std::to_string(res.dual_bound) + ")");
+  }
+  if (!gap_ok || near_zero || gave_up_certificate || at_ball) {
     std::string why = near_zero ? "a margin is within rounding of 0" : "the suboptimality bound is above tolerance";
-    if (gave_up_certificate || !ph2.certified) why = "no dual certificate reached the tolerance";
+    if (!gap_ok && res.suboptimality <= 10.0 * ph2.floor / sigma) why = "the dual certificate is limited by rounding";
+    if (gave_up_certificate) why = "no dual certificate reached the tolerance";
+    if (at_ball) why = "the solution lies at the artificial bound ||x_scaled|| <= max_variable_bound (raise it)";
     return finish(SolutionStatus::kSolvedInaccurate, "solved inaccurately: " + why);
   }
   return finish(SolutionStatus::kSolved, "solved");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -97,7 +98,8 @@ namespace {
 inline double mult(int r, int c) { return r == c ? 1.0 : 2.0; }
 }  // namespace
 
-LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options) : m_(p.num_variables()) {
+LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
+    : m_(p.num_variables()), theta_(options.radius > 0.0 ? 1 : 0), radius_(options.radius) {
   // Blocks are built in place: Eigen's LLT members warn (falsely) when moved uninitialised.
   blocks_ = std::vector<Block>(p.blocks.size());
   for (size_t jb = 0; jb < p.blocks.size(); ++jb) {
@@ -237,6 +239,11 @@ bool LogDetBarrier::value(const Eigen::VectorXd& x, double* phi) {
   last_ok_ = false;
   have_inverse_ = false;
   if (!x.allFinite()) return false;
+  if (radius_ > 0.0) {
+    const double slack = radius_ * radius_ - x.squaredNorm();
+    if (!(slack > 0.0)) return false;
+    total -= std::log(slack);
+  }
   for (auto& b : blocks_) {
     double ld = 0.0;
     if (!factor(b, x, &ld)) return false;
@@ -267,9 +274,16 @@ bool LogDetBarrier::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
       (*grad)[b.vars[l]] += g;
     }
   }
+  const double slack = radius_ > 0.0 ? radius_ * radius_ - x.squaredNorm() : 0.0;
+  if (radius_ > 0.0) *grad += (2.0 / slack) * x;
   if (hess) {
     hess->setZero(m_, m_);
     for (const auto& b : blocks_) add_hessian(b, *hess);
+    if (radius_ > 0.0) {
+      // psi = -log(R^2 - |x|^2): Hessian 2 I / s + 4 x x' / s^2 (lower triangle here).
+      hess->diagonal().array() += 2.0 / slack;
+      hess->triangularView<Eigen::Lower>() += (4.0 / (slack * slack)) * x * x.transpose();
+    }
     hess->triangularView<Eigen::StrictlyUpper>() = hess->transpose();  // disjoint triangles: no aliasing
   }
   return true;
@@ -349,10 +363,22 @@ void LogDetBarrier::add_hessian(const Block& b, Eigen::MatrixXd& H) const {
   }
 }
 
-bool LogDetBarrier::dual_bound(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t,
-                               double* bound, double* residual) {
+// sum_i |x_i| ||F_i||_F at the last x: the size of the terms that cancel in F(x).
+double LogDetBarrier::magnitude(const Block& b) const {
+  double m = 0.0;
+  for (size_t l = 0; l < b.vars.size(); ++l) {
+    double n2 = 0.0;
+    for (int e = b.start[l]; e < b.start[l + 1]; ++e) n2 += mult(b.entries[e].r, b.entries[e].c) * b.entries[e].v * b.entries[e].v;
+    m += std::abs(last_x_[b.vars[l]]) * std::sqrt(n2);
+  }
+  return m;
+}
+
+bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap,
+                             double* residual, double* floor) {
   Eigen::VectorXd res = c;
-  double g = 0.0;
+  double fl = 0.0;
+  double ys = 0.0;  // sum_j tr(Y_j S_j) * t
   bool psd = true;
   for (auto& b : blocks_) {
     if (b.diagonal) {
@@ -365,7 +391,8 @@ bool LogDetBarrier::dual_bound(const Eigen::VectorXd& c, const Eigen::VectorXd& 
         y[a] = (z + z * z * df[a]) / t;
         if (y[a] < 0.0) psd = false;
       }
-      g += y.dot(b.f0);
+      ys += double(b.N) + (df.array() / b.s.array()).sum();
+      fl += y.norm() * (b.f0.norm() + magnitude(b));
       for (size_t l = 0; l < b.vars.size(); ++l)
         for (int e = b.start[l]; e < b.start[l + 1]; ++e) res[b.vars[l]] += y[b.entries[e].r] * b.entries[e].v;
       continue;
@@ -383,15 +410,18 @@ bool LogDetBarrier::dual_bound(const Eigen::VectorXd& c, const Eigen::VectorXd& 
     Y = ((0.5 / t) * (Y + Y.transpose())).eval();  // eval(): Y appears on both sides
     Eigen::LLT<Eigen::MatrixXd> chol(Y);
     if (chol.info() != Eigen::Success) psd = false;
-    g += (Y.array() * b.F0.array()).sum();
+    ys += double(b.N) + (b.Z.array() * dF.array()).sum();
+    fl += Y.norm() * (b.F0.norm() + magnitude(b));
     for (size_t l = 0; l < b.vars.size(); ++l)
       for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
         const Entry& en = b.entries[e];
         res[b.vars[l]] += mult(en.r, en.c) * Y(en.r, en.c) * en.v;
       }
   }
-  *bound = g;
-  *residual = res.lpNorm<Eigen::Infinity>();
+  *residual = res.norm();
+  // min over ||x|| <= R of r'x is -R ||r||: the price of the ball.
+  *gap = ys / t + last_x_.dot(res) + (radius_ > 0.0 ? radius_ * *residual : 0.0);
+  *floor = double(theta_) * std::numeric_limits<double>::epsilon() * fl;
   return psd;
 }
 

@@ -24,6 +24,9 @@ class CholmodBlock;  // CHOLMOD-backed factorisation, defined in barrier.cpp.
 struct BarrierOptions {
   int sparse_threshold = 200;    ///< Blocks with at least this many rows...
   double sparse_density = 0.05;  ///< ...and a union pattern at most this dense use CHOLMOD.
+  /// Radius R of the ball ||x|| <= R whose barrier -log(R^2 - ||x||^2) is added, so that every
+  /// centering problem has a minimiser (docs/solver.md, "Bounded iterates"). 0: no ball.
+  double radius = 0.0;
 };
 
 class LogDetBarrier {
@@ -34,8 +37,14 @@ class LogDetBarrier {
   LogDetBarrier& operator=(const LogDetBarrier&) = delete;
 
   int num_variables() const { return m_; }
-  /// Sum of the block sizes: the barrier parameter theta (gap at an exact centre is theta/t).
+  /// Sum of the block sizes (+1 for the ball): the barrier parameter theta (gap at a centre is theta/t).
   int theta() const { return theta_; }
+  double radius() const { return radius_; }
+  /// Changes the ball radius (> 0 when the barrier was built with a ball).
+  void set_radius(double r) {
+    radius_ = r;
+    last_ok_ = false;
+  }
   /// Number of blocks factorised by CHOLMOD.
   int num_sparse_blocks() const;
 
@@ -45,11 +54,14 @@ class LogDetBarrier {
   bool derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad, Eigen::MatrixXd* hess);
 
   /// Dual point from a Newton step dx at x (after derivatives(x)):
-  ///   Y_j = (Z_j + Z_j dF_j Z_j) / t,  dF_j = sum_i dx_i F_ji.
-  /// Returns false if some Y_j is not positive semidefinite. On success, *bound = sum_j tr(Y_j F_j0)
-  /// and *residual = max_i |c_i + sum_j tr(Y_j F_ji)|.
-  bool dual_bound(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* bound,
-                  double* residual);
+  ///   Y_j = (Z_j + Z_j dF_j Z_j) / t,  dF_j = sum_i dx_i F_ji,  r = c + sum_j A_j^*(Y_j).
+  /// Returns false if some Y_j is not positive definite. On success *gap is such that
+  /// c'x - *gap is a lower bound on min c'x over {F_j(x) <= 0, ||x|| <= R}:
+  ///   gap = sum_j tr(Y_j S_j) + x'r + R ||r||,   tr(Y_j S_j) = (N_j + tr(Z_j dF_j)) / t,
+  /// (S_j = -F_j(x)), which avoids the cancellation in c'x - sum_j tr(Y_j F_j0); *residual = ||r||.
+  /// *floor estimates the rounding level of the gap: N eps sum_j ||Y_j||_F (||F_j0||_F + sum_i |x_i| ||F_ji||_F).
+  bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap, double* residual,
+                double* floor);
 
   /// lambda_max of sum_i d_i F_ji over blocks, relative to ||d||-weighted coefficient norms
   /// (used to verify a recession direction).
@@ -84,9 +96,11 @@ class LogDetBarrier {
   bool factor(Block& b, const Eigen::VectorXd& x, double* logdet);
   void inverse(Block& b);
   void add_hessian(const Block& b, Eigen::MatrixXd& H) const;
+  double magnitude(const Block& b) const;
 
   int m_ = 0;
   int theta_ = 0;
+  double radius_ = 0.0;
   std::vector<Block> blocks_;
   Eigen::VectorXd last_x_;
   bool last_ok_ = false;

@@ -14,8 +14,17 @@ using Ipopt::Number;
 class CenteringNlp final : public Ipopt::TNLP {
  public:
   CenteringNlp(LogDetBarrier& barrier, const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0,
-               const std::function<bool(const Eigen::VectorXd&)>& stop)
-      : barrier_(barrier), c_(c), t_(t), x_(x0), best_(x0), stop_(stop) {}
+               const Eigen::VectorXd& x_scaling, const std::function<bool(const Eigen::VectorXd&)>& stop)
+      : barrier_(barrier), c_(c), t_(t), x_(x0), best_(x0), scaling_(x_scaling), stop_(stop) {}
+
+  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n, Number* x_scaling, bool& use_g_scaling,
+                              Index, Number*) override {
+    obj_scaling = 1.0;
+    use_x_scaling = scaling_.size() == n;
+    if (use_x_scaling) std::copy(scaling_.data(), scaling_.data() + n, x_scaling);
+    use_g_scaling = false;
+    return true;
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
     n = Index(c_.size());
@@ -96,6 +105,7 @@ class CenteringNlp final : public Ipopt::TNLP {
   const Eigen::VectorXd& c_;
   double t_;
   Eigen::VectorXd x_, best_;
+  const Eigen::VectorXd& scaling_;
   const std::function<bool(const Eigen::VectorXd&)>& stop_;
   Eigen::MatrixXd H_;
   int iterations_ = 0;
@@ -130,7 +140,7 @@ IpoptCentering::IpoptCentering(LogDetBarrier& barrier, int verbosity)
   auto& o = *impl_->app->Options();
   o.SetIntegerValue("print_level", verbosity >= 2 ? 5 : 0);
   o.SetStringValue("sb", "yes");
-  o.SetStringValue("nlp_scaling_method", "none");  // the SDP is scaled before it gets here
+  o.SetStringValue("nlp_scaling_method", "user-scaling");  // x_scaling from the caller, see run()
   o.SetStringValue("hessian_approximation", "exact");
   o.SetStringValue("linear_solver", "mumps");
   o.SetNumericValue("acceptable_tol", 1e300);   // never stop on the "acceptable" test...
@@ -140,7 +150,8 @@ IpoptCentering::IpoptCentering(LogDetBarrier& barrier, int verbosity)
 
 IpoptCentering::~IpoptCentering() = default;
 
-CenteringResult IpoptCentering::run(const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0, double tol,
+CenteringResult IpoptCentering::run(const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0,
+                                    const Eigen::VectorXd& x_scaling, double tol,
                                     int max_iter, double max_seconds,
                                     const std::function<bool(const Eigen::VectorXd&)>& stop) {
   auto& o = *impl_->app->Options();
@@ -148,7 +159,7 @@ CenteringResult IpoptCentering::run(const Eigen::VectorXd& c, double t, const Ei
   o.SetNumericValue("dual_inf_tol", 1e300);
   o.SetIntegerValue("max_iter", max_iter);
   o.SetNumericValue("max_cpu_time", std::max(max_seconds, 1e-3));
-  Ipopt::SmartPtr<CenteringNlp> nlp = new CenteringNlp(impl_->barrier, c, t, x0, stop);
+  Ipopt::SmartPtr<CenteringNlp> nlp = new CenteringNlp(impl_->barrier, c, t, x0, x_scaling, stop);
   const Ipopt::ApplicationReturnStatus s = impl_->app->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   CenteringResult r;
   r.x = nlp->x();

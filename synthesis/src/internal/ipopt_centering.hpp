@@ -31,8 +31,11 @@ class IpoptCentering {
   IpoptCentering& operator=(const IpoptCentering&) = delete;
 
   /// Minimises t c'x + phi(x) from the strictly feasible x0. `stop` is asked at every accepted
-  /// iterate; returning true ends the centering early (CenteringResult::stopped).
-  CenteringResult run(const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0, double tol,
+  /// iterate; returning true ends the centering early (CenteringResult::stopped). Ipopt works on
+  /// the variables x_scaling .* x (x_scaling > 0, e.g. sqrt(diag(Hessian)) at x0), so that its
+  /// Newton systems and its gradient tolerance `tol` see a unit-diagonal Hessian.
+  CenteringResult run(const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0,
+                      const Eigen::VectorXd& x_scaling, double tol,
                       int max_iter, double max_seconds,
                       const std::function<bool(const Eigen::VectorXd&)>& stop);
 

@@ -22,7 +22,7 @@ class IpoptLogDetSolver final : public SdpSolver {
   /// Options; every field has a default. Stopping rule: objective - dual_bound <=
   /// max(abs_gap_tol, rel_gap_tol * max(1, |objective|)).
   struct Options {
-    double rel_gap_tol = 1e-9;       ///< Relative suboptimality target.
+    double rel_gap_tol = 1e-8;       ///< Relative suboptimality target.
     double abs_gap_tol = 1e-12;      ///< Absolute suboptimality target (user's units).
     double mu = 20.0;                ///< Growth factor of t between centering steps (> 1).
     int max_centering_steps = 200;   ///< Outer iterations, both phases together.
@@ -32,7 +32,17 @@ class IpoptLogDetSolver final : public SdpSolver {
     int scaling_passes = 10;         ///< Ruiz equilibration passes.
     int sparse_threshold = 200;      ///< Blocks with at least this many rows may use CHOLMOD...
     double sparse_density = 0.05;    ///< ...when their union pattern has at most this density.
-    double unbounded_threshold = 1e12;  ///< |scaled objective| beyond which a ray is tested.
+    /// Smallest radius R of the ball ||x_scaled|| <= R added to both phases so that every
+    /// centering has a minimiser. The ball follows the iterates (R about 10 ||x||), growing when a
+    /// centre presses against it; the dual bound is valid because the ball is inactive at the
+    /// centres it certifies. A solution pressed against max_variable_bound is tested for a
+    /// recession ray (unbounded) or reported solved-inaccurate.
+    double variable_bound = 10.0;
+    /// Largest radius the ball may grow to.
+    double max_variable_bound = 1e15;
+    /// Initial ball radius in phase I (whose centres press against it; it grows tenfold when no
+    /// feasible point fits).
+    double phase1_bound = 1e6;
     int verbosity = 0;               ///< 0 silent, 1 one line per centering, 2 plus Ipopt output.
 
     /// @return true if every field is in range; otherwise false, with `error` naming the field.

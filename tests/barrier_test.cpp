@@ -1,0 +1,104 @@
+// Exact derivatives of the log-det barrier against central finite differences, for dense,
+// diagonal (LP) and CHOLMOD-factorised blocks, and CHOLMOD against the dense path.
+#include "internal/barrier.hpp"
+#include "support/matrix_compare.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace filtersynth::synthesis::internal {
+namespace {
+
+using filtersynth::testing::MatricesNear;
+
+// A random problem whose x = 0 is strictly feasible: F0 = -I - (random small symmetric).
+SdpProblem random_problem(int m, int N, bool diagonal, double density, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd;
+  std::uniform_real_distribution<double> u(0, 1);
+  SdpProblem p;
+  p.c = Eigen::VectorXd::Zero(m);
+  SdpBlock b;
+  b.name = "b";
+  b.size = N;
+  b.diagonal = diagonal;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i <= m; ++i) {
+    for (int c = 0; c < N; ++c)
+      for (int r = 0; r <= c; ++r) {
+        if (diagonal && r != c) continue;
+        if (r == c && i == m) {
+          t.emplace_back(int(SdpBlock::packed_index(r, c)), i, -1.0 - 0.1 * u(rng));
+        } else if (u(rng) < density || (r == c && u(rng) < 0.3)) {
+          t.emplace_back(int(SdpBlock::packed_index(r, c)), i, (i == m ? 0.01 : 0.3) * nd(rng));
+        }
+      }
+  }
+  b.data.resize(Eigen::Index(N) * (N + 1) / 2, m + 1);
+  b.data.setFromTriplets(t.begin(), t.end());
+  p.blocks.push_back(b);
+  return p;
+}
+
+void check_derivatives(const SdpProblem& p, const BarrierOptions& o, int expect_sparse) {
+  LogDetBarrier bar(p, o);
+  EXPECT_EQ(bar.num_sparse_blocks(), expect_sparse);
+  const int m = p.num_variables();
+  const Eigen::VectorXd x = 0.05 * Eigen::VectorXd::Random(m);
+  Eigen::VectorXd g;
+  Eigen::MatrixXd H;
+  ASSERT_TRUE(bar.derivatives(x, &g, &H));
+  const double h = 1e-5;
+  Eigen::VectorXd gfd(m);
+  Eigen::MatrixXd Hfd(m, m);
+  for (int i = 0; i < m; ++i) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    double fp = 0, fm = 0;
+    ASSERT_TRUE(bar.value(xp, &fp));
+    ASSERT_TRUE(bar.value(xm, &fm));
+    gfd[i] = (fp - fm) / (2 * h);
+    Eigen::VectorXd gp, gm;
+    ASSERT_TRUE(bar.derivatives(xp, &gp, nullptr));
+    ASSERT_TRUE(bar.derivatives(xm, &gm, nullptr));
+    Hfd.col(i) = (gp - gm) / (2 * h);
+  }
+  const double gs = std::max(1.0, g.lpNorm<Eigen::Infinity>()), hs = std::max(1.0, H.lpNorm<Eigen::Infinity>());
+  EXPECT_TRUE(MatricesNear(g, gfd, 1e-6 * gs));
+  EXPECT_TRUE(MatricesNear(H, Hfd, 1e-5 * hs));
+  EXPECT_TRUE(MatricesNear(H, H.transpose(), 0.0));
+}
+
+TEST(Barrier, DenseBlockDerivatives) { check_derivatives(random_problem(12, 9, false, 0.3, 1), {}, 0); }
+TEST(Barrier, DenseBlockBothHessianFormulas) {
+  // Very sparse coefficients select the entry-pair formula, dense ones the W = Z F Z formula.
+  check_derivatives(random_problem(30, 12, false, 0.02, 2), {}, 0);
+  check_derivatives(random_problem(8, 12, false, 0.9, 3), {}, 0);
+}
+TEST(Barrier, DiagonalBlockDerivatives) { check_derivatives(random_problem(7, 10, true, 1.0, 4), {}, 0); }
+TEST(Barrier, CholmodBlockDerivativesAndAgreementWithDense) {
+  const SdpProblem p = random_problem(6, 60, false, 0.01, 5);
+  check_derivatives(p, BarrierOptions{50, 0.2}, 1);
+  LogDetBarrier dense(p, BarrierOptions{1000, 0.0}), sparse(p, BarrierOptions{50, 0.2});
+  ASSERT_EQ(sparse.num_sparse_blocks(), 1);
+  const Eigen::VectorXd x = 0.05 * Eigen::VectorXd::Random(6);
+  double fd = 0, fs = 0;
+  ASSERT_TRUE(dense.value(x, &fd));
+  ASSERT_TRUE(sparse.value(x, &fs));
+  EXPECT_NEAR(fd, fs, 1e-10 * std::abs(fd));
+}
+
+TEST(Barrier, OutsideTheDomainIsReportedNotThrown) {
+  const SdpProblem p = random_problem(3, 4, false, 0.5, 6);
+  LogDetBarrier bar(p, {});
+  double f = 0;
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(3, 1e6);
+  EXPECT_FALSE(bar.value(x, &f) && bar.value(-x, &f));
+  x(0) = std::nan("");
+  EXPECT_FALSE(bar.value(x, &f));
+}
+
+}  // namespace
+}  // namespace filtersynth::synthesis::internal

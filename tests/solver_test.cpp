@@ -1,0 +1,112 @@
+// Every problem of the shared set (support/sdp_examples.hpp) through the Ipopt log-det back-end.
+// Closed-form optima are checked here; reference-solver optima in reference_solvers_test.cpp.
+#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
+#include "support/matrix_compare.hpp"
+#include "support/sdp_examples.hpp"
+
+#include <gmock/gmock.h>
+
+namespace filtersynth::synthesis {
+namespace {
+
+using filtersynth::testing::Expected;
+using filtersynth::testing::MaxEigenvalue;
+using filtersynth::testing::ScalarsNear;
+using ::testing::HasSubstr;
+
+class SharedExamples : public ::testing::TestWithParam<int> {};
+
+TEST_P(SharedExamples, IpoptLogDetSolvesOrClassifies) {
+  auto examples = filtersynth::testing::all_examples();
+  const auto& ex = examples[GetParam()];
+  SCOPED_TRACE(ex.name + " (" + ex.source + ")");
+  const ProgramResult r = solve(*ex.program, IpoptLogDetSolver());
+  switch (ex.expected) {
+    case Expected::kOptimal:
+    case Expected::kFeasible:
+      ASSERT_TRUE(r.is_success()) << to_string(r.sdp.status) << ": " << r.sdp.message;
+      EXPECT_EQ(r.sdp.status, SolutionStatus::kSolved) << r.sdp.message;
+      // Every LMI holds at the returned point, re-checked here with Eigen from the expressions.
+      for (size_t k = 0; k < ex.program->lmis().size(); ++k) {
+        const Lmi& l = ex.program->lmis()[k];
+        Matrix E = ex.program->evaluate_lmi(int(k), r.sdp.x);
+        const bool negative = l.sense == Sense::kNegativeDefinite || l.sense == Sense::kNegativeSemidefinite;
+        EXPECT_LT(MaxEigenvalue(negative ? E : Matrix(-E)), 0.0) << l.name;
+      }
+      if (ex.optimum) {
+        EXPECT_TRUE(ScalarsNear(r.objective, *ex.optimum, 1e-8, 1e-7));
+        // The certified lower bound may not exceed the true optimum (beyond rounding).
+        EXPECT_LE(r.sdp.dual_bound, *ex.optimum + 1e-9 * std::max(1.0, std::abs(*ex.optimum)));
+        EXPECT_LE(r.sdp.suboptimality, 1e-7 * std::max(1.0, std::abs(*ex.optimum)));
+      }
+      break;
+    case Expected::kInfeasible:
+      EXPECT_EQ(r.sdp.status, SolutionStatus::kInfeasible) << r.sdp.message;
+      EXPECT_THAT(r.sdp.message, HasSubstr("infeasible"));
+      EXPECT_FALSE(r.is_success());
+      break;
+    case Expected::kUnbounded:
+      EXPECT_EQ(r.sdp.status, SolutionStatus::kUnbounded) << r.sdp.message;
+      break;
+  }
+  EXPECT_GT(r.sdp.seconds, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, SharedExamples, ::testing::Range(0, int(filtersynth::testing::all_examples().size())),
+                         [](const auto& param_info) { return filtersynth::testing::all_examples()[param_info.param].name; });
+
+TEST(IpoptLogDet, BadInputIsInvalidInputNotACrash) {
+  SdpProblem p;
+  p.c = Vector::Ones(1);
+  SdpResult r = IpoptLogDetSolver().solve(p);  // no blocks
+  EXPECT_EQ(r.status, SolutionStatus::kInvalidInput);
+  EXPECT_THAT(r.message, HasSubstr("at least one LMI block"));
+  SdpBlock b;
+  b.name = "b";
+  b.size = 2;
+  b.data.resize(3, 2);
+  b.data.insert(0, 1) = std::nan("");
+  p.blocks.push_back(b);
+  r = IpoptLogDetSolver().solve(p);
+  EXPECT_EQ(r.status, SolutionStatus::kInvalidInput);
+  EXPECT_THAT(r.message, HasSubstr("NaN"));
+  p.blocks[0].data.resize(3, 3);  // wrong column count for 1 variable
+  r = IpoptLogDetSolver().solve(p);
+  EXPECT_EQ(r.status, SolutionStatus::kInvalidInput);
+  EXPECT_THAT(r.message, HasSubstr("block 'b'"));
+  IpoptLogDetSolver::Options o;
+  o.mu = 0.5;
+  std::string err;
+  EXPECT_FALSE(o.is_valid(&err));
+  EXPECT_THAT(err, HasSubstr("mu"));
+  auto ex = filtersynth::testing::affine_eigenvalue();
+  EXPECT_EQ(solve(*ex.program, IpoptLogDetSolver(o)).sdp.status, SolutionStatus::kInvalidInput);
+}
+
+TEST(IpoptLogDet, IterationLimitIsReportedAsSuch) {
+  IpoptLogDetSolver::Options o;
+  o.max_centering_steps = 2;
+  auto ex = filtersynth::testing::second_order_hinf(0.1, 2.0);
+  const ProgramResult r = solve(*ex.program, IpoptLogDetSolver(o));
+  EXPECT_EQ(r.sdp.status, SolutionStatus::kIterationLimit);
+  EXPECT_FALSE(r.is_success());
+  EXPECT_THROW(r.value(ex.program->variables()[0]), std::invalid_argument);
+}
+
+TEST(IpoptLogDet, ParameterChangeResolvesWithoutRebuilding) {
+  // min t s.t. a*M - t I <= 0: optimum a * lambda_max(M) (closed form), for two values of a.
+  Program p;
+  auto t = p.scalar("t");
+  auto a = p.parameter("a", 1.0);
+  Matrix M(2, 2);
+  M << 2, 1, 1, 0;
+  p.add("eig", a * Expr(M) - Expr(t) * Matrix(Matrix::Identity(2, 2)) <= 0);
+  p.minimize(t);
+  const double lmax = 1.0 + std::sqrt(2.0);
+  EXPECT_TRUE(ScalarsNear(solve(p, IpoptLogDetSolver()).objective, lmax, 1e-8, 1e-8));
+  a.set(3.0);
+  EXPECT_TRUE(ScalarsNear(solve(p, IpoptLogDetSolver()).objective, 3.0 * lmax, 1e-8, 1e-8));
+}
+
+}  // namespace
+}  // namespace filtersynth::synthesis
