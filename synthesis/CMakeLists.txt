@@ -6,6 +6,7 @@ add_library(filtersynth_synthesis
   src/sdp.cpp
   src/solver.cpp
   src/sdpa.cpp
+  src/theorem1.cpp
   src/ipopt_logdet_solver.cpp
   src/internal/barrier.cpp
   src/internal/scaling.cpp

@@ -21,7 +21,7 @@ TEST(Expression, ProductsSumsTransposeAgainstEigen) {
   Valuation v;
   v[X.data()->id] = Matrix::Random(3, 2);
   Matrix Sv = Matrix::Random(3, 3);
-  Sv = Sv + Sv.transpose();
+  Sv = (Sv + Sv.transpose()).eval();
   v[S.data()->id] = Sv;
   EXPECT_EQ(e.rows(), 4);
   EXPECT_EQ(e.cols(), 5);

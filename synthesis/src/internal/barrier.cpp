@@ -426,6 +426,8 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
 }
 
 double LogDetBarrier::ray_max_eigenvalue(const Eigen::VectorXd& d) const {
+  // lambda_max(sum_i d_i F_ji) over blocks, in units of its rounding level 64 eps sum_i |d_i| ||F_ji||:
+  // a value <= 1 means sum_i d_i F_ji <= 0 to working accuracy.
   double worst = -1e300;
   for (const auto& b : blocks_) {
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(b.N, b.N);
@@ -437,14 +439,14 @@ double LogDetBarrier::ray_max_eigenvalue(const Eigen::VectorXd& d) const {
         const Entry& en = b.entries[e];
         D(en.r, en.c) += di * en.v;
         if (en.r != en.c) D(en.c, en.r) += di * en.v;
-        norm += en.v * en.v;
+        norm += mult(en.r, en.c) * en.v * en.v;
       }
       scale += std::abs(di) * std::sqrt(norm);
     }
     if (scale == 0.0) continue;
     const double lmax = b.diagonal ? D.diagonal().maxCoeff()
                                    : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-    worst = std::max(worst, lmax / scale);
+    worst = std::max(worst, lmax / (64.0 * std::numeric_limits<double>::epsilon() * scale));
   }
   return worst;
 }

@@ -63,8 +63,8 @@ class LogDetBarrier {
   bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap, double* residual,
                 double* floor);
 
-  /// lambda_max of sum_i d_i F_ji over blocks, relative to ||d||-weighted coefficient norms
-  /// (used to verify a recession direction).
+  /// lambda_max of sum_i d_i F_ji over blocks, in units of its rounding level
+  /// 64 eps sum_i |d_i| ||F_ji||_F: at most 1 means d is a recession direction to working accuracy.
   double ray_max_eigenvalue(const Eigen::VectorXd& d) const;
 
  private:

@@ -103,8 +103,10 @@ class Program {
   Program() = default;
   Program(const Program&) = delete;
   Program& operator=(const Program&) = delete;
-  Program(Program&&) = default;
-  Program& operator=(Program&&) = default;
+  // Variables remember their program's address (to reject foreign variables), so a program
+  // stays where it was built.
+  Program(Program&&) = delete;
+  Program& operator=(Program&&) = delete;
 
   /// Symmetric n x n variable. @throws std::invalid_argument on n < 1 or a duplicate name.
   Variable symmetric(const std::string& name, int n);

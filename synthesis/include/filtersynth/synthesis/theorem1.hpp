@@ -1,0 +1,52 @@
+#pragma once
+// Theorem 1 of Cao, Guo & Chen (the seed paper): LMI (29) for the augmented error system (23),
+//   X' = (Abar - Lbar Cbar) X + Gbar g(X) - Lbar H h(X) + (Bbar1 - Lbar Dbar1) dbar,
+//   z_d = Cd X,  z_2 = C2 X,
+// in general form (any dimensions, any supply rate (Q, S, R) with R affine in gamma).
+//
+// The (1,1) block is sym(P2 Abar - R1 Cbar) + lambda1 U1'U1 + lambda2 U2'U2, not the printed
+// sym(P1 Abar - R1 Cbar): the proof adds 0 = 2 (X'P2 + alpha X'' P2)(A_c X - X' + ...), whose
+// (X, X) term is sym(P2 A_c), and P2 A_c = P2 Abar - R1 Cbar holds only with R1 = P2 Lbar, the
+// gain recovery Lbar = P2^{-1} R1 the theorem states. docs/theorem1.md has the derivation.
+//
+// Block layout (row/column order of (29)):
+//   0: X (n)   1: X' (n)   2: g (ng)   3: h (nh)   4: dbar (nd)   5: z_d (Q_- rows)   6: z_2 (n2)
+
+#include "filtersynth/synthesis/program.hpp"
+
+namespace filtersynth::synthesis {
+
+/// The matrices that enter LMI (29). Sizes: Abar n x n, Cbar p x n, Gbar n x ng, H p x nh,
+/// Bbar1 n x nd, Dbar1 p x nd, U1 ng x n, U2 nh x n, Cd nz x n, C2 n2 x n (C2 may have 0 rows),
+/// Q nz x nz (negative semidefinite), S nz x nd, R = R0 + gamma * Rg (nd x nd, symmetric).
+struct Theorem1Matrices {
+  Matrix Abar, Cbar, Gbar, H, Bbar1, Dbar1, U1, U2, Cd, C2;
+  Matrix Q, S, R0, Rg;
+
+  /// Checks every size and symmetry and finiteness, and that Q is negative semidefinite.
+  /// @throws std::invalid_argument naming the matrix, the expected and the found size.
+  void validate() const;
+};
+
+/// The decision variables and parameters of one Theorem 1 program.
+struct Theorem1Program {
+  /// Creates the variables for n augmented states and p outputs.
+  Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value);
+  Program program;
+  Variable P1;  ///< n x n symmetric, P1 > 0.
+  Variable P2;  ///< n x n full (slack).
+  Variable R1;  ///< n x p full; Lbar = P2^{-1} R1.
+  Variable gamma;
+  Parameter alpha, lambda1, lambda2;
+  /// The factor Q_- with -Q = Q_-' Q_- (eigen-decomposition), as used in block (1,6).
+  Matrix Qminus;
+};
+
+/// Builds LMI (29) ("thm1") and P1 > 0 ("P1>0") with alpha, lambda1, lambda2 as parameters (their
+/// values can be changed and the program re-solved). The objective is min gamma; callers may
+/// replace it. @throws std::invalid_argument from Theorem1Matrices::validate or on alpha <= 0,
+/// lambda <= 0.
+std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha, double lambda1,
+                                                double lambda2);
+
+}  // namespace filtersynth::synthesis

@@ -1,0 +1,117 @@
+#include "filtersynth/synthesis/theorem1.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace filtersynth::synthesis {
+namespace {
+
+void expect(const char* name, const Matrix& M, Eigen::Index rows, Eigen::Index cols) {
+  if (M.rows() != rows || M.cols() != cols) {
+    throw std::invalid_argument(std::string("Theorem 1: ") + name + " " + std::to_string(rows) + "x" + std::to_string(cols) +
+                                " expected, " + std::to_string(M.rows()) + "x" + std::to_string(M.cols()) + " given");
+  }
+  if (!M.allFinite()) throw std::invalid_argument(std::string("Theorem 1: ") + name + " contains NaN or Inf");
+}
+
+Matrix identity(Eigen::Index n) { return Matrix::Identity(n, n); }
+
+}  // namespace
+
+void Theorem1Matrices::validate() const {
+  const Eigen::Index n = Abar.rows(), p = Cbar.rows(), nd = Bbar1.cols(), nz = Cd.rows();
+  if (n < 1) throw std::invalid_argument("Theorem 1: Abar must be non-empty");
+  expect("Abar", Abar, n, n);
+  expect("Cbar", Cbar, p, n);
+  expect("Gbar", Gbar, n, Gbar.cols());
+  expect("H", H, p, H.cols());
+  expect("Bbar1", Bbar1, n, nd);
+  expect("Dbar1", Dbar1, p, nd);
+  expect("U1", U1, Gbar.cols(), n);
+  expect("U2", U2, H.cols(), n);
+  expect("Cd", Cd, nz, n);
+  expect("C2", C2, C2.rows(), n);
+  expect("Q", Q, nz, nz);
+  expect("S", S, nz, nd);
+  expect("R0", R0, nd, nd);
+  expect("Rg", Rg, nd, nd);
+  for (auto [name, M] : {std::pair{"Q", &Q}, std::pair{"R0", &R0}, std::pair{"Rg", &Rg}}) {
+    if ((*M - M->transpose()).norm() > 1e-12 * (1.0 + M->norm())) {
+      throw std::invalid_argument(std::string("Theorem 1: ") + name + " must be symmetric");
+    }
+  }
+  if (nz > 0) {
+    const double qmax = Eigen::SelfAdjointEigenSolver<Matrix>(Q).eigenvalues().maxCoeff();
+    if (qmax > 1e-12 * (1.0 + Q.norm())) {
+      throw std::invalid_argument("Theorem 1: Q must be negative semidefinite (so that -Q = Q_-'Q_- exists), "
+                                  "largest eigenvalue " + std::to_string(qmax) + " found");
+    }
+  }
+}
+
+Theorem1Program::Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value)
+    : P1(program.symmetric("P1", n)),
+      P2(program.full("P2", n, n)),
+      R1(program.full("R1", n, p)),
+      gamma(program.scalar("gamma")),
+      alpha(program.parameter("alpha", alpha_value)),
+      lambda1(program.parameter("lambda1", lambda1_value)),
+      lambda2(program.parameter("lambda2", lambda2_value)) {}
+
+std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha, double lambda1,
+                                                double lambda2) {
+  m.validate();
+  if (!(alpha > 0.0)) throw std::invalid_argument("Theorem 1: alpha > 0 expected, " + std::to_string(alpha) + " given");
+  if (!(lambda1 > 0.0) || !(lambda2 > 0.0)) throw std::invalid_argument("Theorem 1: lambda1, lambda2 > 0 expected");
+  const Eigen::Index n = m.Abar.rows(), p = m.Cbar.rows(), ng = m.Gbar.cols(), nh = m.H.cols(), nd = m.Bbar1.cols();
+  auto out = std::make_unique<Theorem1Program>(int(n), int(p), alpha, lambda1, lambda2);
+  Program& pr = out->program;
+  const Parameter& a = out->alpha;
+
+  // Q_- from the eigen-decomposition -Q = V diag(mu) V', Q_- = diag(sqrt(mu)) V' (rows with mu = 0 dropped).
+  Matrix Qm(0, m.Cd.rows());
+  if (m.Cd.rows() > 0) {
+    Eigen::SelfAdjointEigenSolver<Matrix> es(-m.Q);
+    std::vector<Eigen::Index> keep;
+    for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
+      if (es.eigenvalues()[k] > 1e-14 * (1.0 + m.Q.norm())) keep.push_back(k);
+    Qm.resize(Eigen::Index(keep.size()), m.Cd.rows());
+    for (size_t r = 0; r < keep.size(); ++r) Qm.row(Eigen::Index(r)) = std::sqrt(es.eigenvalues()[keep[r]]) * es.eigenvectors().col(keep[r]).transpose();
+  }
+  out->Qminus = Qm;
+
+  const Expr P1 = out->P1, P2 = out->P2, R1 = out->R1, g = out->gamma;
+  const Expr PA = P2 * m.Abar - R1 * m.Cbar;  // P2 Abar - R1 Cbar = P2 (Abar - Lbar Cbar)
+  const Expr PB = P2 * m.Bbar1 - R1 * m.Dbar1;
+  // Block rows 5 (z_d) and 6 (z_2) are present only when Q_- and C2 have rows.
+  const bool has_q = Qm.rows() > 0, has_c2 = m.C2.rows() > 0;
+  const int iq = 5, ic2 = has_q ? 6 : 5;
+  BlockMatrix M(5 + int(has_q) + int(has_c2));
+  M.set(0, 0, sym(PA) + out->lambda1 * Expr(Matrix(m.U1.transpose() * m.U1)) + out->lambda2 * Expr(Matrix(m.U2.transpose() * m.U2)),
+        "Xi_1");
+  M.set(0, 1, P1 - P2 + a * PA.T(), "Xi_12");
+  M.set(0, 2, P2 * m.Gbar, "P2 Gbar");
+  M.set(0, 3, -1.0 * (R1 * m.H), "-R1 H");
+  M.set(0, 4, PB - Expr(Matrix(m.Cd.transpose() * m.S)), "Xi_15");
+  M.set(1, 1, -1.0 * (a * sym(P2)), "Xi_2");
+  M.set(1, 2, a * (P2 * m.Gbar), "alpha P2 Gbar");
+  M.set(1, 3, -1.0 * (a * (R1 * m.H)), "-alpha R1 H");
+  M.set(1, 4, a * PB, "Xi_25");
+  M.set(2, 2, -1.0 * (out->lambda1 * Expr(identity(ng))), "-lambda1 I");
+  M.set(3, 3, -1.0 * (out->lambda2 * Expr(identity(nh))), "-lambda2 I");
+  M.set(4, 4, g * Matrix(identity(nd) - m.Rg) - Expr(m.R0), "gamma I - R");
+  if (has_q) {
+    M.set(0, iq, Expr(Matrix(m.Cd.transpose() * Qm.transpose())), "Cd' Q_-'");
+    M.set(iq, iq, -1.0 * Expr(identity(Qm.rows())), "-I");
+  }
+  if (has_c2) {
+    M.set(0, ic2, Expr(Matrix(m.C2.transpose())), "C2'");
+    M.set(ic2, ic2, -1.0 * Expr(identity(m.C2.rows())), "-I");
+  }
+  pr.add("thm1", M < 0);
+  pr.add("P1>0", P1 > 0);
+  pr.minimize(g);
+  return out;
+}
+
+}  // namespace filtersynth::synthesis
