@@ -1,1 +1,2 @@
-
+add_executable(lmi_quickstart lmi_quickstart.cpp)
+target_link_libraries(lmi_quickstart PRIVATE filtersynth::synthesis)
