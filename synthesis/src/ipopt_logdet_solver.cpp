@@ -411,7 +411,6 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   LogDetBarrier bar(ps, bopt2);
   IpoptCentering cen(bar, options_.verbosity);
   PathContext ctx{bar, cen, options_, start, res, 2, &steps, true};
-  const Eigen::VectorXd x_start = x;
   const double sigma = sc.sigma;
   auto gap_target = [&](double obj_scaled) {
     const double obj = obj_scaled / sigma + user.c0;
@@ -465,11 +464,20 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   if (at_ball) {
     // The iterates ran to the artificial ball: either a recession direction (unbounded), or the
     // solution is larger than the bound allows.
-    const Eigen::VectorXd d = ph2.x - x_start;
-    const double ray = bar.ray_max_eigenvalue(d);
-    if (ps.c.dot(d) < 0.0 && ray <= 1.0) {
-      return finish(SolutionStatus::kUnbounded, "unbounded: the objective decreases along a verified recession direction d "
-                                                "(lambda_max of sum d_i F_i is at rounding level)");
+    // Candidate rays: the direction of the far-out point with its negligible components dropped
+    // (x = x_start + k d with k near the ball radius), and the difference of the last two centres.
+    std::vector<Eigen::VectorXd> rays;
+    Eigen::VectorXd dir = ph2.x / ph2.x.norm();
+    for (Eigen::Index i = 0; i < dir.size(); ++i)
+      if (std::abs(dir[i]) < 1e-9) dir[i] = 0.0;
+    rays.push_back(dir);
+    const size_t nc = ph2.centres.size();
+    if (nc >= 2) rays.push_back(ph2.centres[nc - 1] - ph2.centres[nc - 2]);
+    for (const auto& d : rays) {
+      if (ps.c.dot(d) < 0.0 && bar.ray_max_eigenvalue(d) <= 1.0) {
+        return finish(SolutionStatus::kUnbounded, "unbounded: the objective decreases along a verified recession direction d "
+                                                  "(lambda_max of sum d_i F_i is at rounding level)");
+      }
     }
   }
   res.margins = compute_margins(user, res.x);
