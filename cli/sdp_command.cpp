@@ -39,6 +39,8 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
     if (r.is_success()) {
       std::printf("objective: %.12e\n", r.objective);
       std::printf("suboptimality bound: %.3e\n", r.suboptimality);
+    } else if (r.x.size() == p.num_variables()) {
+      std::printf("objective at the last point (not certified): %.12e\n", r.objective);
     }
     double worst = -1e300;
     std::string where;
