@@ -195,7 +195,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     rec.inner_iterations = cr.iterations;
     ctx.result.history.push_back(rec);
     if (o.verbosity >= 1) {
-      std::fprintf(stderr, "phase %d  t %.3e  obj %+.10e  gap %.3e  newton-dec %.2e  dual-res %.1e  ipopt %d it (%s)\n",
+      std::fprintf(stderr, "phase %d  t %.3e  scaled obj %+.10e  gap %.3e  newton-dec %.2e  dual-res %.1e  ipopt %d it (%s)\n",
                    ctx.phase, t, path.objective, rec.gap_bound, decrement, residual, cr.iterations, cr.ipopt_status.c_str());
     }
     if (certified) {
