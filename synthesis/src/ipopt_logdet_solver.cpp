@@ -73,6 +73,16 @@ Eigen::VectorXd hessian_scaling(LogDetBarrier& barrier, const Eigen::VectorXd& x
   return d;
 }
 
+// Newton step dx solving H dx = -g, computed in Jacobi-scaled variables ((D H D) y = -D g,
+// dx = D y, D = diag(H)^{-1/2}): the same step, factorised on a unit-diagonal matrix.
+bool jacobi_newton_step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eigen::VectorXd* dx) {
+  const Eigen::VectorXd D = H.diagonal().cwiseMax(std::numeric_limits<double>::min()).cwiseSqrt().cwiseInverse();
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(D.asDiagonal() * H * D.asDiagonal());
+  if (ldlt.info() != Eigen::Success) return false;
+  *dx = -(D.asDiagonal() * ldlt.solve(D.asDiagonal() * g)).eval();
+  return true;
+}
+
 // Damped Newton steps on t c'x + phi(x) in Jacobi-scaled variables (Boyd & Vandenberghe,
 // Algorithm 9.5, backtracking with alpha = 0.25, beta = 0.5), used when Ipopt stops short of the
 // centre: on badly conditioned centerings its inertia correction regularises the Hessian and its
@@ -85,10 +95,8 @@ int newton_polish(LogDetBarrier& barrier, const Eigen::VectorXd& c, double t, Ei
     double phi = 0.0;
     if (!barrier.value(x, &phi) || !barrier.derivatives(x, &g, &H)) break;
     g += t * c;
-    const Eigen::VectorXd D = H.diagonal().cwiseMax(std::numeric_limits<double>::min()).cwiseSqrt().cwiseInverse();
-    Eigen::LDLT<Eigen::MatrixXd> ldlt(D.asDiagonal() * H * D.asDiagonal());
-    if (ldlt.info() != Eigen::Success) break;
-    const Eigen::VectorXd dx = -(D.asDiagonal() * ldlt.solve(D.asDiagonal() * g)).eval();
+    Eigen::VectorXd dx;
+    if (!jacobi_newton_step(H, g, &dx)) break;
     const double dec2 = -g.dot(dx);
     if (!(dec2 > 1e-12)) break;
     const double f0 = t * c.dot(x) + phi;
@@ -174,13 +182,8 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     double bound = -std::numeric_limits<double>::infinity(), residual = 0.0, decrement = 0.0, floor = 0.0;
     if (ctx.barrier.derivatives(x, &g, &H)) {
       g += t * c;
-      // Newton step in the Jacobi-scaled variables (D H D) y = -D g, dx = D y: the same step,
-      // computed on a unit-diagonal matrix.
-      Eigen::VectorXd D = H.diagonal().cwiseMax(std::numeric_limits<double>::min()).cwiseSqrt().cwiseInverse();
-      const Eigen::MatrixXd Hs = D.asDiagonal() * H * D.asDiagonal();
-      Eigen::LDLT<Eigen::MatrixXd> ldlt(Hs);
-      if (ldlt.info() == Eigen::Success) {
-        const Eigen::VectorXd dx = -(D.asDiagonal() * ldlt.solve(D.asDiagonal() * g)).eval();
+      Eigen::VectorXd dx;
+      if (jacobi_newton_step(H, g, &dx)) {
         decrement = std::sqrt(std::max(0.0, -g.dot(dx)));
         double gap = 0.0;
         certified = ctx.barrier.dual_gap(c, dx, t, &gap, &residual, &floor) && std::isfinite(gap);
@@ -310,19 +313,10 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
     for (int k = 0; k < mr; ++k) x[keep[k]] = sc.s[k] * xs[k];
     return x;
   };
-  auto max_eig = [](const SdpProblem& p, const Eigen::VectorXd& x) {
-    double worst = -std::numeric_limits<double>::infinity();
-    for (const auto& b : p.blocks) {
-      const Eigen::MatrixXd F = b.value(x);
-      worst = std::max(worst, b.diagonal ? F.diagonal().maxCoeff()
-                                         : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(F, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
-    }
-    return worst;
-  };
-
   int steps = 0;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(mr);
-  const double lambda0 = max_eig(ps, x);
+  double lambda0 = -std::numeric_limits<double>::infinity();
+  for (const auto& mg : compute_margins(ps, x)) lambda0 = std::max(lambda0, mg.max_eigenvalue);
   // ---- Phase I: minimise s subject to F_j(x) - s I <= 0.
   if (!(lambda0 < 0.0)) {
     SdpProblem p1 = ps;
