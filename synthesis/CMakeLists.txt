@@ -7,6 +7,9 @@ add_library(filtersynth_synthesis
   src/solver.cpp
   src/sdpa.cpp
   src/theorem1.cpp
+  src/plant.cpp
+  src/certificates.cpp
+  src/design.cpp
   src/ipopt_logdet_solver.cpp
   src/internal/barrier.cpp
   src/internal/scaling.cpp

@@ -49,22 +49,30 @@ void Theorem1Matrices::validate() const {
   }
 }
 
-Theorem1Program::Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value)
+Theorem1Program::Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value,
+                                 bool lambdas_free)
     : P1(program.symmetric("P1", n)),
       P2(program.full("P2", n, n)),
       R1(program.full("R1", n, p)),
       gamma(program.scalar("gamma")),
       alpha(program.parameter("alpha", alpha_value)),
       lambda1(program.parameter("lambda1", lambda1_value)),
-      lambda2(program.parameter("lambda2", lambda2_value)) {}
+      lambda2(program.parameter("lambda2", lambda2_value)) {
+  if (lambdas_free) {
+    lambda1_var = program.scalar("lambda1");
+    lambda2_var = program.scalar("lambda2");
+  }
+}
 
 std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha, double lambda1,
-                                                double lambda2) {
+                                                double lambda2, const Theorem1Options& opt) {
   m.validate();
   if (!(alpha > 0.0)) throw std::invalid_argument("Theorem 1: alpha > 0 expected, " + std::to_string(alpha) + " given");
   if (!(lambda1 > 0.0) || !(lambda2 > 0.0)) throw std::invalid_argument("Theorem 1: lambda1, lambda2 > 0 expected");
   const Eigen::Index n = m.Abar.rows(), p = m.Cbar.rows(), ng = m.Gbar.cols(), nh = m.H.cols(), nd = m.Bbar1.cols();
-  auto out = std::make_unique<Theorem1Program>(int(n), int(p), alpha, lambda1, lambda2);
+  if (opt.gain_bound < 0.0 || !std::isfinite(opt.gain_bound) || !(opt.gain_mu > 0.0) || !std::isfinite(opt.gain_mu))
+    throw std::invalid_argument("Theorem 1: gain_bound >= 0 and gain_mu > 0 (finite) expected");
+  auto out = std::make_unique<Theorem1Program>(int(n), int(p), alpha, lambda1, lambda2, opt.lambdas_free);
   Program& pr = out->program;
   const Parameter& a = out->alpha;
 
@@ -86,9 +94,14 @@ std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, doubl
   // Block rows 5 (z_d) and 6 (z_2) are present only when Q_- and C2 have rows.
   const bool has_q = Qm.rows() > 0, has_c2 = m.C2.rows() > 0;
   const int iq = 5, ic2 = has_q ? 6 : 5;
+  // lambda_i times a constant: either the parameter or the free scalar variable.
+  auto lam = [&](int i, const Matrix& K) -> Expr {
+    const auto& v = i == 1 ? out->lambda1_var : out->lambda2_var;
+    if (v) return K * Expr(*v);
+    return (i == 1 ? out->lambda1 : out->lambda2) * Expr(K);
+  };
   BlockMatrix M(5 + int(has_q) + int(has_c2));
-  M.set(0, 0, sym(PA) + out->lambda1 * Expr(Matrix(m.U1.transpose() * m.U1)) + out->lambda2 * Expr(Matrix(m.U2.transpose() * m.U2)),
-        "Xi_1");
+  M.set(0, 0, sym(PA) + lam(1, m.U1.transpose() * m.U1) + lam(2, m.U2.transpose() * m.U2), "Xi_1");
   M.set(0, 1, P1 - P2 + a * PA.T(), "Xi_12");
   M.set(0, 2, P2 * m.Gbar, "P2 Gbar");
   M.set(0, 3, -1.0 * (R1 * m.H), "-R1 H");
@@ -97,8 +110,8 @@ std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, doubl
   M.set(1, 2, a * (P2 * m.Gbar), "alpha P2 Gbar");
   M.set(1, 3, -1.0 * (a * (R1 * m.H)), "-alpha R1 H");
   M.set(1, 4, a * PB, "Xi_25");
-  M.set(2, 2, -1.0 * (out->lambda1 * Expr(identity(ng))), "-lambda1 I");
-  M.set(3, 3, -1.0 * (out->lambda2 * Expr(identity(nh))), "-lambda2 I");
+  M.set(2, 2, -1.0 * lam(1, identity(ng)), "-lambda1 I");
+  M.set(3, 3, -1.0 * lam(2, identity(nh)), "-lambda2 I");
   M.set(4, 4, g * Matrix(identity(nd) - m.Rg) - Expr(m.R0), "gamma I - R");
   if (has_q) {
     M.set(0, iq, Expr(Matrix(m.Cd.transpose() * Qm.transpose())), "Cd' Q_-'");
@@ -110,6 +123,19 @@ std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, doubl
   }
   pr.add("thm1", M < 0);
   pr.add("P1>0", P1 > 0);
+  if (out->lambda1_var) {
+    pr.add("lambda1>0", Expr(*out->lambda1_var) > 0);
+    pr.add("lambda2>0", Expr(*out->lambda2_var) > 0);
+  }
+  if (opt.gain_bound > 0.0) {
+    const double mu = opt.gain_mu, km = opt.gain_bound * opt.gain_mu;
+    pr.add("sigma_min(P2)>=mu", sym(P2) - Expr(Matrix(2.0 * mu * identity(n))) >= 0);
+    BlockMatrix Gb(2);
+    Gb.set(0, 0, Expr(Matrix(-km * identity(n))), "-kappa mu I");
+    Gb.set(0, 1, R1, "R1");
+    Gb.set(1, 1, Expr(Matrix(-km * identity(p))), "-kappa mu I");
+    pr.add("||R1||<=kappa mu", Gb <= 0);
+  }
   pr.minimize(g);
   return out;
 }

@@ -14,6 +14,8 @@
 
 #include "filtersynth/synthesis/program.hpp"
 
+#include <optional>
+
 namespace filtersynth::synthesis {
 
 /// The matrices that enter LMI (29). Sizes: Abar n x n, Cbar p x n, Gbar n x ng, H p x nh,
@@ -28,16 +30,30 @@ struct Theorem1Matrices {
   void validate() const;
 };
 
+/// Options of build_theorem1 beyond the paper's fixed-lambda LMI.
+struct Theorem1Options {
+  /// Make lambda1, lambda2 decision variables (> 0). They enter (29) linearly, so this is still
+  /// an LMI; the paper fixes them. The parameters lambda1, lambda2 then only give start values.
+  bool lambdas_free = false;
+  /// If > 0: bound ||Lbar||_2 <= gain_bound by the sufficient pair of LMIs
+  ///   P2 + P2' >= 2 mu I  (so sigma_min(P2) >= mu) and [-kappa mu I, R1; R1', -kappa mu I] <= 0
+  /// (so ||R1|| <= kappa mu), with mu = gain_mu; then ||P2^-1 R1|| <= kappa.
+  double gain_bound = 0.0;
+  double gain_mu = 1.0;  ///< The mu above (> 0).
+};
+
 /// The decision variables and parameters of one Theorem 1 program.
 struct Theorem1Program {
   /// Creates the variables for n augmented states and p outputs.
-  Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value);
+  Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value, bool lambdas_free);
   Program program;
   Variable P1;  ///< n x n symmetric, P1 > 0.
   Variable P2;  ///< n x n full (slack).
   Variable R1;  ///< n x p full; Lbar = P2^{-1} R1.
   Variable gamma;
   Parameter alpha, lambda1, lambda2;
+  /// Scalar decision variables replacing lambda1, lambda2 when Theorem1Options::lambdas_free.
+  std::optional<Variable> lambda1_var, lambda2_var;
   /// The factor Q_- with -Q = Q_-' Q_- (eigen-decomposition), as used in block (1,6).
   Matrix Qminus;
 };
@@ -47,6 +63,6 @@ struct Theorem1Program {
 /// replace it. @throws std::invalid_argument from Theorem1Matrices::validate or on alpha <= 0,
 /// lambda <= 0.
 std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha, double lambda1,
-                                                double lambda2);
+                                                double lambda2, const Theorem1Options& options = {});
 
 }  // namespace filtersynth::synthesis
