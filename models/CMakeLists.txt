@@ -1,5 +1,5 @@
 # filtersynth::models — plant models and simulators (the stationary-base INS).
-add_library(filtersynth_models src/earth.cpp src/ins_error_model.cpp)
+add_library(filtersynth_models src/earth.cpp src/ins_error_model.cpp src/ins_simulator.cpp)
 add_library(filtersynth::models ALIAS filtersynth_models)
 set_target_properties(filtersynth_models PROPERTIES EXPORT_NAME models)
 target_include_directories(filtersynth_models PUBLIC

@@ -1,5 +1,6 @@
 #include "filtersynth/synthesis/design.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
@@ -21,6 +22,19 @@ Matrix r_minus_gamma(const SupplyRate& s, double gamma) {
 }
 
 }  // namespace
+
+double automatic_supply_scale(const AugmentedSystem& s, double decay_rate) {
+  // The Lyapunov matrices scale like 1 / (the slowest rate the closed loop can reach); the plant's
+  // slowest non-zero open-loop rate (or its smallest non-zero entry scale) bounds that from above.
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Matrix>(s.Abar, false).eigenvalues();
+  double slow = std::numeric_limits<double>::infinity();
+  for (auto e : ev)
+    if (std::abs(e) > 0) slow = std::min(slow, std::abs(e));
+  if (decay_rate > 0) slow = std::min(slow, decay_rate);
+  if (!std::isfinite(slow)) return 1.0;
+  // Powers of 10 keep the data exactly representable in spirit (and the log readable).
+  return std::max(1.0, std::pow(10.0, std::round(std::log10(1.0 / (slow * slow)))));
+}
 
 SupplyRate make_supply_rate(const std::string& setting, double theta, int nz, int nd, const Matrix& S0_in) {
   SupplyRate s;
@@ -192,9 +206,16 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   if (opt.units.state.size() == 0) opt.units = Units::identity(N, p);
   if ((opt.objective != Objective::kGamma) && !sys.X0)
     throw std::invalid_argument("design: objective '" + to_string(opt.objective) + "' needs X0 in the plant");
-  const AugmentedSystem s = to_scaled(sys, opt.units);
-  const Theorem1Matrices m = theorem1_matrices(s, opt.supply, opt.decay_rate);
-  auto t1 = build_theorem1(m, opt.alpha, opt.lambda1, opt.lambda2, opt.theorem);
+  AugmentedSystem s = to_scaled(sys, opt.units);
+  const double kappa = opt.supply_scale > 0 ? opt.supply_scale : automatic_supply_scale(s, opt.decay_rate);
+  const double rk = 1.0 / std::sqrt(kappa);
+  SupplyRate sk = opt.supply;
+  sk.S *= rk, sk.R0 /= kappa;
+  s.Cd *= rk, s.C2 *= rk;
+  const Theorem1Matrices m = theorem1_matrices(s, sk, opt.decay_rate);
+  Theorem1Options topt = opt.theorem;
+  topt.gain_mu /= kappa;
+  auto t1 = build_theorem1(m, opt.alpha, opt.lambda1 / kappa, opt.lambda2 / kappa, topt);
   const Expr g = t1->gamma;
   Expr cost;
   if (s.X0) {
@@ -212,11 +233,12 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   d.supply = opt.supply;
   if (!r.is_success()) return d;
   const Vector T = opt.units.state, Tinv = T.cwiseInverse(), sy = opt.units.output.cwiseInverse();
-  const Matrix P1s = r.value(t1->P1), P2s = r.value(t1->P2), R1s = r.value(t1->R1);
-  d.gamma = r.value(t1->gamma)(0, 0);
-  d.objective = r.objective;
-  d.lambda1 = t1->lambda1_var ? r.value(*t1->lambda1_var)(0, 0) : opt.lambda1;
-  d.lambda2 = t1->lambda2_var ? r.value(*t1->lambda2_var)(0, 0) : opt.lambda2;
+  const Matrix P1s = kappa * r.value(t1->P1), P2s = kappa * r.value(t1->P2), R1s = kappa * r.value(t1->R1);
+  d.gamma = kappa * r.value(t1->gamma)(0, 0);
+  d.objective = kappa * r.objective;
+  d.lambda1 = t1->lambda1_var ? kappa * r.value(*t1->lambda1_var)(0, 0) : opt.lambda1;
+  d.lambda2 = t1->lambda2_var ? kappa * r.value(*t1->lambda2_var)(0, 0) : opt.lambda2;
+  d.supply_scale = kappa;
   const Matrix Ls = P2s.partialPivLu().solve(R1s);
   d.P1 = Tinv.asDiagonal() * P1s * Tinv.asDiagonal();
   d.P2 = Tinv.asDiagonal() * P2s * Tinv.asDiagonal();

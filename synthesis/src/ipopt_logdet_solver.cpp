@@ -402,6 +402,7 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   // ---- Phase II.
   internal::BarrierOptions bopt2 = bopt;
   bopt2.radius = std::min(options_.max_variable_bound, std::max(options_.variable_bound, kBallGrowth * x.norm()));
+  if (options_.verbosity >= 1) std::fprintf(stderr, "phase 2 start: ||x_scaled|| %.3e, ball radius %.3e\n", x.norm(), bopt2.radius);
   LogDetBarrier bar(ps, bopt2);
   IpoptCentering cen(bar, options_.verbosity);
   PathContext ctx{bar, cen, options_, start, res, 2, &steps, true};

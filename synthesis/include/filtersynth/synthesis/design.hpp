@@ -51,6 +51,12 @@ struct DesignOptions {
   double decay_rate = 0.0;
   Theorem1Options theorem;  ///< lambdas free, gain bound (in scaled units).
   Units units;              ///< Empty vectors: identity.
+  /// kappa > 0: LMI (29) is solved in the exactly equivalent form with Cd, C2, S scaled by
+  /// 1/sqrt(kappa), R0, lambda1, lambda2 by 1/kappa, whose solution is (P1, P2, R1, gamma)/kappa
+  /// (the LMI is homogeneous of degree 1 in all of them together). It brings the variables to
+  /// O(1) when the natural Lyapunov matrices are large (slow plants: the INS needs about 1e8).
+  /// 0 means automatic (see docs/theorem1.md).
+  double supply_scale = 0.0;
   /// Certificates: settling of the state indices `settle_states` to `settle_fraction` of their
   /// initial norm from X(0), simulated over `settle_horizon` seconds.
   std::vector<int> settle_states;
@@ -88,6 +94,7 @@ struct Design {
   Certificates certificates;
   int iterations = 0;
   double seconds = 0.0;
+  double supply_scale = 1.0;  ///< The kappa used (DesignOptions::supply_scale).
   [[nodiscard]] bool is_success() const {
     return status == SolutionStatus::kSolved || status == SolutionStatus::kSolvedInaccurate;
   }
@@ -104,6 +111,10 @@ std::pair<double, double> scaled_max_eigenvalue(const Matrix& M);
 /// formula, independent of the LMI builder); used by the certificates and `filtersynth certify`.
 Matrix evaluate_lmi29(const Theorem1Matrices& m, const Matrix& P1, const Matrix& P2, const Matrix& R1, double gamma,
                       double alpha, double lambda1, double lambda2);
+
+/// Default kappa for DesignOptions::supply_scale: 10^round(log10(1 / r^2)) with r the slowest
+/// non-zero open-loop rate of Abar (scaled units) or the decay rate if smaller; at least 1.
+double automatic_supply_scale(const AugmentedSystem& scaled, double decay_rate);
 
 /// Builds and solves LMI (29) for sys with the options, recovers the gain and computes the
 /// certificates. Never throws for numerical trouble (see Design::status); throws

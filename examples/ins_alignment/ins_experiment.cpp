@@ -1,0 +1,123 @@
+#include "ins_experiment.hpp"
+
+#include <cmath>
+
+namespace filtersynth::examples {
+
+using models::kDeg;
+using models::kDegPerHour;
+
+std::vector<Scenario> paper_scenarios(double g) {
+  using S = models::SensorFault::Sensor;
+  const double mg = 1e-3 * g;
+  return {
+      {"gyro_z", {{S::kGyro, 2, 1.0 * kDegPerHour, 150.0, 300.0}}},
+      {"accel_x", {{S::kAccel, 0, 3.0 * mg, 150.0, 300.0}}},
+      {"accel_y", {{S::kAccel, 1, 10.0 * mg, 150.0, 300.0}}},
+      {"accel_z", {{S::kAccel, 2, 5.0 * mg, 150.0, 300.0}}},
+      {"fault_free", {}},
+  };
+}
+
+Eigen::MatrixXd paper_gain() {
+  Eigen::MatrixXd L(9, 3);
+  L << -0.036805, 0.043127, 0.999999,  //
+      -0.026919, 0.013858, 0.000000,   //
+      0.054935, -0.067048, 0.000000,   //
+      -0.000001, -0.000001, 0.000000,  //
+      -0.000005, 0.000002, 0.000000,   //
+      -0.000001, -0.000000, 0.000000,  //
+      -0.001230, -0.000861, 0.000000,  //
+      -0.001230, -0.000861, 0.000000,  //
+      0.141475, -0.173774, 0.056144;
+  return L;
+}
+
+filters::UkfModel paper_ukf_model(const models::InsModelConfig& cfg) {
+  models::InsModelConfig c = cfg;
+  c.fault_channels.clear();
+  const synthesis::Plant p = models::ins_plant(c);
+  filters::UkfModel m;
+  m.f = [p](const Eigen::VectorXd& x) {
+    Eigen::VectorXd dx(8);
+    const Eigen::Vector3d phi = x.head<3>();
+    dx.head<3>() = p.A * phi + p.G * models::ins_g(phi) + p.B * x.tail<5>();
+    dx.tail<5>() = p.W * x.tail<5>();
+    return dx;
+  };
+  m.h = [p](const Eigen::VectorXd& x) {
+    const Eigen::Vector3d phi = x.head<3>();
+    return Eigen::VectorXd(p.C * phi + p.H * models::ins_h(phi) + p.D * x.tail<5>());
+  };
+  const double ug = 1e-6 * c.gravity;
+  Eigen::VectorXd p0(8), q(8);
+  p0 << std::pow(1 * kDeg, 2), std::pow(1 * kDeg, 2), std::pow(10 * kDeg, 2), std::pow(0.2 * kDegPerHour, 2),
+      std::pow(0.2 * kDegPerHour, 2), std::pow(0.2 * kDegPerHour, 2), std::pow(200 * ug, 2), std::pow(200 * ug, 2);
+  q << std::pow(0.1 * kDegPerHour, 2), std::pow(0.1 * kDegPerHour, 2), std::pow(0.1 * kDegPerHour, 2), 0, 0, 0, 0, 0;
+  m.P0 = p0.asDiagonal();
+  m.Q = q.asDiagonal();
+  m.R = Eigen::Vector3d(std::pow(50 * ug, 2), std::pow(50 * ug, 2), std::pow(0.05 * kDegPerHour, 2)).asDiagonal();
+  return m;
+}
+
+ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, double t_from, int every, Curve* curve) {
+  f.reset(Eigen::VectorXd::Zero(f.num_states()));
+  Eigen::Vector3d s1 = Eigen::Vector3d::Zero(), s2 = Eigen::Vector3d::Zero();
+  long n = 0;
+  for (size_t k = 0; k < rec.t.size(); ++k) {
+    f.step(rec.y[k], rec.dt);
+    const Eigen::Vector3d e = rec.phi[k] - f.state().head<3>();
+    if (rec.t[k] > t_from) s1 += e, s2 += e.cwiseProduct(e), ++n;
+    if (curve && every > 0 && k % size_t(every) == 0) curve->t.push_back(rec.t[k]), curve->error.push_back(e);
+  }
+  ErrorStats st;
+  for (int i = 0; i < 3; ++i) {
+    const double m = n ? s1[i] / double(n) : 0.0, ms = n ? s2[i] / double(n) : 0.0;
+    st.mean[size_t(i)] = m;
+    st.rms[size_t(i)] = std::sqrt(ms);
+    st.std[size_t(i)] = std::sqrt(std::max(0.0, ms - m * m));
+  }
+  return st;
+}
+
+}  // namespace filtersynth::examples
+
+#include "filtersynth/synthesis/plant.hpp"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+namespace filtersynth::examples {
+
+Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double fault_density, int* iterations) {
+  const synthesis::AugmentedSystem s = synthesis::augment(plant);
+  const auto N = s.Abar.rows(), p = s.Cbar.rows();
+  const int nx = s.nx, nw = s.nw, nf = s.nf;
+  const Eigen::MatrixXd Phi = (s.Abar * dt).exp();
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(N);
+  const double gyro = 0.05 * kDegPerHour, accel = 50e-6 * 9.8;
+  for (int i = 0; i < nx; ++i) q[i] = std::pow(0.1 * kDegPerHour, 2);
+  // The Gauss-Markov sensor errors get no process noise in the design: at a stationary base the
+  // level biases cannot be told from tilt, nor the east drift from azimuth (notes, section 4), so
+  // a gain that estimates them only moves error between states (measured: with their densities
+  // 2 sigma^2 / tau, 40 % of a tilt ends up in nabla_N after 1500 s).
+  (void)gyro, (void)accel;
+  for (int i = 0; i < nf; ++i) q[nx + nw + i] = fault_density;
+  const Eigen::MatrixXd Qd = Eigen::MatrixXd(q.asDiagonal()) * dt;
+  const Eigen::MatrixXd R = Eigen::Vector3d(std::pow(50e-6 * 9.8, 2), std::pow(50e-6 * 9.8, 2), std::pow(0.05 * kDegPerHour, 2))
+                                .head(p).asDiagonal();
+  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(N, N) * 1e-6, K = Eigen::MatrixXd::Zero(N, p);
+  int it = 0;
+  for (; it < 400000; ++it) {
+    const Eigen::MatrixXd Pm = Phi * P * Phi.transpose() + Qd;
+    const Eigen::MatrixXd Kn = Pm * s.Cbar.transpose() * (s.Cbar * Pm * s.Cbar.transpose() + R).inverse();
+    P = (Eigen::MatrixXd::Identity(N, N) - Kn * s.Cbar) * Pm;
+    P = 0.5 * (P + P.transpose()).eval();
+    const double change = (Kn - K).norm() / std::max(1e-300, Kn.norm());
+    K = Kn;
+    if (it > 1000 && change < 1e-10) break;
+  }
+  if (iterations) *iterations = it;
+  return K / dt;
+}
+
+}  // namespace filtersynth::examples

@@ -1,0 +1,196 @@
+// ins_alignment: the INS fine-alignment experiment of Section 4, end to end.
+// Usage: ins_alignment --out DIR [--seeds N] [--duration S] [--rate HZ]
+// Writes DIR/tables.md, DIR/tables.json, DIR/curves_<scenario>.csv and DIR/<scenario>.png.
+
+#include "ins_experiment.hpp"
+
+#include "atomic_file.hpp"
+#include "filtersynth/synthesis/design.hpp"
+#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
+#include "filtersynth/models/earth.hpp"
+
+#include "result_json.hpp"
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+using namespace filtersynth;
+using nlohmann::json;
+
+namespace {
+
+// Tables 2-5 of the paper (1e-5 rad): ADFT x, y, azimuth, UKF x, y, azimuth.
+const std::map<std::string, std::array<double, 6>> kPaper = {
+    {"gyro_z", {2.04567, 2.11038, 5.77020, 2.87675, 2.62836, 29.2468}},
+    {"accel_x", {6.28524, 2.29582, 13.8386, 16.3337, 3.40254, 28.3640}},
+    {"accel_y", {3.51955, 14.7711, 8.80387, 8.21254, 53.8093, 29.6776}},
+    {"accel_z", {2.04612, 2.11129, 5.77145, 6.06999, 2.64613, 28.7699}},
+};
+
+json arr(const std::array<double, 3>& a) { return json::array({a[0], a[1], a[2]}); }
+
+struct Accum {
+  std::vector<examples::ErrorStats> runs;
+  // Monte Carlo mean and spread (sample std over seeds) of each entry.
+  std::array<double, 3> mean_of(std::array<double, 3> examples::ErrorStats::*f) const {
+    std::array<double, 3> m{};
+    for (const auto& r : runs)
+      for (int i = 0; i < 3; ++i) m[size_t(i)] += (r.*f)[size_t(i)] / double(runs.size());
+    return m;
+  }
+  std::array<double, 3> spread_of(std::array<double, 3> examples::ErrorStats::*f) const {
+    const auto m = mean_of(f);
+    std::array<double, 3> s{};
+    if (runs.size() < 2) return s;
+    for (const auto& r : runs)
+      for (int i = 0; i < 3; ++i) s[size_t(i)] += std::pow((r.*f)[size_t(i)] - m[size_t(i)], 2) / double(runs.size() - 1);
+    for (auto& v : s) v = std::sqrt(v);
+    return s;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"INS fine alignment: ADFT filter vs UKF on the scenarios of Table 1"};
+  std::string out;
+  int seeds = 20;
+  double duration = 300.0, rate = 100.0;
+  app.add_option("--out", out, "output directory")->required();
+  app.add_option("--seeds", seeds, "Monte Carlo runs per scenario")->check(CLI::Range(1, 10000));
+  app.add_option("--duration", duration, "simulated seconds")->check(CLI::Range(31.0, 1e5));
+  app.add_option("--rate", rate, "IMU rate, Hz")->check(CLI::Range(1.0, 1e4));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    std::filesystem::create_directories(out);
+    models::InsModelConfig mcfg;
+    mcfg.fault_channels = {int(models::SensorChannel::kGyroD)};
+    const synthesis::Plant plant = models::ins_plant(mcfg);
+    // The gain: Theorem 1 first (paper's alpha, lambda; H-infinity preset; min gamma, physical
+    // units); if it does not solve, the Kalman stand-in, labelled as such. The printed gain is
+    // recorded with its closed-loop poles (it is unstable in this model: see tables.md).
+    const synthesis::AugmentedSystem sys = synthesis::augment(plant);
+    json design;
+    auto poles_json = [&](const Eigen::MatrixXd& L) {
+      const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(sys.Abar - L * sys.Cbar, false).eigenvalues();
+      json a = json::array();
+      for (auto e : ev) a.push_back({e.real(), e.imag()});
+      return a;
+    };
+    design["paper_gain"] = {{"Lbar", cli::to_json(examples::paper_gain())}, {"poles", poles_json(examples::paper_gain())}};
+    synthesis::DesignOptions dopt;
+    dopt.units.state = Eigen::VectorXd(9);
+    const double ua = 1e-3, ug = 0.05 * models::kDegPerHour, uacc = 50e-6 * mcfg.gravity;
+    dopt.units.state << ua, ua, ua, ug, ug, ug, uacc, uacc, 1.0 * models::kDegPerHour;
+    dopt.units.output = Eigen::Vector3d(uacc, uacc, ug);
+    dopt.settle_states = {0, 1, 2};
+    synthesis::IpoptLogDetSolver::Options sopt;
+    sopt.time_limit = 120;
+    const synthesis::Design thm1 = synthesis::synthesize(sys, dopt, synthesis::IpoptLogDetSolver(sopt));
+    design["theorem1"] = {{"status", synthesis::to_string(thm1.status)}, {"message", thm1.message}, {"seconds", thm1.seconds}};
+    Eigen::MatrixXd gain;
+    std::string gain_source;
+    if (thm1.is_success() && thm1.certificates.stable) {
+      gain = thm1.Lbar, gain_source = "theorem1";
+    } else {
+      int it = 0;
+      gain = examples::kalman_standin_gain(plant, 1.0 / rate, std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &it);
+      gain_source = "kalman-standin";
+      design["kalman_standin"] = {{"iterations", it}};
+    }
+    design["used"] = {{"source", gain_source}, {"Lbar", cli::to_json(gain)}, {"poles", poles_json(gain)},
+                      {"fault_channel", "eps_D (gyro down)"}};
+    if (sys.X0)
+      design["used"]["settling_time_5pct"] = synthesis::settling_time(sys.Abar - gain * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);
+    const auto ukf_model = examples::paper_ukf_model(mcfg);
+    const auto gfun = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); };
+    const auto hfun = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); };
+
+    models::InsSimConfig scfg;
+    scfg.duration = duration, scfg.rate = rate;
+    const double g = models::normal_gravity(scfg.latitude_deg * models::kDeg);
+    json tables;
+    tables["design"] = design;
+    std::ostringstream md;
+    md << "# INS fine alignment: ADFT filter vs UKF\n\n";
+    md << "ADFT gain used: **" << gain_source << "**. Theorem 1 (alpha 20, lambda 0.013211, hinf, min gamma): "
+       << synthesis::to_string(thm1.status) << " (" << thm1.message.substr(0, 160) << ").\n";
+    {
+      double mx = -1e300;
+      for (const auto& e : design["paper_gain"]["poles"]) mx = std::max(mx, e[0].get<double>());
+      md << "The gain printed in Section 4 gives a closed-loop error pole at Re = " << mx << " 1/s in this model (unstable), so it cannot stand in.\n";
+      md << "Settling of the angle part of the linear error system to 5 % from X(0): " << design["used"]["settling_time_5pct"].dump() << " s (-1: not within 1800 s).\n\n";
+    }
+    md << "STD / mean / RMS of the estimation error after the 30th second, in 1e-5 rad, Monte Carlo mean over " << seeds
+       << " seeds (+- the spread over seeds). Paper: Tables 2-5.\n\n";
+    for (const auto& sc : examples::paper_scenarios(g)) {
+      Accum acc_adft, acc_ukf;
+      examples::Curve c_adft, c_ukf;
+      json per_seed_adft = json::array(), per_seed_ukf = json::array();
+      for (int s = 0; s < seeds; ++s) {
+        scfg.faults = sc.faults;
+        scfg.seed = std::uint64_t(1000 + s);
+        const models::InsRecord rec = models::simulate_ins(scfg);
+        filters::AdftFilter adft(plant, gain, gfun, hfun);
+        filters::Ukf ukf(ukf_model);
+        const int every = std::max(1, int(rate / 10));
+        const auto ea = examples::run_filter(adft, rec, 30.0, every, s == 0 ? &c_adft : nullptr);
+        const auto eu = examples::run_filter(ukf, rec, 30.0, every, s == 0 ? &c_ukf : nullptr);
+        acc_adft.runs.push_back(ea), acc_ukf.runs.push_back(eu);
+        per_seed_adft.push_back({{"seed", scfg.seed}, {"std", arr(ea.std)}, {"mean", arr(ea.mean)}, {"rms", arr(ea.rms)}});
+        per_seed_ukf.push_back({{"seed", scfg.seed}, {"std", arr(eu.std)}, {"mean", arr(eu.mean)}, {"rms", arr(eu.rms)},
+                                {"healthy", ukf.healthy()}, {"cholesky_repairs", ukf.cholesky_repairs()}});
+      }
+      using ES = examples::ErrorStats;
+      auto obj = [&](const Accum& a, const json& ps) {
+        return json{{"std", arr(a.mean_of(&ES::std))}, {"mean", arr(a.mean_of(&ES::mean))}, {"rms", arr(a.mean_of(&ES::rms))},
+                    {"std_spread", arr(a.spread_of(&ES::std))}, {"mean_spread", arr(a.spread_of(&ES::mean))},
+                    {"rms_spread", arr(a.spread_of(&ES::rms))}, {"per_seed", ps}};
+      };
+      tables[sc.name] = {{"adft", obj(acc_adft, per_seed_adft)}, {"ukf", obj(acc_ukf, per_seed_ukf)}};
+      md << "## " << sc.name << "\n\n| filter | metric | level x | level y | azimuth |\n|---|---|---|---|---|\n";
+      char buf[256];
+      for (auto [fname, acc] : {std::pair{"ADFT", &acc_adft}, std::pair{"UKF", &acc_ukf}}) {
+        for (auto [mname, f] : {std::pair{"std", &ES::std}, std::pair{"mean", &ES::mean}, std::pair{"rms", &ES::rms}}) {
+          const auto m = acc->mean_of(f), sp = acc->spread_of(f);
+          std::snprintf(buf, sizeof buf, "| %s | %s | %.3f +- %.3f | %.3f +- %.3f | %.3f +- %.3f |\n", fname, mname, m[0] * 1e5,
+                        sp[0] * 1e5, m[1] * 1e5, sp[1] * 1e5, m[2] * 1e5, sp[2] * 1e5);
+          md << buf;
+        }
+      }
+      if (kPaper.count(sc.name)) {
+        const auto& p = kPaper.at(sc.name);
+        std::snprintf(buf, sizeof buf, "| ADFT (paper) | std | %.5g | %.5g | %.5g |\n| UKF (paper) | std | %.5g | %.5g | %.5g |\n",
+                      p[0], p[1], p[2], p[3], p[4], p[5]);
+        md << buf;
+      }
+      md << "\n";
+      std::ostringstream csv;
+      csv << "t,adft_x,adft_y,adft_az,ukf_x,ukf_y,ukf_az\n";
+      for (size_t k = 0; k < c_adft.t.size(); ++k)
+        csv << c_adft.t[k] << ',' << c_adft.error[k][0] << ',' << c_adft.error[k][1] << ',' << c_adft.error[k][2] << ','
+            << c_ukf.error[k][0] << ',' << c_ukf.error[k][1] << ',' << c_ukf.error[k][2] << '\n';
+      cli::write_file_atomically(out + "/curves_" + sc.name + ".csv", csv.str());
+      std::cerr << "ins_alignment: " << sc.name << " done\n";
+    }
+    cli::write_file_atomically(out + "/tables.json", tables.dump(2) + "\n");
+    cli::write_file_atomically(out + "/tables.md", md.str());
+    std::cout << md.str();
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "ins_alignment: error: " << e.what() << "\n";
+    return 2;
+  }
+}
