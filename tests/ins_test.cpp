@@ -70,8 +70,9 @@ TEST(InsFilters, ConvergedErrorsMatchTheStaticAlignmentLimits) {
   c.faults = {{models::SensorFault::Sensor::kAccel, 0, bias, 0, 1e9}, {models::SensorFault::Sensor::kGyro, 1, drift, 0, 1e9}};
   const auto rec = models::simulate_ins(c);
   models::InsModelConfig m;
+  m.fault_channels.clear();  // the classical alignment filter: no fault state
   const auto plant = models::ins_plant(m);
-  filters::AdftFilter adft(plant, examples::kalman_standin_gain(plant, rec.dt, 1e-20, nullptr),
+  filters::AdftFilter adft(plant, examples::kalman_standin_gain(plant, rec.dt, examples::kStandinAngleDensity, 0.0, nullptr),
                            [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
                            [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); });
   examples::Curve curve;
@@ -83,4 +84,41 @@ TEST(InsFilters, ConvergedErrorsMatchTheStaticAlignmentLimits) {
   // east gyro drift d: y3 = -(w_E + d); the filter explains it by azimuth: phi_D^ - phi_D = -d / wn.
   EXPECT_NEAR(e[2], drift / wn, 0.2 * drift / wn);
   EXPECT_LT(std::abs(e[0]), 0.2 * bias / g);
+}
+
+// Each fault of Table 1 moves the estimates the way physics says. With eps = -(gyro error in n)
+// (ins_error_model.hpp), a +1 deg/h z-gyro fault (z = down at level attitude) must drive the
+// fault estimate wf^ towards -1 deg/h; an x-accelerometer fault b (north) shifts the tilt
+// estimate phi_E^ by b/g (f_N = g phi_E + b), i.e. the error phi_E - phi_E^ towards -b/g.
+TEST(InsFilters, FaultsMoveTheEstimatesInThePhysicalDirection) {
+  const double g = models::normal_gravity(39.9 * models::kDeg);
+  models::InsModelConfig m;
+  const auto plant = models::ins_plant(m);
+  const auto gain = examples::kalman_standin_gain(plant, 0.01, examples::kStandinAngleDensity,
+                                                  std::pow(1.0 * models::kDegPerHour, 2) / 30.0, nullptr);
+  auto gfun = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); };
+  auto hfun = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); };
+  for (const auto& sc : examples::paper_scenarios(g)) {
+    if (sc.name != "gyro_z" && sc.name != "accel_x") continue;
+    auto c = perfect(300.0);
+    c.faults = sc.faults;
+    const auto rec = models::simulate_ins(c);
+    auto c0 = perfect(300.0);
+    const auto rec0 = models::simulate_ins(c0);
+    filters::AdftFilter f(plant, gain, gfun, hfun), f0(plant, gain, gfun, hfun);
+    examples::Curve cu, cu0;
+    examples::run_filter(f, rec, 0.0, 1, &cu);
+    examples::run_filter(f0, rec0, 0.0, 1, &cu0);
+    const size_t k = size_t(299.0 / rec.dt);  // just before the fault ends
+    if (sc.name == "gyro_z") {
+      // The fault estimate is the last state; compare with the fault-free run.
+      filters::AdftFilter fa(plant, gain, gfun, hfun);
+      fa.reset(Eigen::VectorXd::Zero(9));
+      for (size_t i = 0; i <= k; ++i) fa.step(rec.y[i], rec.dt);
+      EXPECT_LT(fa.state()[8], -0.5 * models::kDegPerHour) << "wf^ after 149 s of a +1 deg/h fault";
+    } else {
+      const double b = sc.faults[0].magnitude;
+      EXPECT_NEAR(cu.error[k][1] - cu0.error[k][1], -b / g, 0.1 * b / g);
+    }
+  }
 }

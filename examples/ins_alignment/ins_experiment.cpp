@@ -88,14 +88,14 @@ ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, doubl
 
 namespace filtersynth::examples {
 
-Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double fault_density, int* iterations) {
+Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density, double fault_density, int* iterations) {
   const synthesis::AugmentedSystem s = synthesis::augment(plant);
   const auto N = s.Abar.rows(), p = s.Cbar.rows();
   const int nx = s.nx, nw = s.nw, nf = s.nf;
   const Eigen::MatrixXd Phi = (s.Abar * dt).exp();
   Eigen::VectorXd q = Eigen::VectorXd::Zero(N);
   const double gyro = 0.05 * kDegPerHour, accel = 50e-6 * 9.8;
-  for (int i = 0; i < nx; ++i) q[i] = std::pow(0.1 * kDegPerHour, 2);
+  for (int i = 0; i < nx; ++i) q[i] = angle_density;
   // The Gauss-Markov sensor errors get no process noise in the design: at a stationary base the
   // level biases cannot be told from tilt, nor the east drift from azimuth (notes, section 4), so
   // a gain that estimates them only moves error between states (measured: with their densities
@@ -105,7 +105,10 @@ Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, do
   const Eigen::MatrixXd Qd = Eigen::MatrixXd(q.asDiagonal()) * dt;
   const Eigen::MatrixXd R = Eigen::Vector3d(std::pow(50e-6 * 9.8, 2), std::pow(50e-6 * 9.8, 2), std::pow(0.05 * kDegPerHour, 2))
                                 .head(p).asDiagonal();
+  // Sensor-error states start with zero variance: without process noise they stay exactly
+  // known, so K1 = 0 exactly (an iteration-count-independent gain).
   Eigen::MatrixXd P = Eigen::MatrixXd::Identity(N, N) * 1e-6, K = Eigen::MatrixXd::Zero(N, p);
+  P.block(nx, nx, nw, nw).setZero();
   int it = 0;
   for (; it < 400000; ++it) {
     const Eigen::MatrixXd Pm = Phi * P * Phi.transpose() + Qd;

@@ -52,10 +52,17 @@ namespace filtersynth::examples {
 
 /// A stand-in gain for the filter (21) when no Theorem 1 design is available: the steady-state
 /// Kalman gain of the linear augmented model (23) sampled at dt (Phi = expm(Abar dt), process
-/// noise (0.1 deg/h)^2 on the angles, fault_density on the fault states and none on the
+/// noise angle_density ((rad/s)^2 s) on the angles, fault_density on the fault states and none on the
 /// Gauss-Markov sensor errors (see the .cpp), measurement covariance R per sample), iterated to
 /// convergence, then Lbar = K / dt (the continuous gain whose RK4 step matches K to O(dt)).
 /// It is a classical design, not Theorem 1: ins_alignment labels it as such.
-Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double fault_density, int* iterations);
+Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density, double fault_density, int* iterations);
 
+}  // namespace filtersynth::examples
+
+namespace filtersynth::examples {
+/// Angle process-noise density of the stand-in design, (rad/s)^2 s: (1 deg/h)^2, ten times the
+/// UKF's angle noise in amplitude, chosen so that the angle error settles within the 150 s
+/// before the faults (measured by ins_alignment's settling report).
+inline constexpr double kStandinAngleDensity = (1.0 * models::kDegPerHour) * (1.0 * models::kDegPerHour);
 }  // namespace filtersynth::examples

@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
       gain = thm1.Lbar, gain_source = "theorem1";
     } else {
       int it = 0;
-      gain = examples::kalman_standin_gain(plant, 1.0 / rate, std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &it);
+      gain = examples::kalman_standin_gain(plant, 1.0 / rate, examples::kStandinAngleDensity, std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &it);
       gain_source = "kalman-standin";
       design["kalman_standin"] = {{"iterations", it}};
     }
