@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# The main job, end to end: installs what is missing, builds, then runs the LMI quick-start and
-# the SDP benchmark against CSDP, SDPA and DSDP on Theorem-1-shaped LMIs.
-# Usage: scripts/main.sh [OUT_DIR]      (SIZES=4,8,16,24,32 selects the augmented state sizes)
+# The main job, end to end: installs what is missing, builds, then runs the INS fine-alignment
+# experiment of the paper's Section 4 (ADFT filter vs UKF on the four fault scenarios of Table 1
+# and a fault-free run, Monte Carlo over SEEDS seeds) and the LMI quick-start.
+# Usage: scripts/main.sh [OUT_DIR]        (SEEDS=20 by default)
+# Results: OUT_DIR/ins_alignment/{tables.md,tables.json,*.png,curves_*.csv}, OUT_DIR/quickstart.txt
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out=${1:-"$here/out"}
 "$here/scripts/setup.sh" "$here/build"
 mkdir -p "$out"
 "$here/build/examples/lmi_quickstart" | tee "$out/quickstart.txt"
-"$here/build/benchmarks/sdp_benchmark" --sizes "${SIZES:-4,8,16}" --time-limit 300 --out "$out/sdpa" | tee "$out/benchmark.txt"
-echo "results in $out"
+"$here/build/examples/ins_alignment" --out "$out/ins_alignment" --seeds "${SEEDS:-20}"
+echo "results in $out/ins_alignment (tables.md, tables.json, plots)"

@@ -57,6 +57,32 @@ struct Accum {
   }
 };
 
+// Figures 2-5 style: the three angle errors of both filters (seed 0), via gnuplot into a
+// temporary file renamed into place.
+void plot_scenario(const std::string& csv, const std::string& png, const std::string& title) {
+  const std::string tmp = png + ".tmp";
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 900,900 noenhanced\nset output '" << tmp << "'\nset datafile separator ','\n"
+     << "set multiplot layout 3,1 title 'estimation error, " << title << " (1e-5 rad; fault 150-300 s)'\nset grid\n"
+     << "set key top right\nset xlabel 't (s)'\n";
+  const char* names[] = {"level x (phi_N)", "level y (phi_E)", "azimuth (phi_D)"};
+  for (int i = 0; i < 3; ++i) {
+    gp << "set ylabel '" << names[i] << "'\n";
+    if (i == 2) gp << "set yrange [-3000:3000]\n";
+    gp << "plot '" << csv << "' every ::1 using 1:($" << (i + 2) << "*1e5) with lines lw 2 title 'ADFT', '' every ::1 using 1:($"
+       << (i + 5) << "*1e5) with lines dt 4 lw 2 title 'UKF'\n";
+  }
+  gp << "unset multiplot\n";
+  FILE* p = popen("gnuplot 2>&1", "w");
+  if (!p) throw std::runtime_error("cannot start gnuplot (install gnuplot-nox)");
+  std::fputs(gp.str().c_str(), p);
+  if (pclose(p) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("gnuplot failed while writing " + png);
+  }
+  std::filesystem::rename(tmp, png);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,7 +118,7 @@ int main(int argc, char** argv) {
     design["paper_gain"] = {{"Lbar", cli::to_json(examples::paper_gain())}, {"poles", poles_json(examples::paper_gain())}};
     synthesis::DesignOptions dopt;
     dopt.units.state = Eigen::VectorXd(9);
-    const double ua = 1e-3, ug = 0.05 * models::kDegPerHour, uacc = 50e-6 * mcfg.gravity;
+    const double ua = 1.0, ug = 0.05 * models::kDegPerHour, uacc = 50e-6 * mcfg.gravity;
     dopt.units.state << ua, ua, ua, ug, ug, ug, uacc, uacc, 1.0 * models::kDegPerHour;
     dopt.units.output = Eigen::Vector3d(uacc, uacc, ug);
     dopt.settle_states = {0, 1, 2};
@@ -182,7 +208,9 @@ int main(int argc, char** argv) {
       for (size_t k = 0; k < c_adft.t.size(); ++k)
         csv << c_adft.t[k] << ',' << c_adft.error[k][0] << ',' << c_adft.error[k][1] << ',' << c_adft.error[k][2] << ','
             << c_ukf.error[k][0] << ',' << c_ukf.error[k][1] << ',' << c_ukf.error[k][2] << '\n';
-      cli::write_file_atomically(out + "/curves_" + sc.name + ".csv", csv.str());
+      const std::string csv_path = out + "/curves_" + sc.name + ".csv";
+      cli::write_file_atomically(csv_path, csv.str());
+      plot_scenario(csv_path, out + "/" + sc.name + ".png", sc.name);
       std::cerr << "ins_alignment: " << sc.name << " done\n";
     }
     cli::write_file_atomically(out + "/tables.json", tables.dump(2) + "\n");
