@@ -122,13 +122,20 @@ int main(int argc, char** argv) {
     dopt.units.state << ua, ua, ua, ug, ug, ug, uacc, uacc, 1.0 * models::kDegPerHour;
     dopt.units.output = Eigen::Vector3d(uacc, uacc, ug);
     dopt.settle_states = {0, 1, 2};
+    // min X(0)'P1 X(0) (28): min gamma pushes every point to the boundary of (29) (notes, section 4).
+    dopt.objective = synthesis::Objective::kCost;
     synthesis::IpoptLogDetSolver::Options sopt;
     sopt.time_limit = 120;
     const synthesis::Design thm1 = synthesis::synthesize(sys, dopt, synthesis::IpoptLogDetSolver(sopt));
-    design["theorem1"] = {{"status", synthesis::to_string(thm1.status)}, {"message", thm1.message}, {"seconds", thm1.seconds}};
+    design["theorem1"] = {{"status", synthesis::to_string(thm1.status)}, {"message", thm1.message}, {"seconds", thm1.seconds},
+                          {"feasible_point", thm1.feasible}, {"certificates_passed", thm1.certificates.passed},
+                          {"gamma", thm1.gamma}, {"cost_bound", thm1.certificates.cost_bound}, {"j2", thm1.certificates.j2},
+                          {"hinf_squared", thm1.certificates.hinf_squared}, {"slowest_pole", thm1.certificates.slowest_pole},
+                          {"settling_time_5pct", thm1.certificates.settling_time},
+                          {"lmi_max_eigenvalue_jacobi_scaled", thm1.certificates.lmi_max_eigenvalue}};
     Eigen::MatrixXd gain;
     std::string gain_source;
-    if (thm1.is_success() && thm1.certificates.stable) {
+    if (thm1.is_usable()) {
       gain = thm1.Lbar, gain_source = "theorem1";
     } else {
       int it = 0;
@@ -151,8 +158,11 @@ int main(int argc, char** argv) {
     tables["design"] = design;
     std::ostringstream md;
     md << "# INS fine alignment: ADFT filter vs UKF\n\n";
-    md << "ADFT gain used: **" << gain_source << "**. Theorem 1 (alpha 20, lambda 0.013211, hinf, min gamma): "
-       << synthesis::to_string(thm1.status) << " (" << thm1.message.substr(0, 160) << ").\n";
+    md << "ADFT gain used: **" << gain_source << "**. Theorem 1 (alpha 20, lambda 0.013211, hinf preset, objective min X(0)'P1 X(0), "
+       << "units rad / 0.05 deg/h / 50 ug / 1 deg/h): status " << synthesis::to_string(thm1.status)
+       << (thm1.feasible ? ", strictly feasible point of LMI (29) (independently re-checked)" : "")
+       << (thm1.certificates.passed ? ", all certificates passed" : "") << ". gamma = " << thm1.gamma
+       << ", J2 = " << thm1.certificates.j2 << " <= X(0)'P1X(0) = " << thm1.certificates.cost_bound << ".\n";
     {
       double mx = -1e300;
       for (const auto& e : design["paper_gain"]["poles"]) mx = std::max(mx, e[0].get<double>());

@@ -1,5 +1,9 @@
 #include "filtersynth/filters/adft_filter.hpp"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace filtersynth::filters {
@@ -15,7 +19,11 @@ AdftFilter::AdftFilter(const synthesis::Plant& plant, const Eigen::MatrixXd& Lba
   if (p_.G.cols() > 0 && !g_) throw std::invalid_argument("ADFT filter: G has columns but no function g was given");
   if (p_.H.cols() > 0 && !h_) throw std::invalid_argument("ADFT filter: H has columns but no function h was given");
   x_ = Eigen::VectorXd::Zero(N);
+  const synthesis::AugmentedSystem sys = synthesis::augment(p_);
+  rho_ = Eigen::EigenSolver<Eigen::MatrixXd>(sys.Abar - L_ * sys.Cbar, false).eigenvalues().cwiseAbs().maxCoeff();
 }
+
+int AdftFilter::substeps(double dt) const { return std::max(1, int(std::ceil(rho_ * dt / 1.5))); }
 
 void AdftFilter::reset(const Eigen::VectorXd& x0) {
   if (x0.size() != x_.size()) throw std::invalid_argument("ADFT filter: reset state must have " + std::to_string(x_.size()) + " entries");
@@ -45,11 +53,15 @@ Eigen::VectorXd AdftFilter::derivative(const Eigen::VectorXd& s, const Eigen::Ve
 }
 
 void AdftFilter::step(const Eigen::VectorXd& y, double dt) {
-  const Eigen::VectorXd k1 = derivative(x_, y);
-  const Eigen::VectorXd k2 = derivative(x_ + 0.5 * dt * k1, y);
-  const Eigen::VectorXd k3 = derivative(x_ + 0.5 * dt * k2, y);
-  const Eigen::VectorXd k4 = derivative(x_ + dt * k3, y);
-  x_ += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  const int n = substeps(dt);
+  const double h = dt / n;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::VectorXd k1 = derivative(x_, y);
+    const Eigen::VectorXd k2 = derivative(x_ + 0.5 * h * k1, y);
+    const Eigen::VectorXd k3 = derivative(x_ + 0.5 * h * k2, y);
+    const Eigen::VectorXd k4 = derivative(x_ + h * k3, y);
+    x_ += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
 }
 
 }  // namespace filtersynth::filters

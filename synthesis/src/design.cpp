@@ -4,6 +4,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -231,13 +232,22 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   Design d;
   d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations, d.seconds = r.sdp.seconds;
   d.supply = opt.supply;
-  if (!r.is_success()) return d;
+  d.feasible = r.is_feasible_point();
+  if (!r.is_success() && !d.feasible) {
+    for (const auto& mg : r.sdp.margins) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "; margin of '%s' %.3e (rounding %.1e; Jacobi-scaled %.3e, rounding %.1e)", mg.name.c_str(), mg.max_eigenvalue, mg.rounding, mg.scaled_max_eigenvalue, mg.scaled_rounding);
+      d.message += buf;
+    }
+    return d;
+  }
+  auto value = [&](const Variable& v) { return r.point_value(v); };
   const Vector T = opt.units.state, Tinv = T.cwiseInverse(), sy = opt.units.output.cwiseInverse();
-  const Matrix P1s = kappa * r.value(t1->P1), P2s = kappa * r.value(t1->P2), R1s = kappa * r.value(t1->R1);
-  d.gamma = kappa * r.value(t1->gamma)(0, 0);
+  const Matrix P1s = kappa * value(t1->P1), P2s = kappa * value(t1->P2), R1s = kappa * value(t1->R1);
+  d.gamma = kappa * value(t1->gamma)(0, 0);
   d.objective = kappa * r.objective;
-  d.lambda1 = t1->lambda1_var ? kappa * r.value(*t1->lambda1_var)(0, 0) : opt.lambda1;
-  d.lambda2 = t1->lambda2_var ? kappa * r.value(*t1->lambda2_var)(0, 0) : opt.lambda2;
+  d.lambda1 = t1->lambda1_var ? kappa * value(*t1->lambda1_var)(0, 0) : opt.lambda1;
+  d.lambda2 = t1->lambda2_var ? kappa * value(*t1->lambda2_var)(0, 0) : opt.lambda2;
   d.supply_scale = kappa;
   const Matrix Ls = P2s.partialPivLu().solve(R1s);
   d.P1 = Tinv.asDiagonal() * P1s * Tinv.asDiagonal();
@@ -251,7 +261,7 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   d.certificates = certify(sys, copt, opt.supply, d.Lbar, d.P1, d.P2, d.R1, d.gamma, d.lambda1, d.lambda2);
   // The LMI was verified, so every certificate must hold; if one does not, the numbers cannot be
   // trusted and the design is not reported solved.
-  if (!d.certificates.passed) {
+  if (!d.certificates.passed && d.is_success()) {
     d.status = SolutionStatus::kNumericalError;
     d.message += (d.message.empty() ? "" : "; ") + std::string("a certificate did not pass (see certificates)");
   }

@@ -171,7 +171,12 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     }
     // Pressed against the artificial ball: enlarge it and re-centre (docs/solver.md, "Bounded
     // iterates"). The ball must be inactive for the dual bound to bound the unrestricted problem.
-    if (ctx.ball_follows && x.norm() > kBallActive * ctx.barrier.radius() && ctx.barrier.radius() < o.max_variable_bound) {
+    // In phase II only when the objective points outwards: a centre pressed by directions along
+    // which the objective is flat (the barrier alone pushes it out) gains nothing from a bigger
+    // ball, and growing it would chase the centre to max_variable_bound.
+    const bool outward = ctx.phase == 1 || c.dot(x) < -1e-6 * c.norm() * x.norm();
+    if (ctx.ball_follows && outward && x.norm() > kBallActive * ctx.barrier.radius() &&
+        ctx.barrier.radius() < o.max_variable_bound) {
       ctx.barrier.set_radius(std::min(o.max_variable_bound, kBallGrowth * std::max(x.norm(), ctx.barrier.radius())));
       continue;
     }
@@ -216,6 +221,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     path.pressed = x.norm() > kBallActive * ctx.barrier.radius();
     path.at_ball = path.pressed && ctx.barrier.radius() >= o.max_variable_bound;
     if (at_centre(path, certified, t)) {
+      if (o.verbosity >= 1) std::fprintf(stderr, "phase %d: stop at this centre (certified %d, floor %.3e, pressed %d, at_ball %d)\n", ctx.phase, int(certified), path.floor, int(path.pressed), int(path.at_ball));
       path.kind = Path::kCentre;
       return path;
     }
@@ -342,11 +348,20 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
     PathContext ctx{bar1, cen1, options_, start, res, 1, &steps, false};
     const double t1 = initial_t(bar1, p1.c, x1);
     const double target = 1e-3;  // stop Phase I once every block is below -1e-3 I (scaled units)
-    int zero_growths = 0;
+    int zero_growths = 0, feasible_growths = 0;
     const Path ph1 = follow(
         ctx, p1.c, x1, t1, [&](const Eigen::VectorXd& xv) { return xv[mr] < -target; },
         [&](const Path& p, bool certified, double) {
-          if (p.objective < 0.0) return true;  // strictly feasible
+          if (p.objective < 0.0) {
+            // Strictly feasible. A margin far below the target with the ball pressed means the
+            // margin grows with the ball (badly scaled LMIs whose natural solution is large):
+            // grow it a few times, so that phase II starts clear of the boundary.
+            if (p.pressed && !p.at_ball && p.objective > -target && feasible_growths++ < 6) {
+              bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
+              return false;
+            }
+            return true;
+          }
           // Infeasibility needs a bound clear of rounding; a gap at rounding level around 0 means
           // the best margin is 0 to working accuracy.
           const bool positive = certified && p.bound > 10.0 * p.floor;
@@ -356,7 +371,7 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
           if (p.at_ball) return true;     // nothing feasible within the largest ball
           // A margin of 0 along an unbounded ray (weak infeasibility) presses the ball however
           // large it is: a few growths tell it apart from a feasible point further out.
-          if (zero && !positive && zero_growths++ >= 3) return true;
+          if (zero && !positive && zero_growths++ >= 6) return true;
           // Phase I is usually unbounded below (scaling a homogeneous LMI improves its margin), so
           // its centres press against the ball; only when no feasible point fits does it grow.
           bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
@@ -370,7 +385,7 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
                         " limit in phase I (best max-eigenvalue margin " + std::to_string(s_best) + ", scaled units)");
     }
     if (ph1.kind == Path::kFailed) return finish(SolutionStatus::kNumericalError, "phase I: " + ph1.detail);
-    if (ph1.at_ball && !(ph1.x[mr] < 0.0) && zero_growths <= 3) {
+    if (ph1.at_ball && !(ph1.x[mr] < 0.0) && zero_growths <= 6) {
       // Not a proof of infeasibility: the margin might need a point beyond the largest ball.
       return finish(SolutionStatus::kNumericalError,
                     "phase I found no strictly feasible point with ||x_scaled|| <= max_variable_bound; the problem "
@@ -427,7 +442,15 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
         ctx, ps.c, x, t0, [](const Eigen::VectorXd&) { return false; },
         [&](const Path& p, bool certified, double t) {
           if (p.at_ball) return true;  // pressed against the largest ball
-          if (certified) return (p.objective - p.bound) / sigma <= std::max(gap_target(p.objective), p.floor / sigma);
+          if (certified) {
+            const double gap = (p.objective - p.bound) / sigma, target = gap_target(p.objective);
+            if (gap <= target) return true;
+            // Rounding-limited: accept only once the central-path gap theta/t is below the floor
+            // too (early centres near a nearly singular slack have a large floor and a large gap).
+            const double obj = std::abs(p.objective / sigma);
+            return gap <= p.floor / sigma && gap <= 1e-3 * std::max(1.0, obj) &&
+                   theta / t / sigma <= std::max(target, p.floor / sigma);
+          }
           // Without a certificate the central-path estimate theta/t is all we have.
           if (theta / t / sigma <= 1e-2 * gap_target(p.objective)) {
             gave_up_certificate = true;
@@ -442,7 +465,7 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   Eigen::VectorXd chosen = ph2.x;
   for (auto it = ph2.centres.rbegin(); it != ph2.centres.rend(); ++it) {
     bool clear = true;
-    for (const auto& mg : compute_margins(user, to_user(*it))) clear = clear && -mg.max_eigenvalue > mg.rounding;
+    for (const auto& mg : compute_margins(user, to_user(*it))) clear = clear && mg.strictly_satisfied();
     if (clear) {
       chosen = *it;
       break;
@@ -485,11 +508,11 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   // Independent verification: every block strictly negative definite in the user's data.
   bool near_zero = false;
   for (const auto& mg : res.margins) {
-    if (mg.max_eigenvalue > mg.rounding) {
+    if (mg.max_eigenvalue > mg.rounding && !mg.strictly_satisfied()) {
       return finish(SolutionStatus::kNumericalError, "independent check failed: block '" + mg.name + "' has lambda_max " +
                                                          std::to_string(mg.max_eigenvalue) + " > 0");
     }
-    near_zero = near_zero || -mg.max_eigenvalue <= mg.rounding;
+    near_zero = near_zero || !mg.strictly_satisfied();
   }
   const bool gap_ok = ph2.certified && res.suboptimality <= gap_target(ph2.objective) * 1.0000001;
   if (!ph2.certified || res.suboptimality > kLooseGap * std::max(1.0, std::abs(res.objective))) {

@@ -34,6 +34,20 @@ LmiMargin margin_of(const std::string& name, const Matrix& F, const std::vector<
   return mg;
 }
 
+// The Jacobi-scaled definiteness test of LmiMargin (see its doc comment).
+void add_scaled_margin(const SdpBlock& b, const Eigen::VectorXd& x, LmiMargin* mg) {
+  const Matrix F = b.value(x);
+  Matrix Fabs = b.coefficient(int(x.size())).cwiseAbs();
+  for (int i = 0; i < int(x.size()); ++i)
+    if (x[i] != 0.0) Fabs += std::abs(x[i]) * b.coefficient(i).cwiseAbs();
+  Vector d = F.diagonal().cwiseAbs();
+  for (Eigen::Index i = 0; i < d.size(); ++i) d[i] = d[i] > 0 ? 1.0 / std::sqrt(d[i]) : 1.0;
+  const Matrix Fs = d.asDiagonal() * F * d.asDiagonal();
+  mg->scaled_max_eigenvalue = b.diagonal ? Fs.diagonal().maxCoeff()
+                                         : Eigen::SelfAdjointEigenSolver<Matrix>(Fs, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  mg->scaled_rounding = 64.0 * std::numeric_limits<double>::epsilon() * (d.asDiagonal() * Fabs * d.asDiagonal()).norm();
+}
+
 }  // namespace
 
 std::string to_string(SolutionStatus s) {
@@ -52,7 +66,10 @@ std::string to_string(SolutionStatus s) {
 
 std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorXd& x) {
   std::vector<LmiMargin> out;
-  for (const auto& b : p.blocks) out.push_back(margin_of(b.name, b.value(x), {b.size}, b.diagonal));
+  for (const auto& b : p.blocks) {
+    out.push_back(margin_of(b.name, b.value(x), {b.size}, b.diagonal));
+    add_scaled_margin(b, x, &out.back());
+  }
   return out;
 }
 
@@ -61,6 +78,20 @@ Matrix ProgramResult::value(const Variable& v) const {
     throw std::invalid_argument("variable '" + v.name() + "': no value, the solve ended with status " +
                                 to_string(sdp.status));
   }
+  return layout.value(v, sdp.x);
+}
+
+bool ProgramResult::is_feasible_point() const {
+  if (sdp.x.size() != layout.num_scalars || sdp.x.size() == 0 || sdp.margins.empty()) return false;
+  for (const auto& mg : sdp.margins)
+    if (!mg.strictly_satisfied()) return false;
+  return true;
+}
+
+Matrix ProgramResult::point_value(const Variable& v) const {
+  if (!is_feasible_point())
+    throw std::invalid_argument("variable '" + v.name() + "': the solve returned no strictly feasible point (status " +
+                                to_string(sdp.status) + ")");
   return layout.value(v, sdp.x);
 }
 
@@ -96,6 +127,10 @@ ProgramResult solve(const Program& program, const SdpSolver& solver) {
       }
     }
   }
+  // Jacobi-scaled test with an entrywise rounding bound, from the canonical blocks (same LMIs).
+  for (auto& mg : margins)
+    for (const auto& b : p.blocks)
+      if (b.name == mg.name) add_scaled_margin(b, out.sdp.x, &mg);
   out.sdp.margins = std::move(margins);
   const double obj = out.sdp.objective;
   out.objective = program.is_maximization() ? -obj : obj;

@@ -5,9 +5,11 @@
 //   w^'  = W w^ + K1 (y - y^)
 //   wf^' = K2 (y - y^)
 // with [L; K1; K2] = Lbar = P2^{-1} R1 from Theorem 1. The fault enters through its own channels
-// Bf, Df (plant.hpp). Discretisation: classical RK4 over each step with y held constant over
-// the step (zero-order hold of the sampled measurement); the generated deployment class
-// (codegen) uses the same rule, so the two agree to rounding.
+// Bf, Df (plant.hpp). Discretisation: classical RK4 with y held constant over the step
+// (zero-order hold of the sampled measurement), in n equal sub-steps per step, with
+// n = max(1, ceil(rho dt / 1.5)) and rho the spectral radius of the linear error dynamics
+// Abar - Lbar Cbar: RK4 is stable for real |lambda h| <= 2.78, and Theorem 1 gains can have
+// poles far faster than the IMU rate (the INS design: about -800 1/s at 100 Hz).
 
 #include "filtersynth/filters/estimator.hpp"
 #include "filtersynth/synthesis/plant.hpp"
@@ -36,6 +38,10 @@ class AdftFilter final : public Estimator {
   int num_outputs() const override { return int(p_.C.rows()); }
   /// The time derivative of the filter state (21) for measurement y (exposed for tests).
   Eigen::VectorXd derivative(const Eigen::VectorXd& s, const Eigen::VectorXd& y) const;
+  /// RK4 sub-steps used for a step of dt seconds.
+  int substeps(double dt) const;
+  /// Spectral radius of Abar - Lbar Cbar (1/s).
+  double spectral_radius() const { return rho_; }
   /// y^ at filter state s.
   Eigen::VectorXd predicted_output(const Eigen::VectorXd& s) const;
 
@@ -44,6 +50,7 @@ class AdftFilter final : public Estimator {
   Eigen::MatrixXd L_;
   StateFunction g_, h_;
   Eigen::VectorXd x_;
+  double rho_ = 0.0;
 };
 
 }  // namespace filtersynth::filters

@@ -95,9 +95,15 @@ struct Design {
   int iterations = 0;
   double seconds = 0.0;
   double supply_scale = 1.0;  ///< The kappa used (DesignOptions::supply_scale).
+  /// The solver's point satisfies LMI (29) strictly (independently re-checked), even when the
+  /// status is not solved because optimality could not be certified. Theorem 1's guarantees
+  /// (stability, dissipativity at this gamma, J2 <= X(0)'P1 X(0)) hold at any feasible point.
+  bool feasible = false;
   [[nodiscard]] bool is_success() const {
     return status == SolutionStatus::kSolved || status == SolutionStatus::kSolvedInaccurate;
   }
+  /// A gain that can be deployed: solved, or a feasible point whose certificates all passed.
+  [[nodiscard]] bool is_usable() const { return (is_success() || feasible) && certificates.passed; }
 };
 
 /// The Theorem1Matrices for sys in scaled units, with Abar shifted by sigma I.

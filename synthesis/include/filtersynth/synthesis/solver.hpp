@@ -7,6 +7,7 @@
 #include "filtersynth/synthesis/program.hpp"
 #include "filtersynth/synthesis/sdp.hpp"
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,16 @@ struct LmiMargin {
   double rounding = 0.0;
   /// Diagonal block (0-based) in which the top eigenvector has most of its mass: the binding block.
   int binding_block = 0;
+  /// The same test after the diagonal congruence D F D, D = diag(|F_ii|)^{-1/2} (same inertia),
+  /// with the rounding level 64 eps ||D |F| D||_F where |F| = |F0| + sum |x_i| |F_i| bounds the
+  /// entries' accumulated rounding. It decides definiteness when F's rows span many decades
+  /// (set by solve(Program, ...); 0 / +inf when not computed).
+  double scaled_max_eigenvalue = 0.0;
+  double scaled_rounding = std::numeric_limits<double>::infinity();
+  /// lambda_max < -rounding, or the scaled test passes.
+  [[nodiscard]] bool strictly_satisfied() const {
+    return max_eigenvalue < -rounding || scaled_max_eigenvalue < -scaled_rounding;
+  }
 };
 
 /// One centering step of the barrier method (history).
@@ -95,6 +106,12 @@ struct ProgramResult {
   /// Objective in the user's sense (maximisation problems report the maximum).
   double objective = 0.0;
   [[nodiscard]] bool is_success() const { return sdp.is_success(); }
+  /// True when the back-end returned a point and every LMI, re-evaluated from the expressions,
+  /// is strictly satisfied beyond its rounding level, whatever the status says about optimality
+  /// (a feasible point of an LMI still carries every guarantee the LMI encodes).
+  [[nodiscard]] bool is_feasible_point() const;
+  /// Value of a variable at a feasible point (is_feasible_point()). @throws std::invalid_argument otherwise.
+  Matrix point_value(const Variable& v) const;
 };
 
 /// Canonicalises and solves a program, then re-checks every LMI by evaluating its expressions
