@@ -118,14 +118,14 @@ int main(int argc, char** argv) {
     design["paper_gain"] = {{"Lbar", cli::to_json(examples::paper_gain())}, {"poles", poles_json(examples::paper_gain())}};
     synthesis::DesignOptions dopt;
     dopt.units.state = Eigen::VectorXd(9);
-    const double ua = 1.0, ug = 0.05 * models::kDegPerHour, uacc = 50e-6 * mcfg.gravity;
+    const double ua = 1.0, ug = 0.05 * models::kDegPerHour, uacc = 4.9e-4;  // 50 ug
     dopt.units.state << ua, ua, ua, ug, ug, ug, uacc, uacc, 1.0 * models::kDegPerHour;
     dopt.units.output = Eigen::Vector3d(uacc, uacc, ug);
     dopt.settle_states = {0, 1, 2};
     // min X(0)'P1 X(0) (28): min gamma pushes every point to the boundary of (29) (notes, section 4).
     dopt.objective = synthesis::Objective::kCost;
     synthesis::IpoptLogDetSolver::Options sopt;
-    sopt.time_limit = 120;
+    sopt.time_limit = 100;
     const synthesis::Design thm1 = synthesis::synthesize(sys, dopt, synthesis::IpoptLogDetSolver(sopt));
     design["theorem1"] = {{"status", synthesis::to_string(thm1.status)}, {"message", thm1.message}, {"seconds", thm1.seconds},
                           {"feasible_point", thm1.feasible}, {"certificates_passed", thm1.certificates.passed},
@@ -135,13 +135,14 @@ int main(int argc, char** argv) {
                           {"lmi_max_eigenvalue_jacobi_scaled", thm1.certificates.lmi_max_eigenvalue}};
     Eigen::MatrixXd gain;
     std::string gain_source;
+    int standin_iterations = 0;
+    const Eigen::MatrixXd standin = examples::kalman_standin_gain(plant, 1.0 / rate, examples::kStandinAngleDensity,
+                                                                  std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &standin_iterations);
+    design["kalman_standin"] = {{"iterations", standin_iterations}, {"Lbar", cli::to_json(standin)}, {"poles", poles_json(standin)}};
     if (thm1.is_usable()) {
       gain = thm1.Lbar, gain_source = "theorem1";
     } else {
-      int it = 0;
-      gain = examples::kalman_standin_gain(plant, 1.0 / rate, examples::kStandinAngleDensity, std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &it);
-      gain_source = "kalman-standin";
-      design["kalman_standin"] = {{"iterations", it}};
+      gain = standin, gain_source = "kalman-standin";
     }
     design["used"] = {{"source", gain_source}, {"Lbar", cli::to_json(gain)}, {"poles", poles_json(gain)},
                       {"fault_channel", "eps_D (gyro down)"}};
@@ -172,19 +173,21 @@ int main(int argc, char** argv) {
     md << "STD / mean / RMS of the estimation error after the 30th second, in 1e-5 rad, Monte Carlo mean over " << seeds
        << " seeds (+- the spread over seeds). Paper: Tables 2-5.\n\n";
     for (const auto& sc : examples::paper_scenarios(g)) {
-      Accum acc_adft, acc_ukf;
+      Accum acc_adft, acc_ukf, acc_std;
       examples::Curve c_adft, c_ukf;
-      json per_seed_adft = json::array(), per_seed_ukf = json::array();
+      json per_seed_adft = json::array(), per_seed_ukf = json::array(), per_seed_std = json::array();
       for (int s = 0; s < seeds; ++s) {
         scfg.faults = sc.faults;
         scfg.seed = std::uint64_t(1000 + s);
         const models::InsRecord rec = models::simulate_ins(scfg);
-        filters::AdftFilter adft(plant, gain, gfun, hfun);
+        filters::AdftFilter adft(plant, gain, gfun, hfun), adft_std(plant, standin, gfun, hfun);
         filters::Ukf ukf(ukf_model);
         const int every = std::max(1, int(rate / 10));
         const auto ea = examples::run_filter(adft, rec, 30.0, every, s == 0 ? &c_adft : nullptr);
         const auto eu = examples::run_filter(ukf, rec, 30.0, every, s == 0 ? &c_ukf : nullptr);
-        acc_adft.runs.push_back(ea), acc_ukf.runs.push_back(eu);
+        const auto es = examples::run_filter(adft_std, rec, 30.0, every, nullptr);
+        acc_adft.runs.push_back(ea), acc_ukf.runs.push_back(eu), acc_std.runs.push_back(es);
+        per_seed_std.push_back({{"seed", scfg.seed}, {"std", arr(es.std)}, {"mean", arr(es.mean)}, {"rms", arr(es.rms)}});
         per_seed_adft.push_back({{"seed", scfg.seed}, {"std", arr(ea.std)}, {"mean", arr(ea.mean)}, {"rms", arr(ea.rms)}});
         per_seed_ukf.push_back({{"seed", scfg.seed}, {"std", arr(eu.std)}, {"mean", arr(eu.mean)}, {"rms", arr(eu.rms)},
                                 {"healthy", ukf.healthy()}, {"cholesky_repairs", ukf.cholesky_repairs()}});
@@ -195,10 +198,12 @@ int main(int argc, char** argv) {
                     {"std_spread", arr(a.spread_of(&ES::std))}, {"mean_spread", arr(a.spread_of(&ES::mean))},
                     {"rms_spread", arr(a.spread_of(&ES::rms))}, {"per_seed", ps}};
       };
-      tables[sc.name] = {{"adft", obj(acc_adft, per_seed_adft)}, {"ukf", obj(acc_ukf, per_seed_ukf)}};
+      tables[sc.name] = {{"adft", obj(acc_adft, per_seed_adft)}, {"ukf", obj(acc_ukf, per_seed_ukf)},
+                         {"adft_kalman_standin", obj(acc_std, per_seed_std)}};
+      tables[sc.name]["adft"]["gain"] = gain_source;
       md << "## " << sc.name << "\n\n| filter | metric | level x | level y | azimuth |\n|---|---|---|---|---|\n";
       char buf[256];
-      for (auto [fname, acc] : {std::pair{"ADFT", &acc_adft}, std::pair{"UKF", &acc_ukf}}) {
+      for (auto [fname, acc] : {std::pair{"ADFT", &acc_adft}, std::pair{"UKF", &acc_ukf}, std::pair{"ADFT (Kalman stand-in gain)", &acc_std}}) {
         for (auto [mname, f] : {std::pair{"std", &ES::std}, std::pair{"mean", &ES::mean}, std::pair{"rms", &ES::rms}}) {
           const auto m = acc->mean_of(f), sp = acc->spread_of(f);
           std::snprintf(buf, sizeof buf, "| %s | %s | %.3f +- %.3f | %.3f +- %.3f | %.3f +- %.3f |\n", fname, mname, m[0] * 1e5,

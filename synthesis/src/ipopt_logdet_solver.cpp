@@ -20,6 +20,10 @@ using Clock = std::chrono::steady_clock;
 // ball grows to kBallGrowth times the iterate's norm, a ball beyond kBallSlack times it shrinks
 // to kBallShrinkTo times it.
 constexpr double kBallActive = 0.5;
+// Ball growths phase I may spend on a feasible point whose margin is far below its target
+// (0 = none: on the INS Theorem-1 LMI they only made every later iterate larger, and the
+// margin relative to the iterate is what limits the certificate).
+constexpr int kPhase1FeasibleGrowths = 0;
 constexpr double kBallGrowth = 10.0;
 constexpr double kBallSlack = 30.0;
 constexpr double kBallShrinkTo = 3.0;
@@ -356,7 +360,7 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
             // Strictly feasible. A margin far below the target with the ball pressed means the
             // margin grows with the ball (badly scaled LMIs whose natural solution is large):
             // grow it a few times, so that phase II starts clear of the boundary.
-            if (p.pressed && !p.at_ball && p.objective > -target && feasible_growths++ < 6) {
+            if (p.pressed && !p.at_ball && p.objective > -target && feasible_growths++ < kPhase1FeasibleGrowths) {
               bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
               return false;
             }

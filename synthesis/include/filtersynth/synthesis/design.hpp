@@ -55,8 +55,9 @@ struct DesignOptions {
   /// 1/sqrt(kappa), R0, lambda1, lambda2 by 1/kappa, whose solution is (P1, P2, R1, gamma)/kappa
   /// (the LMI is homogeneous of degree 1 in all of them together). It brings the variables to
   /// O(1) when the natural Lyapunov matrices are large (slow plants: the INS needs about 1e8).
-  /// 0 means automatic (see docs/theorem1.md).
-  double supply_scale = 0.0;
+  /// 0 means automatic_supply_scale() (measured on the INS problem: it made the solve worse,
+  /// so the default is 1).
+  double supply_scale = 1.0;
   /// Certificates: settling of the state indices `settle_states` to `settle_fraction` of their
   /// initial norm from X(0), simulated over `settle_horizon` seconds.
   std::vector<int> settle_states;
