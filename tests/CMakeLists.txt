@@ -30,4 +30,6 @@ target_compile_definitions(cli_test PRIVATE FILTERSYNTH_CLI_PATH="$<TARGET_FILE:
 add_dependencies(cli_test filtersynth)
 filtersynth_test(models_test LIBS filtersynth::models)
 filtersynth_test(theorem1_test)
+filtersynth_test(certificates_test)
+filtersynth_test(design_test LIBS filtersynth::models)
 filtersynth_test(ins_test LIBS filtersynth_ins_experiment)

@@ -19,6 +19,17 @@ std::vector<Scenario> paper_scenarios(double g) {
   };
 }
 
+synthesis::DesignOptions paper_design_options() {
+  synthesis::DesignOptions o;  // alpha 20, lambda 0.013211, hinf preset by default
+  o.units.state = Eigen::VectorXd(9);
+  const double ua = 1.0, ug = 0.05 * kDegPerHour, uacc = 4.9e-4;  // 50 ug
+  o.units.state << ua, ua, ua, ug, ug, ug, uacc, uacc, 1.0 * kDegPerHour;
+  o.units.output = Eigen::Vector3d(uacc, uacc, ug);
+  o.settle_states = {0, 1, 2};
+  o.objective = synthesis::Objective::kCost;
+  return o;
+}
+
 Eigen::MatrixXd paper_gain() {
   Eigen::MatrixXd L(9, 3);
   L << -0.036805, 0.043127, 0.999999,  //

@@ -7,6 +7,7 @@
 #include "filtersynth/filters/ukf.hpp"
 #include "filtersynth/models/ins_error_model.hpp"
 #include "filtersynth/models/ins_simulator.hpp"
+#include "filtersynth/synthesis/design.hpp"
 
 #include <array>
 #include <string>
@@ -22,6 +23,12 @@ struct Scenario {
 
 /// Table 1's faults (150-300 s): gyro z 1 deg/h; accelerometer x 3 mg, y 10 mg, z 5 mg; no fault.
 std::vector<Scenario> paper_scenarios(double gravity);
+
+/// Theorem 1 options for the paper's problem as ins_alignment synthesises it: Section 4's alpha,
+/// lambdas and H-infinity preset; objective min X(0)'P1 X(0) (28) (min gamma pushes every point
+/// to the boundary of (29), notes section 4); units rad, 0.05 deg/h, 50 ug, 1 deg/h (fault) and
+/// outputs 50 ug, 50 ug, 0.05 deg/h; settling measured on the three angles.
+synthesis::DesignOptions paper_design_options();
 
 /// The gain printed in Section 4 (9 x 3; rows [L; K1; K2]).
 Eigen::MatrixXd paper_gain();

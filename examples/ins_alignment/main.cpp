@@ -116,14 +116,7 @@ int main(int argc, char** argv) {
       return a;
     };
     design["paper_gain"] = {{"Lbar", cli::to_json(examples::paper_gain())}, {"poles", poles_json(examples::paper_gain())}};
-    synthesis::DesignOptions dopt;
-    dopt.units.state = Eigen::VectorXd(9);
-    const double ua = 1.0, ug = 0.05 * models::kDegPerHour, uacc = 4.9e-4;  // 50 ug
-    dopt.units.state << ua, ua, ua, ug, ug, ug, uacc, uacc, 1.0 * models::kDegPerHour;
-    dopt.units.output = Eigen::Vector3d(uacc, uacc, ug);
-    dopt.settle_states = {0, 1, 2};
-    // min X(0)'P1 X(0) (28): min gamma pushes every point to the boundary of (29) (notes, section 4).
-    dopt.objective = synthesis::Objective::kCost;
+    const synthesis::DesignOptions dopt = examples::paper_design_options();
     synthesis::IpoptLogDetSolver::Options sopt;
     sopt.time_limit = 100;
     const synthesis::Design thm1 = synthesis::synthesize(sys, dopt, synthesis::IpoptLogDetSolver(sopt));

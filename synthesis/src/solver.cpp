@@ -118,19 +118,19 @@ ProgramResult solve(const Program& program, const SdpSolver& solver) {
     E.diagonal().array() += l.margin;
     margins.push_back(margin_of(l.name, E, l.block_sizes, false));
   }
+  // Jacobi-scaled test with an entrywise rounding bound, from the canonical blocks (same LMIs).
+  for (auto& mg : margins)
+    for (const auto& b : p.blocks)
+      if (b.name == mg.name) add_scaled_margin(b, out.sdp.x, &mg);
   if (out.sdp.is_success()) {
     for (const auto& mg : margins) {
-      if (!(mg.max_eigenvalue < 0.0)) {
+      if (!(mg.max_eigenvalue < 0.0) && !(mg.scaled_max_eigenvalue < -mg.scaled_rounding)) {
         out.sdp.status = SolutionStatus::kNumericalError;
         out.sdp.message = "independent check of LMI '" + mg.name + "' failed: lambda_max " +
                           std::to_string(mg.max_eigenvalue) + " >= 0 (block " + std::to_string(mg.binding_block) + ")";
       }
     }
   }
-  // Jacobi-scaled test with an entrywise rounding bound, from the canonical blocks (same LMIs).
-  for (auto& mg : margins)
-    for (const auto& b : p.blocks)
-      if (b.name == mg.name) add_scaled_margin(b, out.sdp.x, &mg);
   out.sdp.margins = std::move(margins);
   const double obj = out.sdp.objective;
   out.objective = program.is_maximization() ? -obj : obj;

@@ -1,0 +1,133 @@
+// Theorem 1 designs on small plants: every design reported solved (or feasible) passes checks
+// computed here from the closed loop alone (eigenvalues, the H-infinity norm routine tested
+// against closed forms in certificates_test, the exact J2), and exact reformulations (units,
+// supply scaling) give the same gamma.
+
+#include "filtersynth/synthesis/design.hpp"
+#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+using namespace filtersynth::synthesis;
+
+namespace {
+
+// x (2 states), one Gauss-Markov sensor error, one fault channel, two outputs.
+Plant small_plant() {
+  Plant p;
+  p.A = Matrix{{-0.5, 1.0}, {-1.0, -0.2}};
+  p.G = Matrix{{0.1}, {0.0}};
+  p.B = Matrix{{0.0}, {1.0}};
+  p.C = Matrix{{1.0, 0.0}, {0.0, 1.0}};
+  p.H = Matrix{{0.0}, {0.1}};
+  p.D = Matrix{{1.0}, {0.0}};
+  p.W = Matrix{{-0.1}};
+  p.E = Matrix{{0.1}};
+  p.B1 = Matrix{{0.2}, {0.1}};
+  p.D1 = Matrix{{0.05}, {0.05}};
+  p.Bf = Matrix{{1.0}, {0.0}};
+  p.Df = Matrix{{0.0}, {1.0}};
+  p.U1 = Matrix{{0.5, 0.0}};
+  p.U2 = Matrix{{0.0, 0.5}};
+  p.Cd = Matrix{{1.0, 1.0, 0.0, 0.0}};
+  p.C2 = Matrix{{0.1, 0.1, 0.1, 0.1}};
+  p.X0 = Vector::Constant(4, 0.1);
+  return p;
+}
+
+Design solve_small(const DesignOptions& o) {
+  IpoptLogDetSolver solver;
+  return synthesize(augment(small_plant()), o, solver);
+}
+
+}  // namespace
+
+TEST(Design, HinfDesignPassesIndependentChecks) {
+  DesignOptions o;
+  o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
+  o.objective = Objective::kWeighted;
+  const Design d = solve_small(o);
+  ASSERT_TRUE(d.is_usable()) << to_string(d.status) << ": " << d.message;
+  const AugmentedSystem s = augment(small_plant());
+  // Gain recovery Lbar = P2^-1 R1 (Theorem 1).
+  EXPECT_LT((d.P2 * d.Lbar - d.R1).norm(), 1e-8 * (1 + d.R1.norm()));
+  const Matrix Acl = s.Abar - d.Lbar * s.Cbar, Bcl = s.Bbar1 - d.Lbar * s.Dbar1;
+  EXPECT_LT(Eigen::EigenSolver<Matrix>(Acl).eigenvalues().real().maxCoeff(), 0.0);
+  const HinfNorm h = hinf_norm(Acl, Bcl, s.Cd, Matrix::Zero(1, Bcl.cols()));
+  EXPECT_LE(h.value * h.value, d.gamma * (1 + 1e-6)) << "squared H-infinity norm above gamma";
+  EXPECT_LE(guaranteed_cost(Acl, s.C2, *s.X0), s.X0->dot(d.P1 * *s.X0) * (1 + 1e-6));
+  EXPECT_TRUE(d.certificates.passed);
+  EXPECT_LT(d.certificates.lmi_max_eigenvalue, 0.0);
+}
+
+// Units are an exact change of coordinates (plant.hpp): gamma must not change.
+TEST(Design, UnitsDoNotChangeTheOptimum) {
+  DesignOptions o;
+  o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
+  o.objective = Objective::kWeighted;  // min gamma alone has infimum 0 (infinite gain)
+  const Design a = solve_small(o);
+  o.units.state = Vector(4);
+  o.units.state << 10.0, 0.1, 3.0, 0.5;
+  o.units.output = Vector(2);
+  o.units.output << 0.01, 100.0;
+  const Design b = solve_small(o);
+  ASSERT_TRUE(a.is_success() && b.is_success()) << a.message << " / " << b.message;
+  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective) << to_string(a.status) << " / " << to_string(b.status);
+}
+
+// The supply scaling kappa is an exact reformulation (design.hpp): gamma must not change.
+TEST(Design, SupplyScaleDoesNotChangeTheOptimum) {
+  DesignOptions o;
+  o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
+  o.objective = Objective::kWeighted;
+  const Design a = solve_small(o);
+  o.supply_scale = 16.0;
+  const Design b = solve_small(o);
+  ASSERT_TRUE(a.is_success() && b.is_success()) << a.message << " / " << b.message;
+  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective) << to_string(a.status) << " / " << to_string(b.status);
+}
+
+// Decay rate sigma: every closed-loop pole left of -sigma.
+TEST(Design, DecayRateIsRespected) {
+  DesignOptions o;
+  o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
+  o.decay_rate = 0.05;
+  const Design d = solve_small(o);
+  ASSERT_TRUE(d.is_usable()) << d.message;
+  EXPECT_LT(d.certificates.slowest_pole, -0.05);
+}
+
+// The dissipative family runs from hinf (theta = 1) to passive (theta = 0); every setting that
+// solves passes its frequency-domain dissipativity check.
+TEST(Design, DissipativeFamilyPassesItsFrequencyCheck) {
+  for (double theta : {1.0, 0.5, 0.0}) {
+    DesignOptions o;
+    o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
+    o.supply = make_supply_rate("dissipative", theta, 1, 2);
+    const Design d = solve_small(o);
+    if (!d.is_usable()) {
+      EXPECT_NE(d.status, SolutionStatus::kNotSolved) << "theta " << theta;
+      continue;
+    }
+    EXPECT_TRUE(d.certificates.dissipativity.passed) << "theta " << theta;
+  }
+}
+
+TEST(Design, BadInputsNameTheProblem) {
+  Plant p = small_plant();
+  p.C = Matrix::Zero(2, 3);
+  try {
+    augment(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("C must be 2x2, found 2x3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_supply_rate("passivity", 0.0, 1, 2), std::invalid_argument);
+  EXPECT_THROW(make_supply_rate("dissipative", 1.5, 1, 2), std::invalid_argument);
+  EXPECT_THROW(parse_objective("min"), std::invalid_argument);
+  DesignOptions o;
+  o.alpha = -1;
+  EXPECT_THROW(solve_small(o), std::invalid_argument);
+}
