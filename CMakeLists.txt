@@ -15,6 +15,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(CHOLMOD REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # Project-wide compile settings live on an interface target, never in global flags.
 add_library(filtersynth_options INTERFACE)

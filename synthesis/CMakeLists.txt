@@ -10,6 +10,7 @@ add_library(filtersynth_synthesis
   src/plant.cpp
   src/certificates.cpp
   src/design.cpp
+  src/problem_file.cpp
   src/ipopt_logdet_solver.cpp
   src/internal/barrier.cpp
   src/internal/scaling.cpp
@@ -21,6 +22,6 @@ target_include_directories(filtersynth_synthesis
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(filtersynth_synthesis
   PUBLIC Eigen3::Eigen filtersynth_options
-  PRIVATE PkgConfig::IPOPT CHOLMOD::CHOLMOD OpenMP::OpenMP_CXX)
+  PRIVATE PkgConfig::IPOPT CHOLMOD::CHOLMOD OpenMP::OpenMP_CXX yaml-cpp)
 install(TARGETS filtersynth_synthesis EXPORT filtersynthTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -199,8 +199,10 @@ Certificates certify(const AugmentedSystem& sys, const DesignOptions& opt, const
   return c;
 }
 
-Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const SdpSolver& solver) {
-  DesignOptions opt = opt_in;
+DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptions& opt_in) {
+  DesignProgram dp;
+  DesignOptions& opt = dp.options;
+  opt = opt_in;
   opt.validate();
   const int N = int(sys.Abar.rows()), p = int(sys.Cbar.rows()), nz = int(sys.Cd.rows()), nd = int(sys.Bbar1.cols());
   if (opt.supply.Q.size() == 0 && nz > 0 && opt.supply.S.size() == 0) opt.supply = make_supply_rate("hinf", 1.0, nz, nd);
@@ -209,6 +211,7 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
     throw std::invalid_argument("design: objective '" + to_string(opt.objective) + "' needs X0 in the plant");
   AugmentedSystem s = to_scaled(sys, opt.units);
   const double kappa = opt.supply_scale > 0 ? opt.supply_scale : automatic_supply_scale(s, opt.decay_rate);
+  dp.kappa = kappa;
   const double rk = 1.0 / std::sqrt(kappa);
   SupplyRate sk = opt.supply;
   sk.S *= rk, sk.R0 /= kappa;
@@ -216,7 +219,8 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   const Theorem1Matrices m = theorem1_matrices(s, sk, opt.decay_rate);
   Theorem1Options topt = opt.theorem;
   topt.gain_mu /= kappa;
-  auto t1 = build_theorem1(m, opt.alpha, opt.lambda1 / kappa, opt.lambda2 / kappa, topt);
+  dp.theorem = build_theorem1(m, opt.alpha, opt.lambda1 / kappa, opt.lambda2 / kappa, topt);
+  auto& t1 = dp.theorem;
   const Expr g = t1->gamma;
   Expr cost;
   if (s.X0) {
@@ -228,6 +232,14 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
     case Objective::kCost: t1->program.minimize(cost); break;
     case Objective::kWeighted: t1->program.minimize(opt.weight_gamma * g + opt.weight_cost * cost); break;
   }
+  return dp;
+}
+
+Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const SdpSolver& solver) {
+  DesignProgram dp = build_design_program(sys, opt_in);
+  const DesignOptions& opt = dp.options;
+  const double kappa = dp.kappa;
+  const auto& t1 = dp.theorem;
   const ProgramResult r = solve(t1->program, solver);
   Design d;
   d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations, d.seconds = r.sdp.seconds;

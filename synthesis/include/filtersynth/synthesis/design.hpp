@@ -123,6 +123,15 @@ Matrix evaluate_lmi29(const Theorem1Matrices& m, const Matrix& P1, const Matrix&
 /// non-zero open-loop rate of Abar (scaled units) or the decay rate if smaller; at least 1.
 double automatic_supply_scale(const AugmentedSystem& scaled, double decay_rate);
 
+/// LMI (29) as solved by synthesize: in scaled units, with the supply scaling and the objective.
+struct DesignProgram {
+  DesignOptions options;  ///< With defaults filled in (supply rate, units).
+  double kappa = 1.0;     ///< The supply scaling used.
+  std::unique_ptr<Theorem1Program> theorem;
+};
+/// Builds the program synthesize solves (for export-sdpa and tests). @throws std::invalid_argument.
+DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptions& options);
+
 /// Builds and solves LMI (29) for sys with the options, recovers the gain and computes the
 /// certificates. Never throws for numerical trouble (see Design::status); throws
 /// std::invalid_argument for invalid input.
