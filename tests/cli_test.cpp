@@ -65,3 +65,106 @@ TEST(Cli, BadInputGivesOneLineAndNonZeroStatus) {
 }
 
 }  // namespace
+
+// ---- synth / export-sdpa / certify on a small YAML problem (the plant of design_test).
+namespace {
+
+const char* kSmallProblem = R"YAML(
+constants:
+  a: 0.5
+plant:
+  A: [[-a, 1], [-1, -0.2]]
+  G: [[0.1], [0]]
+  B: [[0], [1]]
+  C: {identity: 2}
+  H: [[0], [0.1]]
+  D: [[1], [0]]
+  W: [[-0.1]]
+  E: [[0.1]]
+  B1: [[0.2], [0.1]]
+  D1: [[0.05], [0.05]]
+  Bf: [[1], [0]]
+  Df: [[0], [1]]
+  U1: [[0.5, 0]]
+  U2: [[0, 0.5]]
+  Cd: [[1, 1, 0, 0]]
+  C2: [[0.1, 0.1, 0.1, 0.1]]
+  X0: [0.1, 0.1, 0.1, 0.1]
+supply: {setting: hinf}
+tuning: {alpha: 0.5, lambda1: 1, lambda2: 1}
+objective: {type: weighted}
+nonlinearity:
+  g: ["0.5*sin(x1)"]
+  h: ["0.5*sin(x2)"]
+  region: [1, 1]
+)YAML";
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string p = temp(name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+}  // namespace
+
+TEST(Cli, SynthWritesASelfContainedResultThatCertifies) {
+  const std::string yaml = write_temp("small.yaml", kSmallProblem), json = temp("small.json");
+  fs::remove(json);
+  const auto out = run_command("'" + kCli + "' synth '" + yaml + "' --json '" + json + "'");
+  ASSERT_EQ(out.exit_code, 0) << out.output;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* key : {"status", "gamma", "objective", "setting", "alpha", "lambda1", "lambda2", "Lbar", "P1", "P2", "R1",
+                          "matrices", "certificates"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"Abar", "Cbar", "Bbar1", "Dbar1", "Gbar", "H", "U1", "U2", "Cd", "C2", "X0"})
+    EXPECT_TRUE(j["matrices"].contains(key)) << key;
+  EXPECT_EQ(j["Lbar"].size(), 4u);  // rows: N = 2 + 1 + 1
+  EXPECT_TRUE(j["certificates"]["passed"].get<bool>());
+  // |0.5 sin a - 0.5 sin b| <= 0.5 |a - b|: the Lipschitz sampling check must pass.
+  EXPECT_TRUE(j["certificates"]["lipschitz"]["passed"].get<bool>());
+  const auto cert = run_command("'" + kCli + "' certify '" + json + "'");
+  EXPECT_EQ(cert.exit_code, 0) << cert.output;
+  EXPECT_THAT(cert.output, HasSubstr("certificates: passed"));
+
+  // Tampering with the gain must be caught by certify (a destabilising gain).
+  nlohmann::json bad = j;
+  for (auto& row : bad["Lbar"])
+    for (auto& v : row) v = -10.0 * v.get<double>() - 5.0;
+  const std::string badp = temp("small_bad.json");
+  std::ofstream(badp) << bad.dump();
+  const auto cert2 = run_command("'" + kCli + "' certify '" + badp + "'");
+  EXPECT_EQ(cert2.exit_code, 1) << cert2.output;
+  EXPECT_THAT(cert2.output, HasSubstr("certificates: FAILED"));
+
+  const std::string sdpa = temp("small.dat-s");
+  const auto ex = run_command("'" + kCli + "' export-sdpa '" + yaml + "' '" + sdpa + "'");
+  EXPECT_EQ(ex.exit_code, 0) << ex.output;
+  EXPECT_NO_THROW(filtersynth::synthesis::read_sdpa_file(sdpa));
+  for (const auto& p : {yaml, json, badp, sdpa}) fs::remove(p);
+}
+
+TEST(Cli, BadProblemFilesNameTheEntry) {
+  struct Case {
+    std::string text, expect;
+  };
+  const std::vector<Case> cases = {
+      {"plant: {A: [[1, 2], [3]], C: [[1, 0]], Cd: [[1, 0]]}", "plant.A: row 2 has 1 entries, 2 expected"},
+      {"plant: {A: [[1]], C: [[1]], Cd: [[1]]}\nsupply: {setting: passivity}", "supply"},
+      {"plant: {A: [[foo]], C: [[1]], Cd: [[1]]}", "unknown name 'foo'"},
+      {"plant: {A: [[1/0]], C: [[1]], Cd: [[1]]}", "not finite"},
+      {"plant: {A: [[1]], C: [[1, 2]], Cd: [[1]]}", "C must be 1x1, found 1x2"},
+      {"plant: {A: [[1]], C: [[1]], Cd: [[1]]}\ntuning: {alpha: -1}", "alpha"},
+      {"plantt: {}", "unknown key"},
+      {"plant: [", "not valid YAML"},
+  };
+  for (const auto& c : cases) {
+    const std::string yaml = write_temp("bad.yaml", c.text), json = temp("bad.json");
+    fs::remove(json);
+    const auto out = run_command("'" + kCli + "' synth '" + yaml + "' --json '" + json + "'");
+    EXPECT_EQ(out.exit_code, 2) << c.text << "\n" << out.output;
+    EXPECT_THAT(out.output, HasSubstr(c.expect)) << c.text;
+    EXPECT_FALSE(fs::exists(json)) << "nothing half-written";
+    fs::remove(yaml);
+  }
+}

@@ -1,0 +1,64 @@
+// Expressions and the paper's problem file, against values computed by hand from the paper.
+
+#include "filtersynth/models/ins_error_model.hpp"
+#include "filtersynth/synthesis/problem_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace filtersynth::synthesis;
+
+TEST(Expression, ArithmeticUnitsAndConstants) {
+  const double pi = 3.14159265358979323846;
+  EXPECT_DOUBLE_EQ(evaluate_expression("1 + 2*3 - 4/2"), 5.0);
+  EXPECT_DOUBLE_EQ(evaluate_expression("-2^2"), -4.0);   // unary minus binds looser than ^
+  EXPECT_DOUBLE_EQ(evaluate_expression("2^3^2"), 512.0);  // right-associative
+  EXPECT_DOUBLE_EQ(evaluate_expression("0.01*pi/648000"), 0.01 * pi / 648000);
+  EXPECT_DOUBLE_EQ(evaluate_expression("0.05*deg/h"), 0.05 * pi / 180 / 3600);
+  EXPECT_DOUBLE_EQ(evaluate_expression("50*ug"), 50e-6 * 9.80665);
+  EXPECT_DOUBLE_EQ(evaluate_expression("50*ug", {{"g", 9.8}}), 50e-6 * 9.8);
+  EXPECT_DOUBLE_EQ(evaluate_expression("1e-5*g", {{"g", 9.801609}}), 9.801609e-5);
+  EXPECT_NEAR(evaluate_expression("sqrt(2)*cos(0)"), std::sqrt(2.0), 1e-15);
+  EXPECT_THROW(evaluate_expression("2*"), std::invalid_argument);
+  EXPECT_THROW(evaluate_expression("foo(1)"), std::invalid_argument);
+  EXPECT_THROW(evaluate_expression("(1"), std::invalid_argument);
+}
+
+TEST(Expression, VectorFunctions) {
+  const auto f = compile_vector_function({"x1*x2", "x2^2 - 1"}, 2, {});
+  const Vector y = f(Vector::Constant(2, 3.0));
+  EXPECT_DOUBLE_EQ(y[0], 9.0);
+  EXPECT_DOUBLE_EQ(y[1], 8.0);
+  EXPECT_THROW(compile_vector_function({"x3"}, 2, {}), std::invalid_argument);
+}
+
+// The shipped paper.yaml must describe exactly the plant models::ins_plant builds from the
+// printed numbers (two independent routes to the same matrices).
+TEST(ProblemFile, PaperYamlMatchesTheInsModel) {
+  const ProblemFile pf = read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
+  const Plant q = filtersynth::models::ins_plant({});
+  const Plant& p = pf.plant;
+  auto near = [](const Matrix& a, const Matrix& b) { return a.rows() == b.rows() && a.cols() == b.cols() && (a - b).norm() <= 1e-12 * (1 + b.norm()); };
+  EXPECT_TRUE(near(p.A, q.A));
+  EXPECT_TRUE(near(p.C, q.C));
+  EXPECT_TRUE(near(p.G, q.G));
+  EXPECT_TRUE(near(p.H, q.H));
+  EXPECT_TRUE(near(p.B, q.B));
+  EXPECT_TRUE(near(p.D, q.D));
+  EXPECT_TRUE(near(p.W, q.W));
+  EXPECT_TRUE(near(p.E, q.E));
+  EXPECT_TRUE(near(p.B1, q.B1));
+  EXPECT_TRUE(near(p.D1, q.D1));
+  EXPECT_TRUE(near(p.Bf, q.Bf));
+  EXPECT_TRUE(near(p.Df, q.Df));
+  EXPECT_TRUE(near(p.U1, q.U1));
+  EXPECT_TRUE(near(p.U2, q.U2));
+  EXPECT_TRUE(near(p.Cd, q.Cd));
+  EXPECT_TRUE(near(p.C2, q.C2));
+  // Printed values of Section 4: A(1,2) = -0.467752e-4, A(2,3) = 0.559426e-4, C(1,2) = 9.801609.
+  EXPECT_NEAR(p.A(0, 1), -0.467752e-4, 1e-10);
+  EXPECT_NEAR(p.A(1, 2), 0.559426e-4, 1e-10);
+  EXPECT_DOUBLE_EQ(p.C(0, 1), 9.801609);
+  EXPECT_EQ(pf.sha256.size(), 64u);
+}
