@@ -16,6 +16,7 @@ find_package(CHOLMOD REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(NLopt REQUIRED)
 
 # Project-wide compile settings live on an interface target, never in global flags.
 add_library(filtersynth_options INTERFACE)

@@ -1,6 +1,7 @@
 // The filtersynth command line. Every error ends with one line on stderr and a non-zero status.
 
 #include "sdp_command.hpp"
+#include "sweep_command.hpp"
 #include "synth_command.hpp"
 
 #include <CLI/CLI.hpp>
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   filtersynth::cli::add_sdp_command(app, &exit_code);
   filtersynth::cli::add_synth_commands(app, &exit_code);
+  filtersynth::cli::add_sweep_command(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

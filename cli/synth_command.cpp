@@ -6,6 +6,7 @@
 #include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
 #include "filtersynth/synthesis/problem_file.hpp"
 #include "filtersynth/synthesis/sdpa.hpp"
+#include "filtersynth/synthesis/search.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -152,6 +153,50 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
                   d.certificates.passed ? "passed" : "FAILED", d.certificates.slowest_pole);
     }
     *exit_code = d.is_usable() ? 0 : (d.status == synthesis::SolutionStatus::kInfeasible ? 1 : 3);
+  });
+
+  struct SearchArgs {
+    std::string problem, json, algorithm = "neldermead";
+    int max_evaluations = 60;
+    double alpha_min = 1e-2, alpha_max = 1e2, lambda_min = 1e-4, lambda_max = 10, time_limit = 600;
+    bool separate_lambdas = false;
+  };
+  auto sa = std::make_shared<SearchArgs>();
+  CLI::App* search = app.add_subcommand("search", "NLopt search over alpha and lambda minimising the problem's objective");
+  search->add_option("problem", sa->problem, "YAML problem file")->required()->check(CLI::ExistingFile);
+  search->add_option("--json", sa->json, "Result JSON: the best design (as synth writes it) plus the evaluation log")->required();
+  search->add_option("--algorithm", sa->algorithm, "neldermead (default), sbplx, bobyqa, cobyla; direct or crs for a global search");
+  search->add_option("--max-evaluations", sa->max_evaluations, "Solves at most")->check(CLI::PositiveNumber);
+  search->add_option("--alpha-min", sa->alpha_min)->check(CLI::PositiveNumber);
+  search->add_option("--alpha-max", sa->alpha_max)->check(CLI::PositiveNumber);
+  search->add_option("--lambda-min", sa->lambda_min)->check(CLI::PositiveNumber);
+  search->add_option("--lambda-max", sa->lambda_max)->check(CLI::PositiveNumber);
+  search->add_flag("--separate-lambdas", sa->separate_lambdas, "Search lambda1 and lambda2 separately (default: equal)");
+  search->add_option("--time-limit", sa->time_limit, "Solver time limit per solve, s")->check(CLI::PositiveNumber);
+  search->callback([sa, exit_code] {
+    const synthesis::ProblemFile pf = synthesis::read_problem_file(sa->problem);
+    synthesis::SearchOptions so;
+    so.algorithm = sa->algorithm, so.max_evaluations = sa->max_evaluations;
+    so.alpha_min = sa->alpha_min, so.alpha_max = sa->alpha_max, so.lambda_min = sa->lambda_min, so.lambda_max = sa->lambda_max;
+    so.equal_lambdas = !sa->separate_lambdas;
+    const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
+    const synthesis::SearchResult r = synthesis::search_design(sys, pf.options, so, make_solver(0, sa->time_limit));
+    synthesis::DesignOptions o = pf.options;
+    o.alpha = r.alpha, o.lambda1 = r.lambda1, o.lambda2 = r.lambda2;
+    json j = r.found ? design_to_json(r.best, sys, o, pf.path, pf.sha256) : json{{"status", "not-found"}};
+    json log = json::array();
+    for (const auto& e : r.log)
+      log.push_back({{"alpha", e.alpha}, {"lambda1", e.lambda1}, {"lambda2", e.lambda2}, {"status", e.status}, {"usable", e.usable},
+                     {"objective", e.objective}, {"seconds", e.seconds}});
+    j["search"] = {{"algorithm", r.algorithm}, {"stop_reason", r.stop_reason}, {"evaluations", r.log.size()}, {"log", log}};
+    write_file_atomically(sa->json, j.dump(2) + "\n");
+    std::printf("search: %zu solves, %s\n", r.log.size(), r.stop_reason.c_str());
+    if (r.found)
+      std::printf("best: alpha %.6g lambda1 %.6g lambda2 %.6g objective %.9e (%s)\n", r.alpha, r.lambda1, r.lambda2, r.best.objective,
+                  synthesis::to_string(r.best.status).c_str());
+    else
+      std::printf("no usable design in the box\n");
+    *exit_code = r.found ? 0 : 1;
   });
 
   CLI::App* exp = app.add_subcommand("export-sdpa", "Write LMI (29) of a YAML problem as an SDPA sparse file (solver units)");

@@ -11,6 +11,7 @@ add_library(filtersynth_synthesis
   src/certificates.cpp
   src/design.cpp
   src/problem_file.cpp
+  src/search.cpp
   src/ipopt_logdet_solver.cpp
   src/internal/barrier.cpp
   src/internal/scaling.cpp
@@ -22,6 +23,6 @@ target_include_directories(filtersynth_synthesis
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(filtersynth_synthesis
   PUBLIC Eigen3::Eigen filtersynth_options
-  PRIVATE PkgConfig::IPOPT CHOLMOD::CHOLMOD OpenMP::OpenMP_CXX yaml-cpp)
+  PRIVATE PkgConfig::IPOPT CHOLMOD::CHOLMOD OpenMP::OpenMP_CXX yaml-cpp NLopt::nlopt)
 install(TARGETS filtersynth_synthesis EXPORT filtersynthTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -211,7 +211,7 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
   if (n.IsMap()) {
     if (n.size() != 1) c.fail(key, "a matrix helper has exactly one key (diag, identity, zeros, blocks, scaled)");
     const std::string h = n.begin()->first.as<std::string>();
-    const YAML::Node& a = n.begin()->second;
+    const YAML::Node a = n.begin()->second;  // a copy: the iterator yields a temporary
     if (h == "diag") return vector_of(a, key + ".diag", c).asDiagonal();
     if (h == "identity") {
       const int k = count(a, key + ".identity", c);
