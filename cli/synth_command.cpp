@@ -109,6 +109,29 @@ json design_to_json(const synthesis::Design& d, const synthesis::AugmentedSystem
   return j;
 }
 
+FilterData filter_data_from_result(const json& j) {
+  if (!j.contains("Lbar")) throw std::invalid_argument("result: no gain 'Lbar' (the synthesis did not produce one)");
+  if (!j.contains("matrices") || !j.contains("dimensions")) throw std::invalid_argument("result: 'matrices' or 'dimensions' missing");
+  const json& m = j.at("matrices");
+  const auto& dims = j.at("dimensions");
+  const int nx = dims.at("nx").get<int>(), nw = dims.at("nw").get<int>(), nf = dims.at("nf").get<int>();
+  const Matrix Abar = get_matrix(m, "Abar"), Cbar = get_matrix(m, "Cbar"), Gbar = get_matrix(m, "Gbar");
+  const int N = nx + nw + nf;
+  if (Abar.rows() != N || Abar.cols() != N || Cbar.cols() != N || Gbar.rows() != N)
+    throw std::invalid_argument("result: Abar, Cbar, Gbar do not match the dimensions nx + nw + nf = " + std::to_string(N));
+  FilterData f;
+  synthesis::Plant& p = f.plant;
+  p.A = Abar.block(0, 0, nx, nx), p.B = Abar.block(0, nx, nx, nw), p.Bf = Abar.block(0, nx + nw, nx, nf);
+  p.W = Abar.block(nx, nx, nw, nw);
+  p.C = Cbar.leftCols(nx), p.D = Cbar.middleCols(nx, nw), p.Df = Cbar.rightCols(nf);
+  p.G = Gbar.topRows(nx), p.H = get_matrix(m, "H");
+  p.E = Matrix(nw, 0), p.B1 = Matrix(nx, 0), p.D1 = Matrix(Cbar.rows(), 0);
+  p.U1 = Matrix(p.G.cols(), nx), p.U2 = Matrix(p.H.cols(), nx);
+  p.Cd = Matrix(0, N), p.C2 = Matrix(0, N);
+  f.Lbar = get_matrix(j, "Lbar");
+  return f;
+}
+
 void add_synth_commands(CLI::App& app, int* exit_code) {
   struct Args {
     std::string problem, json, out, setting, result;

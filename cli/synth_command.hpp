@@ -18,4 +18,13 @@ nlohmann::json design_to_json(const synthesis::Design& d, const synthesis::Augme
                               const synthesis::DesignOptions& options, const std::string& problem_path,
                               const std::string& problem_sha256);
 
+/// The plant matrices the filter (21) needs (A, G, B, C, H, D, W, Bf, Df) and the gain Lbar,
+/// read back from a result JSON (from its augmented matrices and dimensions). Used to build the
+/// runtime ADFT filter from a synthesis result. @throws std::invalid_argument naming what is missing.
+struct FilterData {
+  synthesis::Plant plant;
+  synthesis::Matrix Lbar;
+};
+FilterData filter_data_from_result(const nlohmann::json& result);
+
 }  // namespace filtersynth::cli

@@ -10,6 +10,7 @@
 #include "filtersynth/models/earth.hpp"
 
 #include "result_json.hpp"
+#include "synth_command.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Eigenvalues>
@@ -132,8 +133,13 @@ int main(int argc, char** argv) {
     const Eigen::MatrixXd standin = examples::kalman_standin_gain(plant, 1.0 / rate, examples::kStandinAngleDensity,
                                                                   std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &standin_iterations);
     design["kalman_standin"] = {{"iterations", standin_iterations}, {"Lbar", cli::to_json(standin)}, {"poles", poles_json(standin)}};
+    synthesis::Plant adft_plant = plant;
     if (thm1.is_usable()) {
-      gain = thm1.Lbar, gain_source = "theorem1";
+      // The runtime filter is built from the result JSON, as a deployment would be.
+      const nlohmann::json result = cli::design_to_json(thm1, sys, dopt, "examples::paper_design_options()", "");
+      cli::write_file_atomically(out + "/design.json", result.dump(2) + "\n");
+      const cli::FilterData fd = cli::filter_data_from_result(nlohmann::json::parse(result.dump()));
+      adft_plant = fd.plant, gain = fd.Lbar, gain_source = "theorem1";
     } else {
       gain = standin, gain_source = "kalman-standin";
     }
@@ -173,7 +179,7 @@ int main(int argc, char** argv) {
         scfg.faults = sc.faults;
         scfg.seed = std::uint64_t(1000 + s);
         const models::InsRecord rec = models::simulate_ins(scfg);
-        filters::AdftFilter adft(plant, gain, gfun, hfun), adft_std(plant, standin, gfun, hfun);
+        filters::AdftFilter adft(adft_plant, gain, gfun, hfun), adft_std(plant, standin, gfun, hfun);
         filters::Ukf ukf(ukf_model);
         const int every = std::max(1, int(rate / 10));
         const auto ea = examples::run_filter(adft, rec, 30.0, every, s == 0 ? &c_adft : nullptr);
