@@ -249,6 +249,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     s.Abar = get_matrix(m, "Abar"), s.Cbar = get_matrix(m, "Cbar"), s.Bbar1 = get_matrix(m, "Bbar1");
     s.Dbar1 = get_matrix(m, "Dbar1"), s.Gbar = get_matrix(m, "Gbar"), s.H = get_matrix(m, "H");
     s.U1 = get_matrix(m, "U1"), s.U2 = get_matrix(m, "U2"), s.Cd = get_matrix(m, "Cd"), s.C2 = get_matrix(m, "C2");
+    s.Ebar = Matrix::Zero(s.Abar.rows(), 0);  // the noise input does not enter (29) or the certificates
     if (m.contains("X0")) {
       const Matrix x = matrix_from_json(json::array({m.at("X0")}), "X0");
       s.X0 = synthesis::Vector(x.row(0).transpose());

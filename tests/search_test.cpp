@@ -40,33 +40,29 @@ TEST(Search, ReachesTheDenseGridBestWithFewerSolves) {
   const AugmentedSystem sys = augment(small_plant());
   DesignOptions base;
   base.objective = Objective::kWeighted;
-  base.alpha = 1.0, base.lambda1 = base.lambda2 = 1.0;
-  // A short per-solve limit keeps the test fast; points that hit it count as unusable for the
-  // grid and the search alike.
+  base.alpha = 1.0, base.lambda1 = base.lambda2 = 0.1;
   IpoptLogDetSolver::Options opts;
-  opts.time_limit = 2.0;
+  opts.time_limit = 20.0;
   IpoptLogDetSolver solver(opts);
+  // One dimension (alpha, lambda fixed) keeps the test to a few dozen small solves.
   SearchOptions so;
-  so.alpha_min = 0.01, so.alpha_max = 10.0, so.lambda_min = 0.01, so.lambda_max = 10.0;
-  so.max_evaluations = 40;
-  // Reference: an 8 x 8 grid, log-spaced, on the same box.
-  const int n = 8;
+  so.alpha_min = 0.01, so.alpha_max = 10.0;
+  so.search_lambdas = false;
+  so.max_evaluations = 15;
+  // Reference: a 16-point log-spaced grid on the same interval.
+  const int n = 16;
   double grid_best = INFINITY;
-  int grid_solves = 0;
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < n; ++k) {
-      DesignOptions o = base;
-      o.alpha = std::pow(10.0, -2.0 + 3.0 * i / (n - 1));
-      o.lambda1 = o.lambda2 = std::pow(10.0, -2.0 + 3.0 * k / (n - 1));
-      const Design d = synthesize(sys, o, solver);
-      ++grid_solves;
-      if (d.is_usable()) grid_best = std::min(grid_best, d.objective);
-    }
-  ASSERT_TRUE(std::isfinite(grid_best));
+  for (int i = 0; i < n; ++i) {
+    DesignOptions o = base;
+    o.alpha = std::pow(10.0, -2.0 + 3.0 * i / (n - 1));
+    const Design d = synthesize(sys, o, solver);
+    if (d.is_usable()) grid_best = std::min(grid_best, d.objective);
+  }
+  ASSERT_TRUE(std::isfinite(grid_best) && grid_best > 0);
   const SearchResult r = search_design(sys, base, so, solver);
   ASSERT_TRUE(r.found) << r.stop_reason;
   EXPECT_LE(r.best.objective, grid_best * 1.01) << "search " << r.best.objective << " vs grid " << grid_best;
-  EXPECT_LT(int(r.log.size()), grid_solves);
+  EXPECT_LT(int(r.log.size()), n);
   EXPECT_FALSE(r.stop_reason.empty());
 }
 

@@ -257,7 +257,6 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   const Vector T = opt.units.state, Tinv = T.cwiseInverse(), sy = opt.units.output.cwiseInverse();
   const Matrix P1s = kappa * value(t1->P1), P2s = kappa * value(t1->P2), R1s = kappa * value(t1->R1);
   d.gamma = kappa * value(t1->gamma)(0, 0);
-  d.objective = kappa * r.objective;
   d.lambda1 = t1->lambda1_var ? kappa * value(*t1->lambda1_var)(0, 0) : opt.lambda1;
   d.lambda2 = t1->lambda2_var ? kappa * value(*t1->lambda2_var)(0, 0) : opt.lambda2;
   d.supply_scale = kappa;
@@ -269,6 +268,14 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   d.L = d.Lbar.topRows(sys.nx);
   d.K1 = d.Lbar.middleRows(sys.nx, sys.nw);
   d.K2 = d.Lbar.bottomRows(sys.nf);
+  // The objective from the recovered variables (user units), not from the solver's report: a
+  // feasible point returned by a stopped solve carries no reliable objective value.
+  const double cost = sys.X0 ? sys.X0->dot(d.P1 * *sys.X0) : 0.0;
+  switch (opt.objective) {
+    case Objective::kGamma: d.objective = d.gamma; break;
+    case Objective::kCost: d.objective = cost; break;
+    case Objective::kWeighted: d.objective = opt.weight_gamma * d.gamma + opt.weight_cost * cost; break;
+  }
   DesignOptions copt = opt;
   d.certificates = certify(sys, copt, opt.supply, d.Lbar, d.P1, d.P2, d.R1, d.gamma, d.lambda1, d.lambda2);
   // The LMI was verified, so every certificate must hold; if one does not, the numbers cannot be

@@ -125,7 +125,7 @@ AugmentedSystem to_scaled(const AugmentedSystem& sys, const Units& u) {
   s.H = sy.asDiagonal() * sys.H;
   s.Bbar1 = tinv.asDiagonal() * sys.Bbar1;
   s.Dbar1 = sy.asDiagonal() * sys.Dbar1;
-  s.Ebar = tinv.asDiagonal() * sys.Ebar;
+  if (sys.Ebar.size()) s.Ebar = tinv.asDiagonal() * sys.Ebar;  // not needed by (29); may be absent
   s.U1 = sys.U1 * u.state.asDiagonal();
   s.U2 = sys.U2 * u.state.asDiagonal();
   s.Cd = sys.Cd * u.state.asDiagonal();
