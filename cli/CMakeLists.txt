@@ -1,5 +1,5 @@
 # The `filtersynth` command-line tool.
-add_library(filtersynth_cli_lib STATIC atomic_file.cpp result_json.cpp sdp_command.cpp synth_command.cpp sweep_command.cpp)
+add_library(filtersynth_cli_lib STATIC atomic_file.cpp result_json.cpp sdp_command.cpp synth_command.cpp sweep_command.cpp gnuplot.cpp)
 target_include_directories(filtersynth_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(filtersynth_cli_lib PUBLIC filtersynth::synthesis nlohmann_json::nlohmann_json CLI11::CLI11)
 add_executable(filtersynth main.cpp)

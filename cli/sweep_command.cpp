@@ -1,6 +1,7 @@
 #include "sweep_command.hpp"
 
 #include "atomic_file.hpp"
+#include "gnuplot.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -232,14 +233,7 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       for (size_t i = 0; i < labels.size(); ++i)
         gp << (i ? ", " : "") << "'" << a->out << "/gamma_vs_alpha.dat' index " << i << " using 1:2 with linespoints lw 2 title '" << labels[i] << "'";
       gp << "\n";
-      FILE* p = popen("gnuplot 2>&1", "w");
-      if (!p) throw std::runtime_error("sweep: cannot start gnuplot (install gnuplot-nox)");
-      std::fputs(gp.str().c_str(), p);
-      if (pclose(p) != 0) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error("sweep: gnuplot failed");
-      }
-      std::filesystem::rename(tmp, png);
+      plot_with_gnuplot(gp.str(), tmp, png);
     }
     std::printf("sweep: %zu points, %d usable; results in %s (sweep.csv, sweep.json, gamma_vs_alpha.png)\n", pts.size(), usable,
                 a->out.c_str());

@@ -5,6 +5,7 @@
 #include "ins_experiment.hpp"
 
 #include "atomic_file.hpp"
+#include "gnuplot.hpp"
 #include "filtersynth/synthesis/design.hpp"
 #include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
 #include "filtersynth/models/earth.hpp"
@@ -74,14 +75,7 @@ void plot_scenario(const std::string& csv, const std::string& png, const std::st
        << (i + 5) << "*1e5) with lines dt 4 lw 2 title 'UKF'\n";
   }
   gp << "unset multiplot\n";
-  FILE* p = popen("gnuplot 2>&1", "w");
-  if (!p) throw std::runtime_error("cannot start gnuplot (install gnuplot-nox)");
-  std::fputs(gp.str().c_str(), p);
-  if (pclose(p) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("gnuplot failed while writing " + png);
-  }
-  std::filesystem::rename(tmp, png);
+  cli::plot_with_gnuplot(gp.str(), tmp, png);
 }
 
 }  // namespace

@@ -109,14 +109,7 @@ std::pair<double, double> scaled_max_eigenvalue(const Matrix& M) {
 Matrix evaluate_lmi29(const Theorem1Matrices& m, const Matrix& P1, const Matrix& P2, const Matrix& R1, double gamma,
                       double alpha, double lambda1, double lambda2) {
   const Eigen::Index n = m.Abar.rows(), ng = m.Gbar.cols(), nh = m.H.cols(), nd = m.Bbar1.cols();
-  // Q_- rows: -Q = V diag(mu) V', Q_- = diag(sqrt(mu)) V' (mu > 0 only).
-  Eigen::SelfAdjointEigenSolver<Matrix> es(-m.Q);
-  std::vector<Eigen::Index> keep;
-  for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
-    if (es.eigenvalues()[k] > 1e-14 * (1.0 + m.Q.norm())) keep.push_back(k);
-  Matrix Qm(Eigen::Index(keep.size()), m.Cd.rows());
-  for (size_t r = 0; r < keep.size(); ++r)
-    Qm.row(Eigen::Index(r)) = std::sqrt(es.eigenvalues()[keep[r]]) * es.eigenvectors().col(keep[r]).transpose();
+  const Matrix Qm = qminus_factor(m.Q);
   const Eigen::Index nq = Qm.rows(), n2 = m.C2.rows();
   const Matrix PA = P2 * m.Abar - R1 * m.Cbar, PB = P2 * m.Bbar1 - R1 * m.Dbar1;
   const Eigen::Index o1 = n, o2 = 2 * n, o3 = o2 + ng, o4 = o3 + nh, o5 = o4 + nd, o6 = o5 + nq, N = o6 + n2;

@@ -64,6 +64,19 @@ Theorem1Program::Theorem1Program(int n, int p, double alpha_value, double lambda
   }
 }
 
+Matrix qminus_factor(const Matrix& Q) {
+  Matrix Qm(0, Q.rows());
+  if (Q.rows() == 0) return Qm;
+  Eigen::SelfAdjointEigenSolver<Matrix> es(-Q);
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
+    if (es.eigenvalues()[k] > 1e-14 * (1.0 + Q.norm())) keep.push_back(k);
+  Qm.resize(Eigen::Index(keep.size()), Q.rows());
+  for (size_t r = 0; r < keep.size(); ++r)
+    Qm.row(Eigen::Index(r)) = std::sqrt(es.eigenvalues()[keep[r]]) * es.eigenvectors().col(keep[r]).transpose();
+  return Qm;
+}
+
 std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha, double lambda1,
                                                 double lambda2, const Theorem1Options& opt) {
   m.validate();
@@ -76,16 +89,7 @@ std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, doubl
   Program& pr = out->program;
   const Parameter& a = out->alpha;
 
-  // Q_- from the eigen-decomposition -Q = V diag(mu) V', Q_- = diag(sqrt(mu)) V' (rows with mu = 0 dropped).
-  Matrix Qm(0, m.Cd.rows());
-  if (m.Cd.rows() > 0) {
-    Eigen::SelfAdjointEigenSolver<Matrix> es(-m.Q);
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
-      if (es.eigenvalues()[k] > 1e-14 * (1.0 + m.Q.norm())) keep.push_back(k);
-    Qm.resize(Eigen::Index(keep.size()), m.Cd.rows());
-    for (size_t r = 0; r < keep.size(); ++r) Qm.row(Eigen::Index(r)) = std::sqrt(es.eigenvalues()[keep[r]]) * es.eigenvectors().col(keep[r]).transpose();
-  }
+  const Matrix Qm = qminus_factor(m.Q);
   out->Qminus = Qm;
 
   const Expr P1 = out->P1, P2 = out->P2, R1 = out->R1, g = out->gamma;

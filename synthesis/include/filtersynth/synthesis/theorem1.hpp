@@ -58,6 +58,10 @@ struct Theorem1Program {
   Matrix Qminus;
 };
 
+/// The factor Q_- of -Q = Q_-' Q_- (eq. (29)): diag(sqrt(mu)) V' from the eigen-decomposition
+/// -Q = V diag(mu) V', rows with mu <= 1e-14 (1 + ||Q||) dropped; nz columns (0 rows if nz = 0).
+Matrix qminus_factor(const Matrix& Q);
+
 /// Builds LMI (29) ("thm1") and P1 > 0 ("P1>0") with alpha, lambda1, lambda2 as parameters (their
 /// values can be changed and the program re-solved). The objective is min gamma; callers may
 /// replace it. @throws std::invalid_argument from Theorem1Matrices::validate or on alpha <= 0,
