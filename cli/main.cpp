@@ -1,5 +1,6 @@
 // The filtersynth command line. Every error ends with one line on stderr and a non-zero status.
 
+#include "codegen_command.hpp"
 #include "sdp_command.hpp"
 #include "sweep_command.hpp"
 #include "synth_command.hpp"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   filtersynth::cli::add_sdp_command(app, &exit_code);
   filtersynth::cli::add_synth_commands(app, &exit_code);
   filtersynth::cli::add_sweep_command(app, &exit_code);
+  filtersynth::cli::add_codegen_command(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,8 @@
 #include "result_json.hpp"
 
+#include <fstream>
+#include <stdexcept>
+
 #include <cmath>
 
 namespace filtersynth::cli {
@@ -57,6 +60,16 @@ int exit_status(synthesis::SolutionStatus s) {
     case synthesis::SolutionStatus::kUnbounded: return 0;
     case synthesis::SolutionStatus::kInvalidInput: return 2;
     default: return 3;
+  }
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
   }
 }
 

@@ -69,6 +69,18 @@ synthesis::IpoptLogDetSolver make_solver(int verbosity, double time_limit) {
   return synthesis::IpoptLogDetSolver(o);
 }
 
+// What the code generator needs from the problem file besides the matrices: the nonlinearities'
+// expressions (with the constants they may use) and the state labels.
+void add_problem_context(json& j, const synthesis::ProblemFile& pf) {
+  json constants = json::object();
+  for (const auto& [k, v] : pf.constants) constants[k] = v;
+  j["nonlinearity"] = {{"g", pf.g_text}, {"h", pf.h_text}, {"constants", constants}};
+  const auto& l = pf.labels;
+  j["labels"] = {{"state", {{"block", l.state_block}, {"entries", l.state}}},
+                 {"disturbance", {{"block", l.disturbance_block}, {"entries", l.disturbance}}},
+                 {"fault", {{"block", l.fault_block}, {"entries", l.fault}}}};
+}
+
 }  // namespace
 
 json design_to_json(const synthesis::Design& d, const synthesis::AugmentedSystem& s, const synthesis::DesignOptions& o,
@@ -89,6 +101,8 @@ json design_to_json(const synthesis::Design& d, const synthesis::AugmentedSystem
   j["iterations"] = d.iterations;
   j["seconds"] = d.seconds;
   j["dimensions"] = {{"nx", s.nx}, {"nw", s.nw}, {"nf", s.nf}};
+  if (o.units.state.size() || o.units.output.size())
+    j["units"] = {{"state", vector_to_json(o.units.state)}, {"output", vector_to_json(o.units.output)}};
   json m = {{"Abar", to_json(s.Abar)}, {"Cbar", to_json(s.Cbar)}, {"Bbar1", to_json(s.Bbar1)}, {"Dbar1", to_json(s.Dbar1)},
             {"Gbar", to_json(s.Gbar)},  {"H", to_json(s.H)},      {"U1", to_json(s.U1)},       {"U2", to_json(s.U2)},
             {"Cd", to_json(s.Cd)},      {"C2", to_json(s.C2)}};
@@ -129,6 +143,41 @@ FilterData filter_data_from_result(const json& j) {
   p.U1 = Matrix(p.G.cols(), nx), p.U2 = Matrix(p.H.cols(), nx);
   p.Cd = Matrix(0, N), p.C2 = Matrix(0, N);
   f.Lbar = get_matrix(j, "Lbar");
+  if (j.contains("nonlinearity")) {
+    const json& nl = j.at("nonlinearity");
+    try {
+      f.g_text = nl.value("g", std::vector<std::string>{});
+      f.h_text = nl.value("h", std::vector<std::string>{});
+      f.constants = nl.value("constants", std::map<std::string, double>{});
+    } catch (const json::exception& e) {
+      throw std::invalid_argument(std::string("result: 'nonlinearity' is malformed: ") + e.what());
+    }
+    if (Eigen::Index(f.g_text.size()) != p.G.cols() || Eigen::Index(f.h_text.size()) != p.H.cols())
+      throw std::invalid_argument("result: 'nonlinearity' must give " + std::to_string(p.G.cols()) + " expressions g and " +
+                                  std::to_string(p.H.cols()) + " expressions h (the columns of G and H), found " +
+                                  std::to_string(f.g_text.size()) + " and " + std::to_string(f.h_text.size()));
+    try {
+      f.g = synthesis::compile_vector_function(f.g_text, nx, f.constants);
+      f.h = synthesis::compile_vector_function(f.h_text, nx, f.constants);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("result: nonlinearity: ") + e.what());
+    }
+  }
+  if (j.contains("labels")) {
+    const json& l = j.at("labels");
+    auto block = [&](const char* key, std::string* name, std::vector<std::string>* entries) {
+      if (!l.contains(key)) return;
+      try {
+        *name = l.at(key).value("block", *name);
+        *entries = l.at(key).value("entries", std::vector<std::string>{});
+      } catch (const json::exception& e) {
+        throw std::invalid_argument(std::string("result: 'labels.") + key + "' is malformed: " + e.what());
+      }
+    };
+    block("state", &f.labels.state_block, &f.labels.state);
+    block("disturbance", &f.labels.disturbance_block, &f.labels.disturbance);
+    block("fault", &f.labels.fault_block, &f.labels.fault);
+  }
   return f;
 }
 
@@ -163,6 +212,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
     synthesis::Design d = synthesis::synthesize(sys, o, make_solver(args->verbosity, args->time_limit));
     json j = design_to_json(d, sys, o, pf.path, pf.sha256);
+    add_problem_context(j, pf);
     if (d.P1.size() && pf.g && pf.region_lower.size()) {
       const double rg = synthesis::lipschitz_ratio(pf.g, pf.plant.U1, pf.region_lower, pf.region_upper, 20000, 1);
       const double rh = synthesis::lipschitz_ratio(pf.h, pf.plant.U2, pf.region_lower, pf.region_upper, 20000, 1);
@@ -207,6 +257,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     synthesis::DesignOptions o = pf.options;
     o.alpha = r.alpha, o.lambda1 = r.lambda1, o.lambda2 = r.lambda2;
     json j = r.found ? design_to_json(r.best, sys, o, pf.path, pf.sha256) : json{{"status", "not-found"}};
+    if (r.found) add_problem_context(j, pf);
     json log = json::array();
     for (const auto& e : r.log)
       log.push_back({{"alpha", e.alpha}, {"lambda1", e.lambda1}, {"lambda2", e.lambda2}, {"status", e.status}, {"usable", e.usable},
@@ -236,13 +287,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
   CLI::App* cert = app.add_subcommand("certify", "Re-check a result JSON from its own matrices (no solver involved)");
   cert->add_option("result", args->result, "Result JSON written by synth")->required()->check(CLI::ExistingFile);
   cert->callback([args, exit_code] {
-    std::ifstream in(args->result);
-    json j;
-    try {
-      in >> j;
-    } catch (const json::exception& e) {
-      throw std::invalid_argument(args->result + ": not valid JSON: " + e.what());
-    }
+    const json j = read_json_file(args->result);
     if (!j.contains("Lbar")) throw std::invalid_argument(args->result + ": no gain 'Lbar' (the synthesis did not produce one)");
     const json& m = j.at("matrices");
     synthesis::AugmentedSystem s;

@@ -67,3 +67,9 @@ nonlinearity:
   g: ["x3^2/2 - x3^4/24", "-x3^3/6 + x3^5/120", "x1*(x3 - x3^3/6 + x3^5/120) + x2*(-x3^2/2 + x3^4/24)"]
   h: ["0", "0", "-x3^3/6 + x3^5/120"]
   region: [r, r, r]
+
+# Names for the generated filter's accessors (filtersynth codegen): blocks x^, w^, wf^ and entries.
+labels:
+  state: {block: angles, entries: [phi_N, phi_E, phi_D]}
+  disturbance: {block: sensor_errors, entries: [eps_N, eps_E, eps_D, nabla_N, nabla_E]}
+  fault: {block: faults, entries: [fault_eps_D]}

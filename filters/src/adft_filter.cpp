@@ -1,29 +1,44 @@
 #include "filtersynth/filters/adft_filter.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/MatrixFunctions>
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace filtersynth::filters {
 
-AdftFilter::AdftFilter(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar, StateFunction g, StateFunction h)
-    : p_(plant), L_(Lbar), g_(std::move(g)), h_(std::move(h)) {
-  p_.validate();
-  const int N = p_.n_aug();
-  if (L_.rows() != N || L_.cols() != p_.p())
-    throw std::invalid_argument("ADFT filter: Lbar must be " + std::to_string(N) + "x" + std::to_string(p_.p()) + ", found " +
-                                std::to_string(L_.rows()) + "x" + std::to_string(L_.cols()));
-  if (!L_.allFinite()) throw std::invalid_argument("ADFT filter: Lbar contains NaN or Inf");
-  if (p_.G.cols() > 0 && !g_) throw std::invalid_argument("ADFT filter: G has columns but no function g was given");
-  if (p_.H.cols() > 0 && !h_) throw std::invalid_argument("ADFT filter: H has columns but no function h was given");
-  x_ = Eigen::VectorXd::Zero(N);
-  const synthesis::AugmentedSystem sys = synthesis::augment(p_);
-  rho_ = Eigen::EigenSolver<Eigen::MatrixXd>(sys.Abar - L_ * sys.Cbar, false).eigenvalues().cwiseAbs().maxCoeff();
+AdftContinuous adft_continuous(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar) {
+  plant.validate();
+  const synthesis::AugmentedSystem sys = synthesis::augment(plant);
+  const int N = plant.n_aug(), p = plant.p();
+  if (Lbar.rows() != N || Lbar.cols() != p)
+    throw std::invalid_argument("ADFT filter: Lbar must be " + std::to_string(N) + "x" + std::to_string(p) + ", found " +
+                                std::to_string(Lbar.rows()) + "x" + std::to_string(Lbar.cols()));
+  if (!Lbar.allFinite()) throw std::invalid_argument("ADFT filter: Lbar contains NaN or Inf");
+  const Eigen::Index ng = plant.G.cols(), nh = plant.H.cols();
+  AdftContinuous c;
+  c.M = sys.Abar - Lbar * sys.Cbar;
+  c.Gc.resize(N, p + ng + nh);
+  c.Gc << Lbar, sys.Gbar, -Lbar * plant.H;
+  return c;
 }
 
-int AdftFilter::substeps(double dt) const { return std::max(1, int(std::ceil(rho_ * dt / 1.5))); }
+AdftDiscretisation discretise(const AdftContinuous& c, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("ADFT filter: step dt must be a finite number > 0 s, found " + std::to_string(dt));
+  const Eigen::Index N = c.M.rows(), m = c.Gc.cols();
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(N + m, N + m);
+  Z.topLeftCorner(N, N) = c.M * dt;
+  Z.topRightCorner(N, m) = c.Gc * dt;
+  const Eigen::MatrixXd E = Z.exp();
+  return {dt, E.topLeftCorner(N, N), E.topRightCorner(N, m)};
+}
+
+AdftFilter::AdftFilter(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar, StateFunction g, StateFunction h)
+    : p_(plant), g_(std::move(g)), h_(std::move(h)), cont_(adft_continuous(plant, Lbar)) {
+  if (p_.G.cols() > 0 && !g_) throw std::invalid_argument("ADFT filter: G has columns but no function g was given");
+  if (p_.H.cols() > 0 && !h_) throw std::invalid_argument("ADFT filter: H has columns but no function h was given");
+  x_ = Eigen::VectorXd::Zero(p_.n_aug());
+}
 
 void AdftFilter::reset(const Eigen::VectorXd& x0) {
   if (x0.size() != x_.size()) throw std::invalid_argument("ADFT filter: reset state must have " + std::to_string(x_.size()) + " entries");
@@ -39,29 +54,23 @@ Eigen::VectorXd AdftFilter::predicted_output(const Eigen::VectorXd& s) const {
 }
 
 Eigen::VectorXd AdftFilter::derivative(const Eigen::VectorXd& s, const Eigen::VectorXd& y) const {
-  const int nx = p_.nx(), nw = p_.nw(), nf = p_.nf();
-  const Eigen::VectorXd x = s.head(nx), w = s.segment(nx, nw), wf = s.tail(nf);
-  const Eigen::VectorXd innov = y - predicted_output(s);
-  Eigen::VectorXd ds(s.size());
-  Eigen::VectorXd dx = p_.A * x + p_.B * w + p_.Bf * wf;
-  if (p_.G.cols() > 0) dx += p_.G * g_(x);
-  ds.head(nx) = dx;
-  ds.segment(nx, nw) = p_.W * w;
-  ds.tail(nf).setZero();
-  ds += L_ * innov;
-  return ds;
+  return cont_.M * s + cont_.Gc * inputs(s, y);
+}
+
+Eigen::VectorXd AdftFilter::inputs(const Eigen::VectorXd& s, const Eigen::VectorXd& y) const {
+  const Eigen::Index p = y.size(), ng = p_.G.cols(), nh = p_.H.cols();
+  Eigen::VectorXd u(p + ng + nh);
+  u.head(p) = y;
+  const Eigen::VectorXd x = s.head(p_.nx());
+  if (ng > 0) u.segment(p, ng) = g_(x);
+  if (nh > 0) u.tail(nh) = h_(x);
+  return u;
 }
 
 void AdftFilter::step(const Eigen::VectorXd& y, double dt) {
-  const int n = substeps(dt);
-  const double h = dt / n;
-  for (int i = 0; i < n; ++i) {
-    const Eigen::VectorXd k1 = derivative(x_, y);
-    const Eigen::VectorXd k2 = derivative(x_ + 0.5 * h * k1, y);
-    const Eigen::VectorXd k3 = derivative(x_ + 0.5 * h * k2, y);
-    const Eigen::VectorXd k4 = derivative(x_ + h * k3, y);
-    x_ += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
+  if (y.size() != p_.p()) throw std::invalid_argument("ADFT filter: y must have " + std::to_string(p_.p()) + " entries, found " + std::to_string(y.size()));
+  if (dt != disc_.dt) disc_ = discretise(cont_, dt);
+  x_ = disc_.Phi * x_ + disc_.Gamma * inputs(x_, y);
 }
 
 }  // namespace filtersynth::filters

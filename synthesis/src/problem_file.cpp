@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -170,6 +171,39 @@ double eval(const Node& n, const Vector* x) {
   return 0.0;
 }
 
+bool has_variable(const Node& n) {
+  if (n.kind == Node::kVar) return true;
+  return (n.a && has_variable(*n.a)) || (n.b && has_variable(*n.b));
+}
+
+std::string cpp_number(double v) { return cpp_scalar_literal(v); }
+
+// C++ for n; every operand is parenthesised, so precedence never depends on C++'s rules.
+std::string to_cpp(const Node& n) {
+  if (!has_variable(n)) {
+    const double v = eval(n, nullptr);
+    return v < 0 ? "(" + cpp_number(v) + ")" : cpp_number(v);
+  }
+  switch (n.kind) {
+    case Node::kVar: return "x[" + std::to_string(n.var) + "]";
+    case Node::kNeg: return "(-" + to_cpp(*n.a) + ")";
+    case Node::kAdd: return "(" + to_cpp(*n.a) + " + " + to_cpp(*n.b) + ")";
+    case Node::kSub: return "(" + to_cpp(*n.a) + " - " + to_cpp(*n.b) + ")";
+    case Node::kMul: return "(" + to_cpp(*n.a) + " * " + to_cpp(*n.b) + ")";
+    case Node::kDiv: return "(" + to_cpp(*n.a) + " / " + to_cpp(*n.b) + ")";
+    case Node::kPow: {
+      if (!has_variable(*n.b)) {
+        const double k = eval(*n.b, nullptr);
+        if (k == std::floor(k) && std::abs(k) <= 64) return "power(" + to_cpp(*n.a) + ", " + std::to_string(int(k)) + ")";
+      }
+      return "std::pow(" + to_cpp(*n.a) + ", " + to_cpp(*n.b) + ")";
+    }
+    case Node::kCall: return "std::" + n.fn + "(" + to_cpp(*n.a) + ")";
+    case Node::kNum: break;
+  }
+  return cpp_number(n.value);
+}
+
 // ---------- YAML helpers.
 struct Ctx {
   std::string file;
@@ -300,6 +334,25 @@ VectorFunction compile_vector_function(const std::vector<std::string>& entries, 
   };
 }
 
+std::string cpp_scalar_literal(double v) {
+  if (!std::isfinite(v)) throw std::invalid_argument("a C++ literal for a non-finite value (" + std::to_string(v) + ") was requested");
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a floating literal, never an int
+  return "Scalar(" + s + ")";
+}
+
+CppExpression expression_to_cpp(const std::string& text, int n, const std::map<std::string, double>& symbols) {
+  Parser p(text, symbols, n);
+  const auto ast = p.parse();
+  CppExpression out;
+  out.constant = !has_variable(*ast);
+  if (out.constant) out.value = eval(*ast, nullptr);
+  out.code = to_cpp(*ast);
+  return out;
+}
+
 ProblemFile read_problem_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open the problem file");
@@ -320,10 +373,10 @@ ProblemFile read_problem_file(const std::string& path) {
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     static const char* known[] = {"constants", "plant", "supply", "tuning", "objective", "decay_rate", "gain_bound", "units",
-                                  "nonlinearity", "description"};
+                                  "nonlinearity", "description", "labels"};
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
-    if (!ok) c.fail(k, "unknown key (known: constants, plant, supply, tuning, objective, decay_rate, gain_bound, units, nonlinearity)");
+    if (!ok) c.fail(k, "unknown key (known: constants, plant, supply, tuning, objective, decay_rate, gain_bound, units, nonlinearity, labels)");
   }
   // Constants are evaluated in file order, each may use the earlier ones.
   if (root["constants"]) {
@@ -459,6 +512,28 @@ ProblemFile read_problem_file(const std::string& path) {
       if (r.size() != nx) c.fail("nonlinearity.region", std::to_string(nx) + " half-widths expected (|x_i| <= r_i)");
       pf.region_lower = -r, pf.region_upper = r;
     }
+  }
+  if (const YAML::Node lb = root["labels"]) {
+    if (!lb.IsMap()) c.fail("labels", "a mapping with state, disturbance, fault expected");
+    auto block = [&](const char* key, int size, std::string* name, std::vector<std::string>* entries) {
+      const YAML::Node b = lb[key];
+      if (!b) return;
+      const std::string k = std::string("labels.") + key;
+      if (!b.IsMap()) c.fail(k, "a mapping {block: NAME, entries: [NAMES]} expected");
+      if (b["block"]) *name = b["block"].as<std::string>();
+      if (const YAML::Node e = b["entries"]) {
+        if (!e.IsSequence() || int(e.size()) != size)
+          c.fail(k + ".entries", std::to_string(size) + " names expected, found " + std::to_string(e.IsSequence() ? e.size() : 0));
+        for (size_t i = 0; i < e.size(); ++i) entries->push_back(e[i].as<std::string>());
+      }
+    };
+    for (const auto& kv : lb) {
+      const std::string k = kv.first.as<std::string>();
+      if (k != "state" && k != "disturbance" && k != "fault") c.fail("labels." + k, "unknown key (state, disturbance, fault)");
+    }
+    block("state", p.nx(), &pf.labels.state_block, &pf.labels.state);
+    block("disturbance", p.nw(), &pf.labels.disturbance_block, &pf.labels.disturbance);
+    block("fault", p.nf(), &pf.labels.fault_block, &pf.labels.fault);
   }
   try {
     o.validate();

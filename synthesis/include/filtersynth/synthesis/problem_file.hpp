@@ -25,6 +25,28 @@ using VectorFunction = std::function<Vector(const Vector&)>;
 VectorFunction compile_vector_function(const std::vector<std::string>& entries, int n,
                                        const std::map<std::string, double>& symbols);
 
+/// One expression of the nonlinearity language translated to C++17, for the code generator.
+struct CppExpression {
+  /// In the template parameter `Scalar` and an array `x` (x1 is x[0]); numbers are written
+  /// `Scalar(...)` with 17 significant digits, functions as std::sin etc., integer powers as
+  /// `power(base, k)` (defined by the generated class), other powers as std::pow.
+  std::string code;
+  bool constant = true;  ///< No variable occurs (sub-expressions without variables are folded).
+  double value = 0.0;    ///< The value when constant.
+};
+/// @throws std::invalid_argument as evaluate_expression, and on a variable outside x1..xn.
+/// `Scalar(<v with 17 significant digits>)`: a C++ literal that round-trips a double and never
+/// promotes a float Scalar to double.
+std::string cpp_scalar_literal(double v);
+CppExpression expression_to_cpp(const std::string& text, int n, const std::map<std::string, double>& symbols);
+
+/// Names for the filter state blocks [x^; w^; wf^], used by the code generator's accessors.
+/// Empty entry lists mean "no per-entry accessors".
+struct StateLabels {
+  std::string state_block = "plant_state", disturbance_block = "disturbance", fault_block = "fault";
+  std::vector<std::string> state, disturbance, fault;
+};
+
 /// Everything a problem file describes.
 struct ProblemFile {
   std::string path;
@@ -36,6 +58,7 @@ struct ProblemFile {
   std::vector<std::string> g_text, h_text;
   Vector region_lower, region_upper;
   VectorFunction g, h;
+  StateLabels labels;  ///< From the optional `labels` key.
 };
 
 /// Reads and validates a problem file. @throws std::invalid_argument with the file name and the

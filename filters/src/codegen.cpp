@@ -1,0 +1,495 @@
+#include "filtersynth/filters/codegen.hpp"
+
+#include "filtersynth/filters/adft_filter.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cctype>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace filtersynth::filters {
+namespace {
+
+using Eigen::MatrixXd;
+
+const std::set<std::string>& cpp_keywords() {
+  static const std::set<std::string> k = {
+      "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case", "catch", "char",
+      "char8_t", "char16_t", "char32_t", "class", "compl", "concept", "const", "consteval", "constexpr", "constinit",
+      "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype", "default", "delete", "do", "double",
+      "dynamic_cast", "else", "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if",
+      "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or",
+      "or_eq", "private", "protected", "public", "register", "reinterpret_cast", "requires", "return", "short", "signed",
+      "sizeof", "static", "static_assert", "static_cast", "struct", "switch", "template", "this", "thread_local", "throw",
+      "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using", "virtual", "void", "volatile",
+      "wchar_t", "while", "xor", "xor_eq", "std", "Scalar"};
+  return k;
+}
+
+std::string number(double v) { return synthesis::cpp_scalar_literal(v); }
+
+// A row-major constant array, one matrix row per line.
+void emit_array(std::ostream& o, const std::string& doc, const std::string& name, const MatrixXd& M, const std::string& size) {
+  o << "  /// " << doc << "\n";
+  o << "  static constexpr std::array<Scalar, " << size << "> " << name << "{{";
+  if (M.size() == 0) {
+    o << "}};\n";
+    return;
+  }
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    o << "\n      ";
+    for (Eigen::Index c = 0; c < M.cols(); ++c) {
+      const bool last = r + 1 == M.rows() && c + 1 == M.cols();
+      o << number(M(r, c)) << (last ? "" : c + 1 == M.cols() ? "," : ", ");
+    }
+  }
+  o << "}};\n";
+}
+
+void check_finite(const MatrixXd& M, const char* name) {
+  if (!M.allFinite()) throw std::invalid_argument(std::string("codegen: ") + name + " contains NaN or Inf");
+}
+
+// One nonlinear term of u = [y; g(x^); h(x^)] that can change the state: its column of G (or H)
+// is not zero and its expression is not identically 0.
+struct Term {
+  std::string name;  // "g3", "h1"
+  Eigen::Index column;  // in the full Gc = [Lbar, Gbar, -Lbar H]
+  std::string code;
+};
+
+std::vector<Term> active_terms(const CodegenInput& in) {
+  const synthesis::Plant& p = in.plant;
+  const int nx = p.nx();
+  std::vector<Term> terms;
+  auto scan = [&](const std::vector<std::string>& texts, const MatrixXd& Map, char which, Eigen::Index offset) {
+    if (Eigen::Index(texts.size()) != Map.cols())
+      throw std::invalid_argument(std::string("codegen: nonlinearity '") + which + "' has " + std::to_string(texts.size()) +
+                                  " expressions, " + std::to_string(Map.cols()) + " expected (the columns of " +
+                                  (which == 'g' ? "G" : "H") + ")");
+    for (size_t j = 0; j < texts.size(); ++j) {
+      const std::string name = std::string(1, which) + std::to_string(j + 1);
+      synthesis::CppExpression e;
+      try {
+        e = synthesis::expression_to_cpp(texts[j], nx, in.constants);
+      } catch (const std::invalid_argument& err) {
+        throw std::invalid_argument("codegen: nonlinearity " + name + ": " + err.what());
+      }
+      if (e.constant && !std::isfinite(e.value)) throw std::invalid_argument("codegen: nonlinearity " + name + " is not finite");
+      const bool column_zero = Map.col(Eigen::Index(j)).cwiseAbs().maxCoeff() == 0.0;
+      if (column_zero || (e.constant && e.value == 0.0)) continue;
+      terms.push_back({name, offset + Eigen::Index(j), e.code});
+    }
+  };
+  scan(in.g, p.G, 'g', p.p());
+  scan(in.h, p.H, 'h', p.p() + p.G.cols());
+  return terms;
+}
+
+// The columns of a matrix over u = [y; g; h] that the generated class keeps: y, then the active terms.
+MatrixXd keep_columns(const MatrixXd& full, int p, const std::vector<Term>& terms) {
+  MatrixXd out(full.rows(), p + Eigen::Index(terms.size()));
+  out.leftCols(p) = full.leftCols(p);
+  for (size_t k = 0; k < terms.size(); ++k) out.col(p + Eigen::Index(k)) = full.col(terms[k].column);
+  return out;
+}
+
+void check_name(const std::string& name, const std::string& what) {
+  if (!is_cpp_identifier(name))
+    throw std::invalid_argument("codegen: " + what + " '" + name + "' is not a C++ identifier (letters, digits, '_', not starting with a digit, not a keyword or reserved)");
+}
+
+std::vector<std::string> split_namespace(const std::string& ns) {
+  std::vector<std::string> parts;
+  if (ns.empty()) return parts;
+  size_t b = 0;
+  for (;;) {
+    const size_t e = ns.find("::", b);
+    parts.push_back(ns.substr(b, e == std::string::npos ? std::string::npos : e - b));
+    if (e == std::string::npos) break;
+    b = e + 2;
+  }
+  for (const auto& part : parts) check_name(part, "namespace component of '" + ns + "'");
+  return parts;
+}
+
+// The fixed part of the class: constructor, step, the discretisation for a step other than the
+// nominal one, the helpers. Written once here; only sizes and constants vary between plants.
+const char* kBody = R"(
+  /// Starts from the zero state (no misalignment, no sensor error, no fault).
+  constexpr @CLASS@() noexcept = default;
+
+  /// Restarts from the filter state x0 = [x^; w^; wf^].
+  void reset(const std::array<Scalar, kStates>& x0) noexcept {
+    for (std::size_t i = 0; i < kStates; ++i) z_[i] = x0[i] * kInverseStateScale[i];
+    x_stale_ = true;
+  }
+
+  /// Advances the estimate by dt seconds with the measurement y sampled at the start of the step
+  /// (zero-order hold): s <- Phi s + Gamma [y; g(x^); h(x^)] (the integration rule above). A step
+  /// with dt <= 0, a non-finite dt or a non-finite y is skipped and counted in rejected_steps().
+  /// A dt other than the last one recomputes Phi and Gamma (about (kStates)^3 * 20 operations).
+  void step(const std::array<Scalar, kOutputs>& y, Scalar dt) noexcept {
+    if (!(dt > Scalar(0)) || !std::isfinite(dt)) {
+      ++rejected_steps_;
+      return;
+    }
+    for (std::size_t i = 0; i < kOutputs; ++i) {
+      if (!std::isfinite(y[i])) {
+        ++rejected_steps_;
+        return;
+      }
+    }
+    if (dt != dt_) discretise(dt);
+    std::array<Scalar, kInputs> v{};
+    for (std::size_t i = 0; i < kOutputs; ++i) v[i] = y[i];
+    nonlinear_terms(z_, v);
+@UPDATE@    z_ = next;
+    x_stale_ = true;
+  }
+
+  /// The filter state [x^; w^; wf^] (the plant's units), refreshed from z on demand.
+  const std::array<Scalar, kStates>& state() const noexcept {
+    if (x_stale_) {
+      for (std::size_t i = 0; i < kStates; ++i) x_[i] = z_[i] * kStateScale[i];
+      x_stale_ = false;
+    }
+    return x_;
+  }
+
+  /// y^ = C x^ + H h(x^) + D w^ + Df wf^ at the current state (eq. (21)).
+  std::array<Scalar, kOutputs> predicted_output() const noexcept {
+    std::array<Scalar, kInputs> u{};
+    nonlinear_terms(z_, u);
+    const std::array<Scalar, kStates>& s = state();
+    std::array<Scalar, kOutputs> out{};
+    for (std::size_t i = 0; i < kOutputs; ++i) {
+      Scalar acc = Scalar(0);
+      for (std::size_t j = 0; j < kStates; ++j) acc += kCbar[i * kStates + j] * s[j];
+      for (std::size_t j = 0; j < kInputs; ++j) acc += kHu[i * kInputs + j] * u[j];
+      out[i] = acc;
+    }
+    return out;
+  }
+
+  /// The innovation y - y^ (the residual a fault monitor watches).
+  std::array<Scalar, kOutputs> residual(const std::array<Scalar, kOutputs>& y) const noexcept {
+    std::array<Scalar, kOutputs> r = predicted_output();
+    for (std::size_t i = 0; i < kOutputs; ++i) r[i] = y[i] - r[i];
+    return r;
+  }
+
+  /// Steps skipped because dt or y was not usable.
+  std::size_t rejected_steps() const noexcept { return rejected_steps_; }
+
+  /// The step length Phi and Gamma currently correspond to, s.
+  Scalar discretisation_dt() const noexcept { return dt_; }
+)";
+
+const char* kPrivate = R"(
+ private:
+  static constexpr Scalar power(Scalar base, int k) noexcept {
+    Scalar r = Scalar(1);
+    for (int i = 0; i < (k < 0 ? -k : k); ++i) r *= base;
+    return k < 0 ? Scalar(1) / r : r;
+  }
+
+  // c = a (n x k) b (k x m), row-major.
+  static void multiply(const Scalar* a, const Scalar* b, Scalar* c, std::size_t n, std::size_t k, std::size_t m) noexcept {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < m; ++j) {
+        Scalar acc = Scalar(0);
+        for (std::size_t l = 0; l < k; ++l) acc += a[i * k + l] * b[l * m + j];
+        c[i * m + j] = acc;
+      }
+    }
+  }
+
+  // Phi = exp(M dt) and Gamma = psi(M dt) Gc dt with psi(X) = sum_k X^k / (k+1)!: the Van Loan
+  // exponential exp([M Gc; 0 0] dt) = [Phi Gamma; 0 I] by scaling and squaring. The scaled
+  // X = M dt / 2^s has ||X||_inf <= 1/2, where the degree-13 Taylor polynomial of psi is exact to
+  // 2e-16; each squaring maps (Phi, Gamma) to (Phi^2, Phi Gamma + Gamma).
+  void discretise(Scalar dt) noexcept {
+    constexpr std::size_t n = kStates, m = kInputs;
+    Scalar norm = Scalar(0);
+    for (std::size_t i = 0; i < n; ++i) {
+      Scalar row = Scalar(0);
+      for (std::size_t j = 0; j < n; ++j) row += std::abs(kM[i * n + j]);
+      norm = row > norm ? row : norm;
+    }
+    Scalar h = dt;
+    norm *= dt;
+    int squarings = 0;
+    while (norm > Scalar(0.5) && squarings < 1000) {
+      norm *= Scalar(0.5);
+      h *= Scalar(0.5);
+      ++squarings;
+    }
+    constexpr int kDegree = 13;
+    Scalar coef[kDegree + 1];  // 1 / (k+1)!
+    Scalar factorial = Scalar(1);
+    for (int k = 0; k <= kDegree; ++k) {
+      factorial *= static_cast<Scalar>(k + 1);
+      coef[k] = Scalar(1) / factorial;
+    }
+    std::array<Scalar, n * n> x{}, psi{}, tmp{};
+    for (std::size_t k = 0; k < n * n; ++k) x[k] = kM[k] * h;
+    for (std::size_t i = 0; i < n; ++i) psi[i * n + i] = coef[kDegree];
+    for (int k = kDegree - 1; k >= 0; --k) {
+      multiply(x.data(), psi.data(), tmp.data(), n, n, n);
+      for (std::size_t i = 0; i < n; ++i) tmp[i * n + i] += coef[k];
+      psi = tmp;
+    }
+    std::array<Scalar, n * n> phi{};
+    multiply(x.data(), psi.data(), phi.data(), n, n, n);
+    for (std::size_t i = 0; i < n; ++i) phi[i * n + i] += Scalar(1);
+    std::array<Scalar, n * m> gamma{}, gs{}, g2{};
+    for (std::size_t k = 0; k < n * m; ++k) gs[k] = kGc[k] * h;
+    multiply(psi.data(), gs.data(), gamma.data(), n, n, m);
+    for (int s = 0; s < squarings; ++s) {
+      multiply(phi.data(), gamma.data(), g2.data(), n, n, m);
+      for (std::size_t k = 0; k < n * m; ++k) gamma[k] += g2[k];
+      multiply(phi.data(), phi.data(), tmp.data(), n, n, n);
+      phi = tmp;
+    }
+    phi_z_ = internal_phi(phi);
+    gamma_z_ = internal_gamma(gamma);
+    dt_ = dt;
+  }
+
+  // In single precision an internal coefficient below 2^-100 is set to 0: against z of order 1 it
+  // is 2^-76 below float resolution, and its products would be subnormal (slow on most CPUs).
+  static constexpr Scalar flush(Scalar c) noexcept {
+    return sizeof(Scalar) < sizeof(double) && (c < Scalar(0) ? -c : c) < Scalar(7.8886090522101181e-31) ? Scalar(0) : c;
+  }
+
+  // Phi, Gamma (row-major, physical units) in the internal coordinates z = s / kStateScale, stored
+  // column by column.
+  static constexpr std::array<Scalar, kStates * kStates> internal_phi(const std::array<Scalar, kStates * kStates>& phi) noexcept {
+    std::array<Scalar, kStates * kStates> t{};
+    for (std::size_t i = 0; i < kStates; ++i)
+      for (std::size_t j = 0; j < kStates; ++j) t[j * kStates + i] = flush(phi[i * kStates + j] * kInverseStateScale[i] * kStateScale[j]);
+    return t;
+  }
+  static constexpr std::array<Scalar, kStates * kInputs> internal_gamma(const std::array<Scalar, kStates * kInputs>& gamma) noexcept {
+    std::array<Scalar, kStates * kInputs> t{};
+    for (std::size_t i = 0; i < kStates; ++i)
+      for (std::size_t j = 0; j < kInputs; ++j) t[j * kStates + i] = flush(gamma[i * kInputs + j] * kInverseStateScale[i]);
+    return t;
+  }
+)";
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (size_t i = s.find(from); i != std::string::npos; i = s.find(from, i + to.size())) s.replace(i, from.size(), to);
+  return s;
+}
+
+}  // namespace
+
+bool is_cpp_identifier(const std::string& name) {
+  if (name.empty()) return false;
+  if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  if (name.find("__") != std::string::npos) return false;
+  if (name[0] == '_' && name.size() > 1 && std::isupper(static_cast<unsigned char>(name[1]))) return false;
+  return cpp_keywords().count(name) == 0;
+}
+
+std::string generate_filter_header(const CodegenInput& in, const CodegenOptions& opt) {
+  check_name(opt.class_name, "class name");
+  const std::vector<std::string> ns = split_namespace(opt.name_space);
+  if (!(opt.nominal_dt > 0.0) || !std::isfinite(opt.nominal_dt))
+    throw std::invalid_argument("codegen: the nominal step must be a finite number > 0 s, found " + std::to_string(opt.nominal_dt));
+  const synthesis::Plant& p = in.plant;
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("codegen: plant: ") + e.what());
+  }
+  for (auto [M, name] : {std::pair{&p.A, "A"}, {&p.G, "G"}, {&p.B, "B"}, {&p.C, "C"}, {&p.H, "H"}, {&p.D, "D"}, {&p.W, "W"},
+                         {&p.Bf, "Bf"}, {&p.Df, "Df"}, {&in.Lbar, "Lbar"}})
+    check_finite(*M, name);
+  const int nx = p.nx(), nw = p.nw(), nf = p.nf(), N = p.n_aug(), ny = p.p();
+  if ((in.state_scale.size() && in.state_scale.size() != N) || (in.output_scale.size() && in.output_scale.size() != ny))
+    throw std::invalid_argument("codegen: units must have " + std::to_string(N) + " state and " + std::to_string(ny) +
+                                " output entries, found " + std::to_string(in.state_scale.size()) + " and " +
+                                std::to_string(in.output_scale.size()));
+  for (const Eigen::VectorXd* v : std::initializer_list<const Eigen::VectorXd*>{&in.state_scale, &in.output_scale})
+    if (v->size() && (!(v->array() > 0.0).all() || !v->allFinite()))
+      throw std::invalid_argument("codegen: units must be finite and > 0");
+  AdftContinuous cont;
+  try {
+    cont = adft_continuous(p, in.Lbar);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("codegen: ") + e.what());
+  }
+  const std::vector<Term> terms = active_terms(in);
+  const AdftDiscretisation disc = discretise(cont, opt.nominal_dt);
+  const int m = ny + int(terms.size());
+  const synthesis::AugmentedSystem sys = synthesis::augment(p);
+  MatrixXd Hu = MatrixXd::Zero(ny, m);  // y^ = Cbar s + Hu u: the active h terms through H
+  for (size_t k = 0; k < terms.size(); ++k)
+    if (terms[k].name[0] == 'h') Hu.col(ny + Eigen::Index(k)) = p.H.col(terms[k].column - ny - p.G.cols());
+
+  // Accessor names: the blocks always under their generic names, plus the problem's labels.
+  const synthesis::StateLabels& lb = in.labels;
+  struct Block {
+    std::string name;
+    int offset, size;
+    const std::vector<std::string>* entries;
+    const char* what;
+  };
+  std::vector<Block> blocks = {{lb.state_block, 0, nx, &lb.state, "plant state x^"},
+                               {lb.disturbance_block, nx, nw, &lb.disturbance, "disturbance (sensor error) estimate w^"},
+                               {lb.fault_block, nx + nw, nf, &lb.fault, "fault estimate wf^"}};
+  const std::vector<std::string> generic = {"plant_state", "disturbance", "fault"};
+  std::set<std::string> used = {"reset", "step", "state", "predicted_output", "residual", "rejected_steps", "discretisation_dt",
+                                "power", "multiply", "discretise", "nonlinear_terms", "internal_phi", "internal_gamma", "flush", "x_", "z_", "phi_z_", "gamma_z_", "dt_",
+                                "rejected_steps_", "x_stale_", "x", "s", "u", "v", "z", "y", "dt", "out", "r", opt.class_name};
+  for (const auto& g : generic) used.insert(g);
+  auto claim = [&](const std::string& name, const std::string& what) {
+    check_name(name, what);
+    if (name.rfind('k', 0) == 0 && name.size() > 1 && std::isupper(static_cast<unsigned char>(name[1])))
+      throw std::invalid_argument("codegen: " + what + " '" + name + "' looks like a class constant (kName); choose another");
+    if (!used.insert(name).second) throw std::invalid_argument("codegen: " + what + " '" + name + "' is used twice or clashes with the class API");
+  };
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    if (blocks[b].name != generic[b]) claim(blocks[b].name, std::string("label of the ") + blocks[b].what);
+    if (!blocks[b].entries->empty() && int(blocks[b].entries->size()) != blocks[b].size)
+      throw std::invalid_argument("codegen: labels of the " + std::string(blocks[b].what) + ": " + std::to_string(blocks[b].size) +
+                                  " names expected, found " + std::to_string(blocks[b].entries->size()));
+    for (const auto& e : *blocks[b].entries) claim(e, std::string("label in the ") + blocks[b].what);
+  }
+
+  double largest = 0.0;
+  for (const MatrixXd* M : std::initializer_list<const MatrixXd*>{&in.Lbar, &cont.M, &cont.Gc, &disc.Phi, &disc.Gamma}) largest = std::max(largest, M->cwiseAbs().maxCoeff());
+
+  std::ostringstream o;
+  o << "// " << opt.class_name << ".hpp: an anti-disturbance fault-tolerant filter (eq. (21) of Cao, Guo & Chen) generated by\n"
+    << "// filtersynth " << opt.generator_version << " (`filtersynth codegen`). Do not edit: regenerate from the result JSON.\n//\n";
+  for (const auto& line : in.provenance) o << "// " << line << "\n";
+  o << "//\n// Dimensions: " << nx << " plant states, " << nw << " disturbance states, " << nf << " fault state" << (nf == 1 ? "" : "s") << ", " << ny
+    << " outputs; " << terms.size() << " nonlinear terms";
+  if (!terms.empty()) {
+    o << " (";
+    for (size_t k = 0; k < terms.size(); ++k) o << (k ? ", " : "") << terms[k].name;
+    o << ")";
+  }
+  char dt_text[40];
+  std::snprintf(dt_text, sizeof dt_text, "%.17g", opt.nominal_dt);
+  o << ".\n// Nominal step " << dt_text << " s (Phi, Gamma precomputed; another dt recomputes them).\n";
+  o << "// Self-contained: no heap allocation, no exceptions, no RTTI, no I/O; C++17.\n";
+  o << "#pragma once\n\n#include <array>\n#include <cmath>\n#include <cstddef>\n\n";
+  for (const auto& part : ns) o << "namespace " << part << " {\n";
+  if (!ns.empty()) o << "\n";
+  o << "/// The filter (21): with s = [x^; w^; wf^] and u = [y; g(x^); h(x^)],\n"
+    << "///   s' = M s + Gc u,   M = Abar - Lbar Cbar,   Gc = [Lbar, Gbar, -Lbar H],   Lbar = P2^-1 R1 (Theorem 1).\n"
+    << "/// Integration rule (the runtime filtersynth::filters::AdftFilter's): over each step y and the\n"
+    << "/// nonlinear terms are held and the linear part is exact, s_{k+1} = Phi s_k + Gamma u_k with\n"
+    << "/// [Phi Gamma; 0 I] = exp([M Gc; 0 0] dt) (exponential Euler). u keeps only the terms that can\n"
+    << "/// change s (a nonzero column of G or H and an expression not identically zero).\n"
+    << "/// Scalar = float runs the same rule in single precision (docs/codegen.md gives the measured error).\n"
+    << "/// Internally it runs in z = s / kStateScale (powers of two: exact in double, and no subnormal\n"
+    << "/// float arithmetic on small states). An instance is not thread-safe; it holds\n"
+    << "/// kStates * (kStates + kInputs + 2) + 1 Scalars and uses about 7 kStates^2 on the stack when dt changes.\n"
+    << "template <typename Scalar = double>\n"
+    << "class " << opt.class_name << " {\n public:\n";
+  if (largest > 3.0e38)
+    o << "  static_assert(sizeof(Scalar) >= sizeof(double), \"a constant of this filter exceeds the float range\");\n";
+  o << "  /// Size of the filter state [x^; w^; wf^].\n  static constexpr std::size_t kStates = " << N << ";\n"
+    << "  /// Size of the measurement y.\n  static constexpr std::size_t kOutputs = " << ny << ";\n"
+    << "  /// Sizes of the blocks x^, w^, wf^.\n  static constexpr std::size_t kPlantStates = " << nx
+    << ", kDisturbances = " << nw << ", kFaults = " << nf << ";\n"
+    << "  /// Size of u = [y; active nonlinear terms].\n  static constexpr std::size_t kInputs = " << m << ";\n"
+    << "  /// The step Phi and Gamma below belong to, s.\n  static constexpr Scalar kNominalDt = " << number(opt.nominal_dt) << ";\n";
+  emit_array(o, "Lbar = [L; K1; K2] = P2^-1 R1 (Theorem 1), kStates x kOutputs, row-major.", "kLbar", in.Lbar, "kStates * kOutputs");
+  emit_array(o, "M = Abar - Lbar Cbar (1/s), kStates x kStates.", "kM", cont.M, "kStates * kStates");
+  emit_array(o, "Gc: the columns of [Lbar, Gbar, -Lbar H] for u, kStates x kInputs.", "kGc", keep_columns(cont.Gc, ny, terms),
+             "kStates * kInputs");
+  emit_array(o, "Cbar = [C, D, Df], kOutputs x kStates.", "kCbar", sys.Cbar, "kOutputs * kStates");
+  emit_array(o, "y^ = Cbar s + Hu u: the columns of H for u, kOutputs x kInputs.", "kHu", Hu, "kOutputs * kInputs");
+  emit_array(o, "Phi = exp(M kNominalDt), kStates x kStates.", "kPhi", disc.Phi, "kStates * kStates");
+  emit_array(o, "Gamma = (int_0^kNominalDt exp(M t) dt) Gc, kStates x kInputs.", "kGamma", keep_columns(disc.Gamma, ny, terms),
+             "kStates * kInputs");
+  auto power_of_two = [](double scale) { return std::ldexp(1.0, std::max(-60, std::min(60, int(std::lround(std::log2(scale)))))); };
+  MatrixXd Ss(N, 1);
+  for (int i = 0; i < N; ++i) Ss(i, 0) = in.state_scale.size() ? power_of_two(in.state_scale[i]) : 1.0;
+  emit_array(o, "Powers of two nearest the problem's state units: the class runs in z = s / kStateScale.", "kStateScale",
+             Ss.transpose(), "kStates");
+  emit_array(o, "1 / kStateScale.", "kInverseStateScale", Ss.cwiseInverse().transpose(), "kStates");
+  // z <- Phi_z z + Gamma_z v. Small filters get straight-line code (fast at -O2 as well as -O3: the
+  // loops below need the vectoriser); every sum runs in the same order either way.
+  std::ostringstream update;
+  if (N * (N + m) <= 2048) {
+    update << "    // z <- Phi_z z + Gamma_z v, unrolled.\n    std::array<Scalar, kStates> next;\n";
+    for (int i = 0; i < N; ++i) {
+      update << "    next[" << i << "] =";
+      for (int j = 0; j < N; ++j) update << (j ? " +" : "") << " phi_z_[" << j * N + i << "] * z_[" << j << "]";
+      for (int j = 0; j < m; ++j) update << " + gamma_z_[" << j * N + i << "] * v[" << j << "]";
+      update << ";\n";
+    }
+  } else {
+    update << "    // z <- Phi_z z + Gamma_z v, column by column (contiguous inner loops).\n"
+           << "    std::array<Scalar, kStates> next{};\n"
+           << "    for (std::size_t j = 0; j < kStates; ++j)\n"
+           << "      for (std::size_t i = 0; i < kStates; ++i) next[i] += phi_z_[j * kStates + i] * z_[j];\n"
+           << "    for (std::size_t j = 0; j < kInputs; ++j)\n"
+           << "      for (std::size_t i = 0; i < kStates; ++i) next[i] += gamma_z_[j * kStates + i] * v[j];\n";
+  }
+  o << replace_all(replace_all(kBody, "@CLASS@", opt.class_name), "@UPDATE@", update.str());
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const Block& bl = blocks[b];
+    std::vector<std::string> names = {generic[b]};
+    if (bl.name != generic[b]) names.push_back(bl.name);
+    for (const auto& name : names) {
+      if (name != generic[b]) {
+        o << "  /// Same as " << generic[b] << "(), under the problem file's label.\n"
+          << "  std::array<Scalar, " << bl.size << "> " << name << "() const noexcept { return " << generic[b] << "(); }\n";
+        continue;
+      }
+      o << "\n  /// The " << bl.what;
+      if (bl.size == 0) {
+        o << " (empty: this plant has none).\n  std::array<Scalar, 0> " << name << "() const noexcept { return {}; }\n";
+        continue;
+      }
+      o << " (state entries " << bl.offset << ".." << bl.offset + bl.size - 1 << ").\n"
+        << "  std::array<Scalar, " << bl.size << "> " << name << "() const noexcept {\n"
+        << "    std::array<Scalar, " << bl.size << "> out{};\n"
+        << "    for (std::size_t i = 0; i < out.size(); ++i) out[i] = state()[" << bl.offset << " + i];\n"
+        << "    return out;\n  }\n";
+    }
+    for (size_t i = 0; i < bl.entries->size(); ++i)
+      o << "  /// State entry " << bl.offset + int(i) << " (" << bl.what << ").\n"
+        << "  Scalar " << (*bl.entries)[i] << "() const noexcept { return state()[" << bl.offset + int(i) << "]; }\n";
+  }
+  o << kPrivate;
+  o << "\n  // u[kOutputs..] = the active nonlinear terms at x^ = the first kPlantStates entries of z * kStateScale.\n"
+    << "  static void nonlinear_terms(const std::array<Scalar, kStates>& z, std::array<Scalar, kInputs>& u) noexcept {\n";
+  if (terms.empty()) {
+    o << "    static_cast<void>(z);\n    static_cast<void>(u);\n";
+  } else {
+    o << "    std::array<Scalar, kPlantStates> x{};\n"
+      << "    for (std::size_t i = 0; i < kPlantStates; ++i) x[i] = z[i] * kStateScale[i];\n"
+      << "    static_cast<void>(x);  // unused when every term is constant\n";
+    for (size_t k = 0; k < terms.size(); ++k)
+      o << "    u[" << ny + int(k) << "] = " << terms[k].code << ";  // " << terms[k].name << "\n";
+  }
+  o << "  }\n\n"
+    << "  std::array<Scalar, kStates> z_{};  // s / kStateScale\n"
+    << "  mutable std::array<Scalar, kStates> x_{};  // s, physical units, valid unless x_stale_\n"
+    << "  mutable bool x_stale_ = false;\n"
+    << "  std::array<Scalar, kStates * kStates> phi_z_ = internal_phi(kPhi);\n"
+    << "  std::array<Scalar, kStates * kInputs> gamma_z_ = internal_gamma(kGamma);\n"
+    << "  Scalar dt_ = kNominalDt;\n"
+    << "  std::size_t rejected_steps_ = 0;\n"
+    << "};\n";
+  if (!ns.empty()) o << "\n";
+  for (auto it = ns.rbegin(); it != ns.rend(); ++it) o << "}  // namespace " << *it << "\n";
+  return o.str();
+}
+
+}  // namespace filtersynth::filters
