@@ -37,3 +37,75 @@ filtersynth_test(ins_design_test SLOW LIBS filtersynth_ins_experiment)
 filtersynth_test(search_test SLOW)
 filtersynth_test(problem_file_test LIBS filtersynth::models)
 target_compile_definitions(problem_file_test PRIVATE FILTERSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# ---------- Generated filters (issue #5). The INS header comes from examples/ (synth + codegen of
+# paper.yaml); three random plants are written by make_random_problem, synthesised and generated
+# here by the real command line. Each header is compiled in its own translation unit with the
+# strict flags below, in float and in double, and run back to back with the runtime filter.
+set(gen ${FILTERSYNTH_GENERATED_DIR})
+add_executable(make_random_problem codegen/make_random_problem.cpp)
+set(random_headers)
+foreach(pair "random1;1" "random2;5" "random3;6")
+  list(GET pair 0 name)
+  list(GET pair 1 seed)
+  add_custom_command(OUTPUT ${gen}/${name}.yaml
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}/gen
+    COMMAND make_random_problem ${seed} ${gen}/${name}.yaml
+    DEPENDS make_random_problem VERBATIM)
+  add_custom_command(OUTPUT ${gen}/${name}.json
+    COMMAND filtersynth synth ${gen}/${name}.yaml --json ${gen}/${name}.json
+    DEPENDS filtersynth ${gen}/${name}.yaml COMMENT "Theorem 1 for the random plant ${name} (seed ${seed})" VERBATIM)
+  add_custom_command(OUTPUT ${gen}/gen/${name}_filter.hpp
+    COMMAND filtersynth codegen ${gen}/${name}.json --class ${name}_filter --namespace gen::random --out ${gen}/gen
+    DEPENDS filtersynth ${gen}/${name}.json VERBATIM)
+  list(APPEND random_headers ${gen}/gen/${name}_filter.hpp)
+endforeach()
+add_custom_target(random_generated_filters DEPENDS ${random_headers})
+
+set(strict_flags -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion -Werror)
+add_library(codegen_harnesses OBJECT)
+foreach(name ins random1 random2 random3)
+  if(name STREQUAL "ins")
+    set(header nav/InsAdftFilter.hpp)
+    set(cls nav::InsAdftFilter)
+  else()
+    set(header gen/${name}_filter.hpp)
+    set(cls gen::random::${name}_filter)
+  endif()
+  foreach(scalar double float)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/harness_${name}_${scalar}.cpp)
+    # One copy of the harness per class and Scalar: the defines differ, the source is the same.
+    configure_file(codegen/strict_harness.cpp ${src} COPYONLY)
+    target_sources(codegen_harnesses PRIVATE ${src})
+    set(defs "FS_HEADER=\"${header}\"" "FS_CLASS=${cls}" "FS_SCALAR=${scalar}" "FS_ENTRY=${name}_${scalar}"
+             "FS_NAME=\"${name}<${scalar}>\"")
+    if(name STREQUAL "ins")
+      list(APPEND defs FS_INS_LABELS)
+    endif()
+    set_source_files_properties(${src} PROPERTIES COMPILE_DEFINITIONS "${defs}"
+      OBJECT_DEPENDS "${gen}/${header}")
+  endforeach()
+endforeach()
+target_include_directories(codegen_harnesses PRIVATE ${gen} ${CMAKE_CURRENT_SOURCE_DIR}/codegen)
+set_target_properties(codegen_harnesses PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(codegen_harnesses PRIVATE ${strict_flags})
+if(FILTERSYNTH_SANITIZE)
+  target_compile_options(codegen_harnesses PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+endif()
+add_dependencies(codegen_harnesses ins_generated_filter random_generated_filters)
+
+file(SHA256 ${PROJECT_SOURCE_DIR}/examples/ins_alignment/paper.yaml paper_yaml_sha256)
+filtersynth_test(codegen_test LIBS codegen_harnesses filtersynth_ins_experiment filtersynth_cli_lib)
+target_include_directories(codegen_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/codegen)
+target_compile_definitions(codegen_test PRIVATE
+  FS_GENERATED_DIR="${gen}" FS_CLI_PATH="$<TARGET_FILE:filtersynth>"
+  FS_INS_SIMULATE="$<TARGET_FILE:ins_simulate>" FS_DEPLOY="$<TARGET_FILE:deploy>"
+  FS_PAPER_SHA256="${paper_yaml_sha256}")
+add_dependencies(codegen_test filtersynth ins_simulate deploy)
+
+# Zero allocations during step(): global operator new (and, outside the sanitizer build, malloc)
+# replaced by counting versions, in an executable of its own.
+filtersynth_test(codegen_alloc_test LIBS codegen_harnesses filtersynth_ins_experiment filtersynth_cli_lib)
+target_sources(codegen_alloc_test PRIVATE codegen/allocation_counter.cpp)
+target_include_directories(codegen_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/codegen)
+target_compile_definitions(codegen_alloc_test PRIVATE FS_GENERATED_DIR="${gen}")

@@ -33,7 +33,7 @@ std::string matrix(const std::vector<std::vector<double>>& m) {
 }
 
 std::vector<std::vector<double>> random(int rows, int cols, double a, double b) {
-  std::vector<std::vector<double>> m(size_t(rows), std::vector<double>(size_t(cols)));
+  std::vector<std::vector<double>> m(static_cast<size_t>(rows), std::vector<double>(static_cast<size_t>(cols)));
   for (auto& row : m)
     for (auto& v : row) v = uniform(a, b);
   return m;
