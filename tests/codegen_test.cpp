@@ -19,6 +19,7 @@
 #include "filtersynth/models/ins_simulator.hpp"
 
 #include <gtest/gtest.h>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
 #include <filesystem>
@@ -139,22 +140,71 @@ TEST(GeneratedInsFilter, DoubleMatchesRuntimeFilterOnEveryPaperScenario) {
   }
 }
 
-// The float bound (docs/codegen.md): every state within 1e-3 of its range over the run, plus 1e-7
-// absolute for the angles (rad), i.e. far below the filter's estimation error (1e-4 rad).
+// The float bound (docs/codegen.md): each state within 3 % of its range over the run plus 1e-6 of
+// its unit (the problem's units block), and the angles within 2e-6 rad (level) and 1e-4 rad
+// (azimuth), against estimation errors of 3e-4 and 4e-3 rad. Float is limited by cond(Phi - I)
+// (about 4e5 at 100 Hz for a 3600 s time constant) times 6e-8, not by the arithmetic.
 TEST(GeneratedInsFilter, FloatStaysWithinTheDocumentedBound) {
   const json result = cli::read_json_file(generated("ins_result.json"));
+  const std::vector<double> unit = result.at("units").at("state").get<std::vector<double>>();
   const Harness h = codegen_harness::ins_float();
   for (const char* sc : kScenarios) {
     const Comparison c = compare(h, result, ins_signals(sc));
     EXPECT_EQ(c.rejected, 0u);
     double worst = 0.0;
+    size_t worst_state = 0;
     for (size_t i = 0; i < c.diff.size(); ++i) {
-      const double rel = c.diff[i] / c.range[i];
-      worst = std::max(worst, rel);
-      EXPECT_LE(c.diff[i], 1e-3 * c.range[i] + (i < 3 ? 1e-7 : 0.0)) << sc << " state " << i;
+      const double rel = c.diff[i] / (c.range[i] + 1e-6 * unit[i] / 0.03);
+      if (rel > worst) worst = rel, worst_state = i;
+      EXPECT_LE(c.diff[i], 0.03 * c.range[i] + 1e-6 * unit[i]) << sc << " state " << i;
     }
-    std::printf("%-10s float: angles max abs error %.2e %.2e %.2e rad; worst relative to range %.2e\n", sc, c.diff[0], c.diff[1],
-                c.diff[2], worst);
+    EXPECT_LE(c.diff[0], 2e-6) << sc;
+    EXPECT_LE(c.diff[1], 2e-6) << sc;
+    EXPECT_LE(c.diff[2], 1e-4) << sc;
+    std::printf("%-10s float: angles max abs error %.2e %.2e %.2e rad; worst state %zu at %.2e of its range\n", sc, c.diff[0],
+                c.diff[1], c.diff[2], worst_state, worst);
+  }
+}
+
+// An independent reference for the arithmetic: the exact discretisation in long double (Eigen's
+// Pade exponential of the unbalanced Van Loan matrix in long double) and the trajectory in long
+// double. Both double implementations must be within 1e-12 of it; at 0.02 s the class uses its
+// own exponential.
+TEST(GeneratedInsFilter, BothFiltersAgreeWithALongDoubleReference) {
+  const json result = cli::read_json_file(generated("ins_result.json"));
+  const cli::FilterData fd = cli::filter_data_from_result(result);
+  const filters::AdftContinuous c = filters::adft_continuous(fd.plant, fd.Lbar);
+  using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  using VectorL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  const Eigen::Index N = c.M.rows(), m = c.Gc.cols();
+  for (double dt : {0.01, 0.02}) {
+    MatrixL Z = MatrixL::Zero(N + m, N + m);
+    Z.topLeftCorner(N, N) = c.M.cast<long double>() * static_cast<long double>(dt);
+    Z.topRightCorner(N, m) = c.Gc.cast<long double>() * static_cast<long double>(dt);
+    const MatrixL E = Z.exp(), Phi = E.topLeftCorner(N, N), Gamma = E.topRightCorner(N, m);
+    Signals s = ins_signals("gyro_z");
+    for (double& d : s.dt) d = dt;
+    filters::AdftFilter runtime = runtime_filter(result);
+    const Harness h = codegen_harness::ins_double();
+    std::vector<double> out(s.steps() * 9);
+    h.run(nullptr, s.y.data(), s.dt.data(), s.steps(), out.data());
+    VectorL x = VectorL::Zero(N);
+    double err_runtime = 0.0, err_generated = 0.0;
+    for (size_t k = 0; k < s.steps(); ++k) {
+      const Eigen::Map<const Eigen::VectorXd> y(s.y.data() + 3 * k, 3);
+      const Eigen::VectorXd xd = x.cast<double>();
+      Eigen::VectorXd u(m);
+      u << y, fd.g(xd.head(3)), fd.h(xd.head(3));
+      x = Phi * x + Gamma * u.cast<long double>();
+      runtime.step(y, dt);
+      for (Eigen::Index i = 0; i < N; ++i) {
+        err_runtime = std::max(err_runtime, double(std::abs(runtime.state()[i] - x[i])));
+        err_generated = std::max(err_generated, double(std::abs(out[k * 9 + size_t(i)] - x[i])));
+      }
+    }
+    EXPECT_LE(err_runtime, 1e-12) << dt;
+    EXPECT_LE(err_generated, 1e-12) << dt;
+    std::printf("dt %.2f s: max |x - long-double reference|: runtime %.2e, generated %.2e\n", dt, err_runtime, err_generated);
   }
 }
 

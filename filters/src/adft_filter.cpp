@@ -23,14 +23,51 @@ AdftContinuous adft_continuous(const synthesis::Plant& plant, const Eigen::Matri
   return c;
 }
 
+namespace {
+
+// Powers of two d with D^-1 M D balanced (row and column norms of each off-diagonal part within a
+// factor of 2): the Parlett-Reinsch iteration of LAPACK's gebal, without permutations. A power-of-
+// two similarity is exact, and the exponential of a balanced matrix needs fewer squarings (the
+// filter's M mixes rad, rad/s and m/s^2, with entries from 1e-20 to 1e4).
+Eigen::VectorXd balancing(const Eigen::MatrixXd& M) {
+  const Eigen::Index n = M.rows();
+  Eigen::MatrixXd A = M;
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = A.col(i).cwiseAbs().sum() - std::abs(A(i, i)), r = A.row(i).cwiseAbs().sum() - std::abs(A(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      const double s = c + r;
+      double f = 1.0;
+      while (c < r / 2 && f < 1e150) f *= 2, c *= 4;
+      while (c >= r * 2 && f > 1e-150) f /= 2, c /= 4;
+      if ((c + r) / f < 0.95 * s) {
+        d[i] *= f, A.row(i) /= f, A.col(i) *= f;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return d;
+}
+
+}  // namespace
+
 AdftDiscretisation discretise(const AdftContinuous& c, double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("ADFT filter: step dt must be a finite number > 0 s, found " + std::to_string(dt));
   const Eigen::Index N = c.M.rows(), m = c.Gc.cols();
-  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(N + m, N + m);
-  Z.topLeftCorner(N, N) = c.M * dt;
-  Z.topRightCorner(N, m) = c.Gc * dt;
-  const Eigen::MatrixXd E = Z.exp();
-  return {dt, E.topLeftCorner(N, N), E.topRightCorner(N, m)};
+  // In long double (64-bit mantissa on x86-64), then rounded: the INS filter's slow modes turn an
+  // error of 1e-15 in Phi into 1e-12 rad along a 300 s run (docs/codegen.md).
+  using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const Eigen::VectorXd d = balancing(c.M);
+  const Eigen::VectorXd di = d.cwiseInverse();
+  MatrixL Z = MatrixL::Zero(N + m, N + m);
+  Z.topLeftCorner(N, N) = (di.asDiagonal() * c.M * d.asDiagonal()).cast<long double>() * static_cast<long double>(dt);
+  Z.topRightCorner(N, m) = (di.asDiagonal() * c.Gc).cast<long double>() * static_cast<long double>(dt);
+  const MatrixL E = Z.exp();
+  const Eigen::MatrixXd Phi = E.topLeftCorner(N, N).cast<double>(), Gamma = E.topRightCorner(N, m).cast<double>();
+  return {dt, d.asDiagonal() * Phi * di.asDiagonal(), d.asDiagonal() * Gamma};
 }
 
 AdftFilter::AdftFilter(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar, StateFunction g, StateFunction h)

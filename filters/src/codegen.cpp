@@ -125,6 +125,7 @@ const char* kBody = R"(
   /// Restarts from the filter state x0 = [x^; w^; wf^].
   void reset(const std::array<Scalar, kStates>& x0) noexcept {
     for (std::size_t i = 0; i < kStates; ++i) z_[i] = x0[i] * kInverseStateScale[i];
+    carry_ = {};
     x_stale_ = true;
   }
 
@@ -147,7 +148,7 @@ const char* kBody = R"(
     std::array<Scalar, kInputs> v{};
     for (std::size_t i = 0; i < kOutputs; ++i) v[i] = y[i];
     nonlinear_terms(z_, v);
-@UPDATE@    z_ = next;
+@UPDATE@
     x_stale_ = true;
   }
 
@@ -197,66 +198,79 @@ const char* kPrivate = R"(
     return k < 0 ? Scalar(1) / r : r;
   }
 
+  // The discretisation for a step dt, in the internal coordinates z = s / kStateScale (an exact
+  // similarity, which also balances M): with X = Mz dt / 2^s, Mz = S^-1 M S, Gz = S^-1 Gc and
+  // psi(X) = sum_k X^k / (k+1)!, the Van Loan exponential exp([X Gz h; 0 0]) = [I + X psi(X), psi(X) Gz h; 0 I].
+  // ||X||_inf <= 1/2, where the degree-16 Taylor polynomial of psi is exact to 1e-21. Each squaring
+  // maps (Phi - I, Gamma) to ((Phi - I)^2 + 2 (Phi - I), (Phi - I) Gamma + 2 Gamma): the delta form
+  // keeps the slow poles (Phi - I = -2.8e-6 for a 3600 s time constant at 100 Hz) accurate in float.
+  // The exponential is computed one precision up (Work: double for float, long double otherwise)
+  // and rounded, as the runtime filter does.
+  static double work_type(float);
+  static long double work_type(double);
+  static long double work_type(long double);
+  using Work = decltype(work_type(Scalar()));
+
   // c = a (n x k) b (k x m), row-major.
-  static void multiply(const Scalar* a, const Scalar* b, Scalar* c, std::size_t n, std::size_t k, std::size_t m) noexcept {
+  static void multiply(const Work* a, const Work* b, Work* c, std::size_t n, std::size_t k, std::size_t m) noexcept {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < m; ++j) {
-        Scalar acc = Scalar(0);
+        Work acc = Work(0);
         for (std::size_t l = 0; l < k; ++l) acc += a[i * k + l] * b[l * m + j];
         c[i * m + j] = acc;
       }
     }
   }
 
-  // Phi = exp(M dt) and Gamma = psi(M dt) Gc dt with psi(X) = sum_k X^k / (k+1)!: the Van Loan
-  // exponential exp([M Gc; 0 0] dt) = [Phi Gamma; 0 I] by scaling and squaring. The scaled
-  // X = M dt / 2^s has ||X||_inf <= 1/2, where the degree-13 Taylor polynomial of psi is exact to
-  // 2e-16; each squaring maps (Phi, Gamma) to (Phi^2, Phi Gamma + Gamma).
   void discretise(Scalar dt) noexcept {
     constexpr std::size_t n = kStates, m = kInputs;
-    Scalar norm = Scalar(0);
+    std::array<Work, n * n> x{}, psi{}, tmp{}, d{};
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < n; ++j)
+        x[i * n + j] = static_cast<Work>(kM[i * n + j]) * static_cast<Work>(kInverseStateScale[i]) * static_cast<Work>(kStateScale[j]);
+    Work norm = Work(0);
     for (std::size_t i = 0; i < n; ++i) {
-      Scalar row = Scalar(0);
-      for (std::size_t j = 0; j < n; ++j) row += std::abs(kM[i * n + j]);
+      Work row = Work(0);
+      for (std::size_t j = 0; j < n; ++j) row += std::abs(x[i * n + j]);
       norm = row > norm ? row : norm;
     }
-    Scalar h = dt;
-    norm *= dt;
+    Work h = static_cast<Work>(dt);
+    norm *= h;
     int squarings = 0;
-    while (norm > Scalar(0.5) && squarings < 1000) {
-      norm *= Scalar(0.5);
-      h *= Scalar(0.5);
+    while (norm > Work(0.5) && squarings < 1000) {
+      norm *= Work(0.5);
+      h *= Work(0.5);
       ++squarings;
     }
-    constexpr int kDegree = 13;
-    Scalar coef[kDegree + 1];  // 1 / (k+1)!
-    Scalar factorial = Scalar(1);
+    for (std::size_t k = 0; k < n * n; ++k) x[k] *= h;
+    constexpr int kDegree = 16;  // |remainder| < 0.5^17 / 18! = 1.2e-21 (long double resolution: 5e-20)
+    Work coef[kDegree + 1];     // 1 / (k+1)!
+    Work factorial = Work(1);
     for (int k = 0; k <= kDegree; ++k) {
-      factorial *= static_cast<Scalar>(k + 1);
-      coef[k] = Scalar(1) / factorial;
+      factorial *= static_cast<Work>(k + 1);
+      coef[k] = Work(1) / factorial;
     }
-    std::array<Scalar, n * n> x{}, psi{}, tmp{};
-    for (std::size_t k = 0; k < n * n; ++k) x[k] = kM[k] * h;
     for (std::size_t i = 0; i < n; ++i) psi[i * n + i] = coef[kDegree];
     for (int k = kDegree - 1; k >= 0; --k) {
       multiply(x.data(), psi.data(), tmp.data(), n, n, n);
       for (std::size_t i = 0; i < n; ++i) tmp[i * n + i] += coef[k];
       psi = tmp;
     }
-    std::array<Scalar, n * n> phi{};
-    multiply(x.data(), psi.data(), phi.data(), n, n, n);
-    for (std::size_t i = 0; i < n; ++i) phi[i * n + i] += Scalar(1);
-    std::array<Scalar, n * m> gamma{}, gs{}, g2{};
-    for (std::size_t k = 0; k < n * m; ++k) gs[k] = kGc[k] * h;
+    multiply(x.data(), psi.data(), d.data(), n, n, n);
+    std::array<Work, n * m> gamma{}, gs{}, g2{};
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < m; ++j) gs[i * m + j] = static_cast<Work>(kGc[i * m + j]) * static_cast<Work>(kInverseStateScale[i]) * h;
     multiply(psi.data(), gs.data(), gamma.data(), n, n, m);
     for (int s = 0; s < squarings; ++s) {
-      multiply(phi.data(), gamma.data(), g2.data(), n, n, m);
-      for (std::size_t k = 0; k < n * m; ++k) gamma[k] += g2[k];
-      multiply(phi.data(), phi.data(), tmp.data(), n, n, n);
-      phi = tmp;
+      multiply(d.data(), gamma.data(), g2.data(), n, n, m);
+      for (std::size_t k = 0; k < n * m; ++k) gamma[k] = g2[k] + Work(2) * gamma[k];
+      multiply(d.data(), d.data(), tmp.data(), n, n, n);
+      for (std::size_t k = 0; k < n * n; ++k) d[k] = tmp[k] + Work(2) * d[k];
     }
-    phi_z_ = internal_phi(phi);
-    gamma_z_ = internal_gamma(gamma);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) delta_z_[j * n + i] = flush(static_cast<Scalar>(d[i * n + j]));
+      for (std::size_t j = 0; j < m; ++j) gamma_z_[j * n + i] = flush(static_cast<Scalar>(gamma[i * m + j]));
+    }
     dt_ = dt;
   }
 
@@ -266,12 +280,13 @@ const char* kPrivate = R"(
     return sizeof(Scalar) < sizeof(double) && (c < Scalar(0) ? -c : c) < Scalar(7.8886090522101181e-31) ? Scalar(0) : c;
   }
 
-  // Phi, Gamma (row-major, physical units) in the internal coordinates z = s / kStateScale, stored
+  // Phi - I and Gamma (row-major, physical units) in the internal coordinates z = s / kStateScale
+  // (entry (i, j) times kStateScale[j] / kStateScale[i], resp. 1 / kStateScale[i]; exact), stored
   // column by column.
-  static constexpr std::array<Scalar, kStates * kStates> internal_phi(const std::array<Scalar, kStates * kStates>& phi) noexcept {
+  static constexpr std::array<Scalar, kStates * kStates> internal_delta(const std::array<Scalar, kStates * kStates>& d) noexcept {
     std::array<Scalar, kStates * kStates> t{};
     for (std::size_t i = 0; i < kStates; ++i)
-      for (std::size_t j = 0; j < kStates; ++j) t[j * kStates + i] = flush(phi[i * kStates + j] * kInverseStateScale[i] * kStateScale[j]);
+      for (std::size_t j = 0; j < kStates; ++j) t[j * kStates + i] = flush(d[i * kStates + j] * kInverseStateScale[i] * kStateScale[j]);
     return t;
   }
   static constexpr std::array<Scalar, kStates * kInputs> internal_gamma(const std::array<Scalar, kStates * kInputs>& gamma) noexcept {
@@ -348,7 +363,7 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
                                {lb.fault_block, nx + nw, nf, &lb.fault, "fault estimate wf^"}};
   const std::vector<std::string> generic = {"plant_state", "disturbance", "fault"};
   std::set<std::string> used = {"reset", "step", "state", "predicted_output", "residual", "rejected_steps", "discretisation_dt",
-                                "power", "multiply", "discretise", "nonlinear_terms", "internal_phi", "internal_gamma", "flush", "x_", "z_", "phi_z_", "gamma_z_", "dt_",
+                                "power", "multiply", "discretise", "nonlinear_terms", "internal_delta", "internal_gamma", "flush", "work_type", "Work", "x_", "z_", "carry_", "dz", "sum", "delta_z_", "gamma_z_", "dt_",
                                 "rejected_steps_", "x_stale_", "x", "s", "u", "v", "z", "y", "dt", "out", "r", opt.class_name};
   for (const auto& g : generic) used.insert(g);
   auto claim = [&](const std::string& name, const std::string& what) {
@@ -390,7 +405,8 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
     << "///   s' = M s + Gc u,   M = Abar - Lbar Cbar,   Gc = [Lbar, Gbar, -Lbar H],   Lbar = P2^-1 R1 (Theorem 1).\n"
     << "/// Integration rule (the runtime filtersynth::filters::AdftFilter's): over each step y and the\n"
     << "/// nonlinear terms are held and the linear part is exact, s_{k+1} = Phi s_k + Gamma u_k with\n"
-    << "/// [Phi Gamma; 0 I] = exp([M Gc; 0 0] dt) (exponential Euler). u keeps only the terms that can\n"
+    << "/// [Phi Gamma; 0 I] = exp([M Gc; 0 0] dt) (exponential Euler), run as s + (Phi - I) s + Gamma u so\n"
+    << "/// that slow poles survive single precision. u keeps only the terms that can\n"
     << "/// change s (a nonzero column of G or H and an expression not identically zero).\n"
     << "/// Scalar = float runs the same rule in single precision (docs/codegen.md gives the measured error).\n"
     << "/// Internally it runs in z = s / kStateScale (powers of two: exact in double, and no subnormal\n"
@@ -412,7 +428,8 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
              "kStates * kInputs");
   emit_array(o, "Cbar = [C, D, Df], kOutputs x kStates.", "kCbar", sys.Cbar, "kOutputs * kStates");
   emit_array(o, "y^ = Cbar s + Hu u: the columns of H for u, kOutputs x kInputs.", "kHu", Hu, "kOutputs * kInputs");
-  emit_array(o, "Phi = exp(M kNominalDt), kStates x kStates.", "kPhi", disc.Phi, "kStates * kStates");
+  emit_array(o, "Phi - I with Phi = exp(M kNominalDt), kStates x kStates (the delta form: see discretise()).",
+             "kPhiMinusIdentity", disc.Phi - MatrixXd::Identity(N, N), "kStates * kStates");
   emit_array(o, "Gamma = (int_0^kNominalDt exp(M t) dt) Gc, kStates x kInputs.", "kGamma", keep_columns(disc.Gamma, ny, terms),
              "kStates * kInputs");
   auto power_of_two = [](double scale) { return std::ldexp(1.0, std::max(-60, std::min(60, int(std::lround(std::log2(scale)))))); };
@@ -421,25 +438,33 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   emit_array(o, "Powers of two nearest the problem's state units: the class runs in z = s / kStateScale.", "kStateScale",
              Ss.transpose(), "kStates");
   emit_array(o, "1 / kStateScale.", "kInverseStateScale", Ss.cwiseInverse().transpose(), "kStates");
-  // z <- Phi_z z + Gamma_z v. Small filters get straight-line code (fast at -O2 as well as -O3: the
-  // loops below need the vectoriser); every sum runs in the same order either way.
+  // dz = (Phi_z - I) z + Gamma_z v, then z <- z + dz with the rounding error of that addition
+  // carried into the next step (compensated summation: the per-step change of a slow state is far
+  // below its size, and in float each plain addition would drop part of it). Small filters get
+  // straight-line code (fast at -O2 as well as -O3; the loops need the vectoriser); every sum runs
+  // in the same order either way.
   std::ostringstream update;
   if (N * (N + m) <= 2048) {
-    update << "    // z <- Phi_z z + Gamma_z v, unrolled.\n    std::array<Scalar, kStates> next;\n";
+    update << "    // dz = carry + (Phi_z - I) z + Gamma_z v, unrolled.\n    std::array<Scalar, kStates> dz;\n";
     for (int i = 0; i < N; ++i) {
-      update << "    next[" << i << "] =";
-      for (int j = 0; j < N; ++j) update << (j ? " +" : "") << " phi_z_[" << j * N + i << "] * z_[" << j << "]";
+      update << "    dz[" << i << "] = carry_[" << i << "]";
+      for (int j = 0; j < N; ++j) update << " + delta_z_[" << j * N + i << "] * z_[" << j << "]";
       for (int j = 0; j < m; ++j) update << " + gamma_z_[" << j * N + i << "] * v[" << j << "]";
       update << ";\n";
     }
   } else {
-    update << "    // z <- Phi_z z + Gamma_z v, column by column (contiguous inner loops).\n"
-           << "    std::array<Scalar, kStates> next{};\n"
+    update << "    // dz = carry + (Phi_z - I) z + Gamma_z v, column by column (contiguous inner loops).\n"
+           << "    std::array<Scalar, kStates> dz = carry_;\n"
            << "    for (std::size_t j = 0; j < kStates; ++j)\n"
-           << "      for (std::size_t i = 0; i < kStates; ++i) next[i] += phi_z_[j * kStates + i] * z_[j];\n"
+           << "      for (std::size_t i = 0; i < kStates; ++i) dz[i] += delta_z_[j * kStates + i] * z_[j];\n"
            << "    for (std::size_t j = 0; j < kInputs; ++j)\n"
-           << "      for (std::size_t i = 0; i < kStates; ++i) next[i] += gamma_z_[j * kStates + i] * v[j];\n";
+           << "      for (std::size_t i = 0; i < kStates; ++i) dz[i] += gamma_z_[j * kStates + i] * v[j];\n";
   }
+  update << "    for (std::size_t i = 0; i < kStates; ++i) {  // z += dz, compensated (Kahan)\n"
+         << "      const Scalar sum = z_[i] + dz[i];\n"
+         << "      carry_[i] = dz[i] - (sum - z_[i]);\n"
+         << "      z_[i] = sum;\n"
+         << "    }\n";
   o << replace_all(replace_all(kBody, "@CLASS@", opt.class_name), "@UPDATE@", update.str());
   for (size_t b = 0; b < blocks.size(); ++b) {
     const Block& bl = blocks[b];
@@ -480,9 +505,10 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   }
   o << "  }\n\n"
     << "  std::array<Scalar, kStates> z_{};  // s / kStateScale\n"
+    << "  std::array<Scalar, kStates> carry_{};  // rounding error of the last z update (compensated summation)\n"
     << "  mutable std::array<Scalar, kStates> x_{};  // s, physical units, valid unless x_stale_\n"
     << "  mutable bool x_stale_ = false;\n"
-    << "  std::array<Scalar, kStates * kStates> phi_z_ = internal_phi(kPhi);\n"
+    << "  std::array<Scalar, kStates * kStates> delta_z_ = internal_delta(kPhiMinusIdentity);\n"
     << "  std::array<Scalar, kStates * kInputs> gamma_z_ = internal_gamma(kGamma);\n"
     << "  Scalar dt_ = kNominalDt;\n"
     << "  std::size_t rejected_steps_ = 0;\n"

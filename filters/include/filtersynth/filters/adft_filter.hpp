@@ -45,7 +45,8 @@ struct AdftDiscretisation {
 AdftContinuous adft_continuous(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar);
 
 /// Phi and Gamma for a step of dt seconds, from the exponential of the Van Loan block matrix
-/// (Eigen's scaling-and-squaring Pade approximant). @throws std::invalid_argument unless dt > 0.
+/// (Eigen's scaling-and-squaring Pade approximant) after an exact power-of-two balancing of M.
+/// @throws std::invalid_argument unless dt > 0.
 AdftDiscretisation discretise(const AdftContinuous& c, double dt);
 
 /// The filter (21). State [x^ (nx); w^ (nw); wf^ (nf)].
