@@ -274,11 +274,13 @@ const char* kPrivate = R"(
     dt_ = dt;
   }
 
-  // In single precision an internal coefficient below 2^-100 is set to 0: against z of order 1 it
-  // is 2^-76 below float resolution, and its products would be subnormal (slow on most CPUs).
-  static constexpr Scalar flush(Scalar c) noexcept {
-    return sizeof(Scalar) < sizeof(double) && (c < Scalar(0) ? -c : c) < Scalar(7.8886090522101181e-31) ? Scalar(0) : c;
-  }
+  // Single precision keeps away from subnormal numbers (20 to 100 times slower on most CPUs): an
+  // internal coefficient or a state z below kTiny = 2^-60 is set to 0. Against z of order 1 that
+  // is 2^-36 below float resolution, and products of numbers above 2^-60 stay normal (2^-126).
+  // Double precision runs unchanged.
+  static constexpr bool kSinglePrecision = sizeof(Scalar) < sizeof(double);
+  static constexpr Scalar kTiny = Scalar(8.6736173798840355e-19);
+  static constexpr Scalar flush(Scalar c) noexcept { return kSinglePrecision && (c < Scalar(0) ? -c : c) < kTiny ? Scalar(0) : c; }
 
   // Phi - I and Gamma (row-major, physical units) in the internal coordinates z = s / kStateScale
   // (entry (i, j) times kStateScale[j] / kStateScale[i], resp. 1 / kStateScale[i]; exact), stored
@@ -363,7 +365,7 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
                                {lb.fault_block, nx + nw, nf, &lb.fault, "fault estimate wf^"}};
   const std::vector<std::string> generic = {"plant_state", "disturbance", "fault"};
   std::set<std::string> used = {"reset", "step", "state", "predicted_output", "residual", "rejected_steps", "discretisation_dt",
-                                "power", "multiply", "discretise", "nonlinear_terms", "internal_delta", "internal_gamma", "flush", "work_type", "Work", "x_", "z_", "carry_", "dz", "sum", "delta_z_", "gamma_z_", "dt_",
+                                "power", "multiply", "discretise", "nonlinear_terms", "internal_delta", "internal_gamma", "flush", "work_type", "Work", "kSinglePrecision", "kTiny", "x_", "z_", "carry_", "dz", "sum", "delta_z_", "gamma_z_", "dt_",
                                 "rejected_steps_", "x_stale_", "x", "s", "u", "v", "z", "y", "dt", "out", "r", opt.class_name};
   for (const auto& g : generic) used.insert(g);
   auto claim = [&](const std::string& name, const std::string& what) {
@@ -461,8 +463,9 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
            << "      for (std::size_t i = 0; i < kStates; ++i) dz[i] += gamma_z_[j * kStates + i] * v[j];\n";
   }
   update << "    for (std::size_t i = 0; i < kStates; ++i) {  // z += dz, compensated (Kahan)\n"
-         << "      const Scalar sum = z_[i] + dz[i];\n"
+         << "      Scalar sum = z_[i] + dz[i];\n"
          << "      carry_[i] = dz[i] - (sum - z_[i]);\n"
+         << "      if (kSinglePrecision && (sum < Scalar(0) ? -sum : sum) < kTiny) sum = carry_[i] = Scalar(0);\n"
          << "      z_[i] = sum;\n"
          << "    }\n";
   o << replace_all(replace_all(kBody, "@CLASS@", opt.class_name), "@UPDATE@", update.str());
