@@ -61,7 +61,7 @@ namespace filtersynth::examples {
 /// Kalman gain of the linear augmented model (23) sampled at dt (Phi = expm(Abar dt), process
 /// noise angle_density ((rad/s)^2 s) on the angles, fault_density on the fault states and none on the
 /// Gauss-Markov sensor errors (see the .cpp), measurement covariance R per sample), iterated to
-/// convergence, then Lbar = K / dt (the continuous gain whose RK4 step matches K to O(dt)).
+/// convergence, then Lbar = K / dt (the continuous gain whose exponential-Euler step matches K to O(dt)).
 /// It is a classical design, not Theorem 1: ins_alignment labels it as such.
 Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density, double fault_density, int* iterations);
 
