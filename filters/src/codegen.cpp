@@ -144,7 +144,7 @@ const char* kBody = R"(
         return;
       }
     }
-    if (dt != dt_) discretise(dt);
+    if (dt < dt_ || dt > dt_) discretise(dt);  // dt != dt_, without -Wfloat-equal
     std::array<Scalar, kInputs> v{};
     for (std::size_t i = 0; i < kOutputs; ++i) v[i] = y[i];
     nonlinear_terms(z_, v);
