@@ -232,7 +232,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     std::string problem, json, algorithm = "neldermead";
     int max_evaluations = 60;
     double alpha_min = 1e-2, alpha_max = 1e2, lambda_min = 1e-4, lambda_max = 10, time_limit = 600;
-    bool separate_lambdas = false;
+    bool separate_lambdas = false, warm = false;
   };
   auto sa = std::make_shared<SearchArgs>();
   CLI::App* search = app.add_subcommand("search", "NLopt search over alpha and lambda minimising the problem's objective");
@@ -245,6 +245,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
   search->add_option("--lambda-min", sa->lambda_min)->check(CLI::PositiveNumber);
   search->add_option("--lambda-max", sa->lambda_max)->check(CLI::PositiveNumber);
   search->add_flag("--separate-lambdas", sa->separate_lambdas, "Search lambda1 and lambda2 separately (default: equal)");
+  search->add_flag("--warm", sa->warm, "Start each solve from the last usable design's interior point (default: from scratch)");
   search->add_option("--time-limit", sa->time_limit, "Solver time limit per solve, s")->check(CLI::PositiveNumber);
   search->callback([sa, exit_code] {
     const synthesis::ProblemFile pf = synthesis::read_problem_file(sa->problem);
@@ -252,6 +253,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     so.algorithm = sa->algorithm, so.max_evaluations = sa->max_evaluations;
     so.alpha_min = sa->alpha_min, so.alpha_max = sa->alpha_max, so.lambda_min = sa->lambda_min, so.lambda_max = sa->lambda_max;
     so.equal_lambdas = !sa->separate_lambdas;
+    so.warm_start = sa->warm;
     const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
     const synthesis::SearchResult r = synthesis::search_design(sys, pf.options, so, make_solver(0, sa->time_limit));
     synthesis::DesignOptions o = pf.options;
@@ -261,7 +263,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     json log = json::array();
     for (const auto& e : r.log)
       log.push_back({{"alpha", e.alpha}, {"lambda1", e.lambda1}, {"lambda2", e.lambda2}, {"status", e.status}, {"usable", e.usable},
-                     {"objective", e.objective}, {"seconds", e.seconds}});
+                     {"objective", e.objective}, {"seconds", e.seconds}, {"iterations", e.iterations}, {"warm_started", e.warm_started}});
     j["search"] = {{"algorithm", r.algorithm}, {"stop_reason", r.stop_reason}, {"evaluations", r.log.size()}, {"log", log}};
     write_file_atomically(sa->json, j.dump(2) + "\n");
     std::printf("search: %zu solves, %s\n", r.log.size(), r.stop_reason.c_str());

@@ -110,3 +110,28 @@ TEST(Design, BadInputsNameTheProblem) {
   o.alpha = -1;
   EXPECT_THROW(solve_small(o), std::invalid_argument);
 }
+
+// Warm start (SdpSolver::solve_from): the interior point of the solve at alpha = 0.5 (where its
+// central path started) is strictly feasible at alpha = 0.55, so phase I is skipped. The golden
+// value is the cold solve of the same problem (a solve that converges does not depend on its start).
+TEST(Design, WarmStartReachesTheColdOptimumInFewerSteps) {
+  DesignOptions o;
+  o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
+  o.objective = Objective::kWeighted;
+  IpoptLogDetSolver solver;
+  const AugmentedSystem s = augment(small_plant());
+  const Design first = synthesize(s, o, solver);
+  ASSERT_TRUE(first.is_success()) << first.message;
+  ASSERT_GT(first.interior_point.size(), 0);
+  o.alpha = 0.55;
+  const Design cold = synthesize(s, o, solver);
+  const Design warm = synthesize(s, o, solver, first.interior_point);
+  ASSERT_TRUE(cold.is_success() && warm.is_success()) << cold.message << " / " << warm.message;
+  EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * cold.objective);
+  EXPECT_LE(warm.iterations, cold.iterations);
+  std::printf("centering steps: cold %d, warm %d; seconds: cold %.3f, warm %.3f\n", cold.iterations, warm.iterations, cold.seconds,
+              warm.seconds);
+  // A hint of the wrong size is ignored (same answer as cold).
+  const Design odd = synthesize(s, o, solver, Vector::Ones(3));
+  EXPECT_EQ(odd.iterations, cold.iterations);
+}

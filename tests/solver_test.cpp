@@ -108,5 +108,35 @@ TEST(IpoptLogDet, ParameterChangeResolvesWithoutRebuilding) {
   EXPECT_TRUE(ScalarsNear(solve(p, IpoptLogDetSolver()).objective, 3.0 * lmax, 1e-8, 1e-8));
 }
 
+// Warm start: the interior point of the solve at a = 1 (where its central path began) is strictly
+// feasible at a = 0.9, so solve_from skips phase I; the optimum is the closed form 0.9 lambda_max.
+TEST(IpoptLogDet, WarmStartFromAnInteriorPointSkipsPhaseOne) {
+  Program p;
+  auto t = p.scalar("t");
+  auto a = p.parameter("a", 1.0);
+  Matrix M(2, 2);
+  M << 2, 1, 1, 0;
+  p.add("eig", a * Expr(M) - Expr(t) * Matrix(Matrix::Identity(2, 2)) <= 0);
+  p.minimize(t);
+  const double lmax = 1.0 + std::sqrt(2.0);
+  auto phase1_steps = [](const SdpResult& r) {
+    int n = 0;
+    for (const auto& h : r.history) n += h.phase == 1;
+    return n;
+  };
+  const ProgramResult cold = solve(p, IpoptLogDetSolver());
+  ASSERT_TRUE(cold.is_success()) << cold.sdp.message;
+  EXPECT_GT(phase1_steps(cold.sdp), 0) << "t = 0 is infeasible: a cold start needs phase I";
+  ASSERT_EQ(cold.sdp.interior.size(), 1);
+  a.set(0.9);
+  const ProgramResult warm = solve(p, IpoptLogDetSolver(), cold.sdp.interior);
+  ASSERT_TRUE(warm.is_success()) << warm.sdp.message;
+  EXPECT_EQ(phase1_steps(warm.sdp), 0);
+  EXPECT_TRUE(ScalarsNear(warm.objective, 0.9 * lmax, 1e-8, 1e-8));
+  // A hint that is not strictly feasible (t = 0) only changes phase I's start.
+  const ProgramResult from_zero = solve(p, IpoptLogDetSolver(), Eigen::VectorXd::Zero(1));
+  EXPECT_TRUE(ScalarsNear(from_zero.objective, 0.9 * lmax, 1e-8, 1e-8));
+}
+
 }  // namespace
 }  // namespace filtersynth::synthesis

@@ -228,13 +228,14 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
   return dp;
 }
 
-Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const SdpSolver& solver) {
+Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const SdpSolver& solver, const Vector& warm_start) {
   DesignProgram dp = build_design_program(sys, opt_in);
   const DesignOptions& opt = dp.options;
   const double kappa = dp.kappa;
   const auto& t1 = dp.theorem;
-  const ProgramResult r = solve(t1->program, solver);
+  const ProgramResult r = solve(t1->program, solver, warm_start);
   Design d;
+  d.interior_point = r.sdp.interior;
   d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations, d.seconds = r.sdp.seconds;
   d.supply = opt.supply;
   d.feasible = r.is_feasible_point();

@@ -169,7 +169,14 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     if (!cr.converged && !cr.stopped) ctx.result.iterations += newton_polish(ctx.barrier, c, t, x, 30);
     path.x = x;
     path.objective = c.dot(x);
-    if (cr.stopped) {
+    if (cr.stopped) {  // recorded too: the history shows every centering, also one cut short
+      IterationRecord rec;
+      rec.phase = ctx.phase;
+      rec.t = t;
+      rec.objective = path.objective;
+      rec.gap_bound = std::numeric_limits<double>::infinity();
+      rec.inner_iterations = cr.iterations;
+      ctx.result.history.push_back(rec);
       path.kind = Path::kStopped;
       return path;
     }
@@ -263,7 +270,9 @@ bool IpoptLogDetSolver::Options::is_valid(std::string* error) const {
   return true;
 }
 
-SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
+SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const { return solve_from(user, Eigen::VectorXd()); }
+
+SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::VectorXd& hint) const {
   const Clock::time_point start = Clock::now();
   SdpResult res;
   auto finish = [&](SolutionStatus s, std::string msg) {
@@ -325,10 +334,15 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   };
   int steps = 0;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(mr);
+  if (hint.size() == m && hint.allFinite())
+    for (int k = 0; k < mr; ++k) x[k] = hint[keep[k]] / sc.s[k];
+  if (x.norm() > options_.max_variable_bound) x.setZero();
   double lambda0 = -std::numeric_limits<double>::infinity();
   for (const auto& mg : compute_margins(ps, x)) lambda0 = std::max(lambda0, mg.max_eigenvalue);
-  // ---- Phase I: minimise s subject to F_j(x) - s I <= 0.
-  if (!(lambda0 < 0.0)) {
+  // ---- Phase I: minimise s subject to F_j(x) - s I <= 0. A warm start skips it only when it is
+  // clear of the boundary (phase I's own target); one closer in is pushed inside from there.
+  const double skip_below = x.squaredNorm() > 0.0 ? -1e-3 : 0.0;
+  if (!(lambda0 < skip_below)) {
     SdpProblem p1 = ps;
     p1.c = Eigen::VectorXd::Zero(mr + 1);
     p1.c[mr] = 1.0;
@@ -344,9 +358,10 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
     // A small ball keeps the phase-I point moderate (phase I is often unbounded below: scaling a
     // homogeneous LMI up improves its margin); it grows tenfold while a centre presses against it.
     Eigen::VectorXd x1 = Eigen::VectorXd::Zero(mr + 1);
+    x1.head(mr) = x;  // 0, or the warm start
     x1[mr] = std::max(lambda0, 0.0) + 1.0;
     internal::BarrierOptions bopt1 = bopt;
-    bopt1.radius = std::max(options_.phase1_bound, kBallGrowth * (1.0 + x1[mr]));
+    bopt1.radius = std::min(options_.max_variable_bound, std::max(options_.phase1_bound, kBallGrowth * (1.0 + x1.norm())));
     LogDetBarrier bar1(p1, bopt1);
     IpoptCentering cen1(bar1, options_.verbosity);
     PathContext ctx{bar1, cen1, options_, start, res, 1, &steps, false};
@@ -419,6 +434,7 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   }
 
   // ---- Phase II.
+  res.interior = to_user(x);
   internal::BarrierOptions bopt2 = bopt;
   bopt2.radius = std::min(options_.max_variable_bound, std::max(options_.variable_bound, kBallGrowth * x.norm()));
   if (options_.verbosity >= 1) std::fprintf(stderr, "phase 2 start: ||x_scaled|| %.3e, ball radius %.3e\n", x.norm(), bopt2.radius);

@@ -63,6 +63,7 @@ SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base
     x.push_back(clamp_log(i == 0 ? base.lambda1 : base.lambda2, so.lambda_min, so.lambda_max));
   }
   double worst_usable = -std::numeric_limits<double>::infinity(), best = std::numeric_limits<double>::infinity();
+  Vector last_usable;
   auto decode = [&](const std::vector<double>& u, DesignOptions* o) {
     size_t k = 0;
     if (so.search_alpha) o->alpha = std::pow(10.0, u[k++]);
@@ -72,9 +73,11 @@ SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base
   auto f = [&](const std::vector<double>& u) {
     DesignOptions o = base;
     decode(u, &o);
-    const Design d = synthesize(sys, o, solver);
-    SearchEvaluation e{o.alpha, o.lambda1, o.lambda2, to_string(d.status), d.is_usable(), d.objective, d.seconds};
+    const bool warm = so.warm_start && last_usable.size() > 0;
+    const Design d = synthesize(sys, o, solver, warm ? last_usable : Vector());
+    SearchEvaluation e{o.alpha, o.lambda1, o.lambda2, to_string(d.status), d.is_usable(), d.objective, d.seconds, d.iterations, warm};
     res.log.push_back(e);
+    if (e.usable) last_usable = d.interior_point;
     if (!e.usable || !(d.objective > 0)) {
       // Penalty above every usable value (in log10 units), growing with the distance from the
       // box centre so that a simplex made only of infeasible points still has a direction.

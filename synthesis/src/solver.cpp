@@ -95,7 +95,9 @@ Matrix ProgramResult::point_value(const Variable& v) const {
   return layout.value(v, sdp.x);
 }
 
-ProgramResult solve(const Program& program, const SdpSolver& solver) {
+ProgramResult solve(const Program& program, const SdpSolver& solver) { return solve(program, solver, Eigen::VectorXd()); }
+
+ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen::VectorXd& hint) {
   ProgramResult out;
   out.layout = program.layout();
   SdpProblem p;
@@ -106,7 +108,7 @@ ProgramResult solve(const Program& program, const SdpSolver& solver) {
     out.sdp.message = e.what();
     return out;
   }
-  out.sdp = solver.solve(p);
+  out.sdp = hint.size() == p.num_variables() && hint.allFinite() ? solver.solve_from(p, hint) : solver.solve(p);
   if (out.sdp.x.size() != out.layout.num_scalars) return out;
   // Re-check every LMI from the program's own expressions, in the canonical sign convention.
   std::vector<LmiMargin> margins;

@@ -96,6 +96,10 @@ struct Design {
   int iterations = 0;
   double seconds = 0.0;
   double supply_scale = 1.0;  ///< The kappa used (DesignOptions::supply_scale).
+  /// A strictly feasible point well inside LMI (29) in the program's scalar layout (SdpResult::
+  /// interior; empty when none was found): the warm start for a nearby design (synthesize's last
+  /// argument).
+  Vector interior_point;
   /// The solver's point satisfies LMI (29) strictly (independently re-checked), even when the
   /// status is not solved because optimality could not be certified. Theorem 1's guarantees
   /// (stability, dissipativity at this gamma, J2 <= X(0)'P1 X(0)) hold at any feasible point.
@@ -134,8 +138,10 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
 
 /// Builds and solves LMI (29) for sys with the options, recovers the gain and computes the
 /// certificates. Never throws for numerical trouble (see Design::status); throws
-/// std::invalid_argument for invalid input.
-Design synthesize(const AugmentedSystem& sys, const DesignOptions& options, const SdpSolver& solver);
+/// std::invalid_argument for invalid input. `warm_start`: a previous Design::interior_point for the same
+/// plant and units (other alpha, lambdas or supply rate), handed to SdpSolver::solve_from.
+Design synthesize(const AugmentedSystem& sys, const DesignOptions& options, const SdpSolver& solver,
+                  const Vector& warm_start = Vector());
 
 /// Certificates of an arbitrary gain for sys (user's units) against the supply rate and gamma.
 Certificates certify(const AugmentedSystem& sys, const DesignOptions& options, const SupplyRate& supply,

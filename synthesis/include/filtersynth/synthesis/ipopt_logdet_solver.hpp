@@ -54,6 +54,9 @@ class IpoptLogDetSolver final : public SdpSolver {
 
   std::string name() const override { return "ipopt-logdet"; }
   SdpResult solve(const SdpProblem& p) const override;
+  /// Warm start: when the hint is strictly feasible phase I is skipped and phase II starts there;
+  /// otherwise phase I starts from the hint instead of 0.
+  SdpResult solve_from(const SdpProblem& p, const Eigen::VectorXd& hint) const override;
   const Options& options() const { return options_; }
 
  private:

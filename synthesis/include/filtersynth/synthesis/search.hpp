@@ -24,6 +24,12 @@ struct SearchOptions {
   bool equal_lambdas = true;  ///< One lambda for both (the paper uses lambda1 = lambda2).
   int max_evaluations = 60;
   double xtol_log10 = 1e-3;   ///< Stop when the step in log10 units is below this.
+  /// Start each solve from the last usable design's interior point (SdpSolver::solve_from): phase I is
+  /// skipped when that point is still strictly feasible for the new alpha, lambdas. Off by default:
+  /// on the INS problem, whose solves stop at a feasible point short of the optimum, the stopping
+  /// point depends on the start; warm starts made 4 of 11 solves unusable and both points the two
+  /// runs shared worse, for 9 % less time (docs/theorem1.md, "Warm starts").
+  bool warm_start = false;
   /// @throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -35,6 +41,8 @@ struct SearchEvaluation {
   bool usable = false;
   double objective = 0.0;  ///< The design objective (meaningful when usable).
   double seconds = 0.0;
+  int iterations = 0;      ///< Centering steps of the solve.
+  bool warm_started = false;
 };
 
 /// The best design found and how it was found.

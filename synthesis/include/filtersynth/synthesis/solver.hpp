@@ -68,6 +68,10 @@ struct SdpResult {
   SolutionStatus status = SolutionStatus::kNotSolved;
   std::string message;
   Eigen::VectorXd x;             ///< Solution (user's units), when solved.
+  /// A strictly feasible point well inside the LMIs (user's units; empty if none was found): where
+  /// the central path started. The warm start for a nearby problem (solve_from): a solution sits
+  /// on the boundary, and a path started there is slower than one started from scratch.
+  Eigen::VectorXd interior;
   double objective = 0.0;        ///< c'x + c0 at x.
   double dual_bound = -1e300;    ///< Certified lower bound on the optimum (-1e300 if none).
   double suboptimality = 1e300;  ///< objective - dual_bound.
@@ -91,6 +95,13 @@ class SdpSolver {
   /// Solves p. Invalid input yields status kInvalidInput with the validation message; never throws
   /// for numerical trouble.
   virtual SdpResult solve(const SdpProblem& p) const = 0;
+  /// Solves p starting from a hint: a point in p's variables, typically the solution of a nearby
+  /// problem (the previous alpha, lambda of a search). A back-end may use it or ignore it; the
+  /// answer must not depend on it beyond the tolerances. The default ignores it.
+  virtual SdpResult solve_from(const SdpProblem& p, const Eigen::VectorXd& hint) const {
+    static_cast<void>(hint);
+    return solve(p);
+  }
 };
 
 /// Margins of every block at x, from the dense F_j(x) and a symmetric eigensolver.
@@ -117,5 +128,8 @@ struct ProgramResult {
 /// Canonicalises and solves a program, then re-checks every LMI by evaluating its expressions
 /// at the solution; a disagreement with the back-end downgrades the status to kNumericalError.
 ProgramResult solve(const Program& program, const SdpSolver& solver);
+/// The same, started from `hint` (the program's scalar layout, e.g. a previous result's sdp.x):
+/// SdpSolver::solve_from. A hint of the wrong size is ignored.
+ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen::VectorXd& hint);
 
 }  // namespace filtersynth::synthesis
