@@ -109,3 +109,10 @@ filtersynth_test(codegen_alloc_test LIBS codegen_harnesses filtersynth_ins_exper
 target_sources(codegen_alloc_test PRIVATE codegen/allocation_counter.cpp)
 target_include_directories(codegen_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/codegen)
 target_compile_definitions(codegen_alloc_test PRIVATE FS_GENERATED_DIR="${gen}")
+
+# The installed package: `cmake --install` into a temporary prefix, then an outside project
+# (tests/consumer) built with find_package(filtersynth) checks closed forms through it.
+add_test(NAME InstalledPackage.FindPackageConsumerBuildsAndRuns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
+set_tests_properties(InstalledPackage.FindPackageConsumerBuildsAndRuns PROPERTIES LABELS slow TIMEOUT 900)

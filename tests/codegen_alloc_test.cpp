@@ -36,7 +36,17 @@ TEST(GeneratedFilters, StepAllocatesNothing) {
   }
 }
 
+TEST(AllocationCounter, SeesOperatorNew) {
+  alloc_probe::start();
+  std::vector<double> v(100, 1.0);
+  const long n = alloc_probe::stop();
+  EXPECT_GE(n, 1);
+  EXPECT_EQ(v.size(), 100u);
+}
+
+// Eigen allocates with malloc, which only the build without AddressSanitizer can count.
 TEST(AllocationCounter, SeesTheRuntimeFiltersAllocations) {
+  if (!alloc_probe::counts_malloc()) GTEST_SKIP() << "malloc belongs to AddressSanitizer in this build";
   const auto fd = filtersynth::cli::filter_data_from_result(
       filtersynth::cli::read_json_file(std::string(FS_GENERATED_DIR) + "/ins_result.json"));
   filtersynth::filters::AdftFilter f(fd.plant, fd.Lbar, fd.g, fd.h);
