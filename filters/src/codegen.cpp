@@ -148,8 +148,7 @@ const char* kBody = R"(
     std::array<Scalar, kInputs> v{};
     for (std::size_t i = 0; i < kOutputs; ++i) v[i] = y[i];
     nonlinear_terms(z_, v);
-@UPDATE@
-    x_stale_ = true;
+@UPDATE@    x_stale_ = true;
   }
 
   /// The filter state [x^; w^; wf^] (the plant's units), refreshed from z on demand.
@@ -450,8 +449,12 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
     update << "    // dz = carry + (Phi_z - I) z + Gamma_z v, unrolled.\n    std::array<Scalar, kStates> dz;\n";
     for (int i = 0; i < N; ++i) {
       update << "    dz[" << i << "] = carry_[" << i << "]";
-      for (int j = 0; j < N; ++j) update << " + delta_z_[" << j * N + i << "] * z_[" << j << "]";
-      for (int j = 0; j < m; ++j) update << " + gamma_z_[" << j * N + i << "] * v[" << j << "]";
+      int count = 1;
+      auto term = [&](const char* coefficient, int index, const char* vector, int k) {
+        update << (count++ % 4 == 0 ? "\n            + " : " + ") << coefficient << "[" << index << "] * " << vector << "[" << k << "]";
+      };
+      for (int j = 0; j < N; ++j) term("delta_z_", j * N + i, "z_", j);
+      for (int j = 0; j < m; ++j) term("gamma_z_", j * N + i, "v", j);
       update << ";\n";
     }
   } else {
