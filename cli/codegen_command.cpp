@@ -86,9 +86,8 @@ filters::CodegenInput codegen_input_from_result(const json& j, const std::string
   in.labels = fd.labels;
   if (j.contains("units")) {
     try {
-      const auto st = j.at("units").value("state", std::vector<double>{}), out = j.at("units").value("output", std::vector<double>{});
+      const auto st = j.at("units").value("state", std::vector<double>{});
       in.state_scale = Eigen::Map<const Eigen::VectorXd>(st.data(), Eigen::Index(st.size()));
-      in.output_scale = Eigen::Map<const Eigen::VectorXd>(out.data(), Eigen::Index(out.size()));
     } catch (const json::exception& e) {
       throw std::invalid_argument(source + ": 'units' is malformed: " + e.what());
     }

@@ -29,7 +29,7 @@ const std::set<std::string>& cpp_keywords() {
   return k;
 }
 
-std::string number(double v) { return synthesis::cpp_scalar_literal(v); }
+using synthesis::cpp_scalar_literal;
 
 // A row-major constant array, one matrix row per line.
 void emit_array(std::ostream& o, const std::string& doc, const std::string& name, const MatrixXd& M, const std::string& size) {
@@ -43,14 +43,10 @@ void emit_array(std::ostream& o, const std::string& doc, const std::string& name
     o << "\n      ";
     for (Eigen::Index c = 0; c < M.cols(); ++c) {
       const bool last = r + 1 == M.rows() && c + 1 == M.cols();
-      o << number(M(r, c)) << (last ? "" : c + 1 == M.cols() ? "," : ", ");
+      o << cpp_scalar_literal(M(r, c)) << (last ? "" : c + 1 == M.cols() ? "," : ", ");
     }
   }
   o << "}};\n";
-}
-
-void check_finite(const MatrixXd& M, const char* name) {
-  if (!M.allFinite()) throw std::invalid_argument(std::string("codegen: ") + name + " contains NaN or Inf");
 }
 
 // One nonlinear term of u = [y; g(x^); h(x^)] that can change the state: its column of G (or H)
@@ -326,17 +322,12 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("codegen: plant: ") + e.what());
   }
-  for (auto [M, name] : {std::pair{&p.A, "A"}, {&p.G, "G"}, {&p.B, "B"}, {&p.C, "C"}, {&p.H, "H"}, {&p.D, "D"}, {&p.W, "W"},
-                         {&p.Bf, "Bf"}, {&p.Df, "Df"}, {&in.Lbar, "Lbar"}})
-    check_finite(*M, name);
   const int nx = p.nx(), nw = p.nw(), nf = p.nf(), N = p.n_aug(), ny = p.p();
-  if ((in.state_scale.size() && in.state_scale.size() != N) || (in.output_scale.size() && in.output_scale.size() != ny))
-    throw std::invalid_argument("codegen: units must have " + std::to_string(N) + " state and " + std::to_string(ny) +
-                                " output entries, found " + std::to_string(in.state_scale.size()) + " and " +
-                                std::to_string(in.output_scale.size()));
-  for (const Eigen::VectorXd* v : std::initializer_list<const Eigen::VectorXd*>{&in.state_scale, &in.output_scale})
-    if (v->size() && (!(v->array() > 0.0).all() || !v->allFinite()))
-      throw std::invalid_argument("codegen: units must be finite and > 0");
+  if (in.state_scale.size() && in.state_scale.size() != N)
+    throw std::invalid_argument("codegen: units must have " + std::to_string(N) + " state entries, found " +
+                                std::to_string(in.state_scale.size()));
+  if (in.state_scale.size() && (!(in.state_scale.array() > 0.0).all() || !in.state_scale.allFinite()))
+    throw std::invalid_argument("codegen: units must be finite and > 0");
   AdftContinuous cont;
   try {
     cont = adft_continuous(p, in.Lbar);
@@ -362,7 +353,8 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   std::vector<Block> blocks = {{lb.state_block, 0, nx, &lb.state, "plant state x^"},
                                {lb.disturbance_block, nx, nw, &lb.disturbance, "disturbance (sensor error) estimate w^"},
                                {lb.fault_block, nx + nw, nf, &lb.fault, "fault estimate wf^"}};
-  const std::vector<std::string> generic = {"plant_state", "disturbance", "fault"};
+  const synthesis::StateLabels defaults;
+  const std::vector<std::string> generic = {defaults.state_block, defaults.disturbance_block, defaults.fault_block};
   std::set<std::string> used = {"reset", "step", "state", "predicted_output", "residual", "rejected_steps", "discretisation_dt",
                                 "power", "multiply", "discretise", "nonlinear_terms", "internal_delta", "internal_gamma", "flush", "work_type", "Work", "kSinglePrecision", "kTiny", "x_", "z_", "carry_", "dz", "sum", "delta_z_", "gamma_z_", "dt_",
                                 "rejected_steps_", "x_stale_", "x", "s", "u", "v", "z", "y", "dt", "out", "r", opt.class_name};
@@ -422,7 +414,7 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
     << "  /// Sizes of the blocks x^, w^, wf^.\n  static constexpr std::size_t kPlantStates = " << nx
     << ", kDisturbances = " << nw << ", kFaults = " << nf << ";\n"
     << "  /// Size of u = [y; active nonlinear terms].\n  static constexpr std::size_t kInputs = " << m << ";\n"
-    << "  /// The step Phi and Gamma below belong to, s.\n  static constexpr Scalar kNominalDt = " << number(opt.nominal_dt) << ";\n";
+    << "  /// The step Phi and Gamma below belong to, s.\n  static constexpr Scalar kNominalDt = " << cpp_scalar_literal(opt.nominal_dt) << ";\n";
   emit_array(o, "Lbar = [L; K1; K2] = P2^-1 R1 (Theorem 1), kStates x kOutputs, row-major.", "kLbar", in.Lbar, "kStates * kOutputs");
   emit_array(o, "M = Abar - Lbar Cbar (1/s), kStates x kStates.", "kM", cont.M, "kStates * kStates");
   emit_array(o, "Gc: the columns of [Lbar, Gbar, -Lbar H] for u, kStates x kInputs.", "kGc", keep_columns(cont.Gc, ny, terms),

@@ -169,14 +169,18 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     if (!cr.converged && !cr.stopped) ctx.result.iterations += newton_polish(ctx.barrier, c, t, x, 30);
     path.x = x;
     path.objective = c.dot(x);
-    if (cr.stopped) {  // recorded too: the history shows every centering, also one cut short
+    auto record = [&](double gap_bound) {
       IterationRecord rec;
       rec.phase = ctx.phase;
       rec.t = t;
       rec.objective = path.objective;
-      rec.gap_bound = std::numeric_limits<double>::infinity();
+      rec.gap_bound = gap_bound;
       rec.inner_iterations = cr.iterations;
       ctx.result.history.push_back(rec);
+      return rec;
+    };
+    if (cr.stopped) {  // recorded too: the history shows every centering, also one cut short
+      record(std::numeric_limits<double>::infinity());
       path.kind = Path::kStopped;
       return path;
     }
@@ -206,13 +210,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
         bound = c.dot(x) - gap;
       }
     }
-    IterationRecord rec;
-    rec.phase = ctx.phase;
-    rec.t = t;
-    rec.objective = path.objective;
-    rec.gap_bound = certified ? path.objective - bound : std::numeric_limits<double>::infinity();
-    rec.inner_iterations = cr.iterations;
-    ctx.result.history.push_back(rec);
+    const IterationRecord rec = record(certified ? path.objective - bound : std::numeric_limits<double>::infinity());
     if (o.verbosity >= 1) {
       std::fprintf(stderr, "phase %d  t %.3e  scaled obj %+.10e  gap %.3e  newton-dec %.2e  dual-res %.1e  ipopt %d it (%s)\n",
                    ctx.phase, t, path.objective, rec.gap_bound, decrement, residual, cr.iterations, cr.ipopt_status.c_str());

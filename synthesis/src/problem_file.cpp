@@ -176,13 +176,11 @@ bool has_variable(const Node& n) {
   return (n.a && has_variable(*n.a)) || (n.b && has_variable(*n.b));
 }
 
-std::string cpp_number(double v) { return cpp_scalar_literal(v); }
-
 // C++ for n; every operand is parenthesised, so precedence never depends on C++'s rules.
 std::string to_cpp(const Node& n) {
   if (!has_variable(n)) {
     const double v = eval(n, nullptr);
-    return v < 0 ? "(" + cpp_number(v) + ")" : cpp_number(v);
+    return v < 0 ? "(" + cpp_scalar_literal(v) + ")" : cpp_scalar_literal(v);
   }
   switch (n.kind) {
     case Node::kVar: return "x[" + std::to_string(n.var) + "]";
@@ -201,7 +199,7 @@ std::string to_cpp(const Node& n) {
     case Node::kCall: return "std::" + n.fn + "(" + to_cpp(*n.a) + ")";
     case Node::kNum: break;
   }
-  return cpp_number(n.value);
+  return cpp_scalar_literal(n.value);
 }
 
 // ---------- YAML helpers.

@@ -23,11 +23,11 @@ struct CodegenInput {
   std::map<std::string, double> constants;  ///< Names the expressions may use.
   synthesis::StateLabels labels;            ///< Accessor names.
   std::vector<std::string> provenance;      ///< Lines for the header comment.
-  /// Typical sizes of the filter states and outputs (the problem's units; empty: all 1). The class
+  /// Typical sizes of the filter states (the problem's units; empty: all 1). The class
   /// runs internally in z = s / 2^round(log2 size): a power-of-two scaling is exact, so double
   /// results do not change, and in float it keeps small states (rad/s drifts of 1e-7) away from
   /// subnormal numbers, which are slow and inaccurate.
-  Eigen::VectorXd state_scale, output_scale;
+  Eigen::VectorXd state_scale;
 };
 
 /// How to emit it.

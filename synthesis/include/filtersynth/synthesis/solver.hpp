@@ -128,7 +128,8 @@ struct ProgramResult {
 /// Canonicalises and solves a program, then re-checks every LMI by evaluating its expressions
 /// at the solution; a disagreement with the back-end downgrades the status to kNumericalError.
 ProgramResult solve(const Program& program, const SdpSolver& solver);
-/// The same, started from `hint` (the program's scalar layout, e.g. a previous result's sdp.x):
+/// The same, started from `hint` (the program's scalar layout, e.g. a previous result's
+/// sdp.interior):
 /// SdpSolver::solve_from. A hint of the wrong size is ignored.
 ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen::VectorXd& hint);
 
