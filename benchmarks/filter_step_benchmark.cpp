@@ -64,11 +64,10 @@ void generated(benchmark::State& state) {
   }
 }
 
-void runtime_adft(benchmark::State& state) {
+// The runtime estimators' loop (a template: no virtual call is added to the peers' step).
+template <typename Filter>
+void run_estimator(benchmark::State& state, Filter& f) {
   const Data& d = data();
-  filters::AdftFilter f(
-      d.fd.plant, d.fd.Lbar, [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
-      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); });
   std::vector<Eigen::VectorXd> ys(d.y.begin(), d.y.end());
   size_t k = 0;
   for (auto _ : state) {
@@ -78,17 +77,18 @@ void runtime_adft(benchmark::State& state) {
   }
 }
 
-void ukf(benchmark::State& state) {
+void runtime_adft(benchmark::State& state) {
   const Data& d = data();
+  filters::AdftFilter f(
+      d.fd.plant, d.fd.Lbar, [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
+      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); });
+  run_estimator(state, f);
+}
+
+void ukf(benchmark::State& state) {
   models::InsModelConfig m;
   filters::Ukf f(examples::paper_ukf_model(m));
-  std::vector<Eigen::VectorXd> ys(d.y.begin(), d.y.end());
-  size_t k = 0;
-  for (auto _ : state) {
-    f.step(ys[k], d.dt);
-    benchmark::DoNotOptimize(f.state().data());
-    if (++k == ys.size()) k = 0;
-  }
+  run_estimator(state, f);
 }
 
 class Collector : public benchmark::ConsoleReporter {

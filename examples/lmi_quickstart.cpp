@@ -33,5 +33,5 @@ int main() {
   std::printf("||G||_inf = %.10f (closed form %.10f), certified suboptimality %.1e, %d Newton iterations, %.3f s\n",
               r.objective, exact, r.sdp.suboptimality, r.sdp.iterations, r.sdp.seconds);
   for (const auto& m : r.sdp.margins) std::printf("  LMI %-13s lambda_max %.3e (binding block %d)\n", m.name.c_str(), m.max_eigenvalue, m.binding_block);
-  return 0;
+  return std::abs(r.objective - exact) <= 1e-6 * exact ? 0 : 1;
 }

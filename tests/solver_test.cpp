@@ -93,16 +93,23 @@ TEST(IpoptLogDet, IterationLimitIsReportedAsSuch) {
   EXPECT_THROW(r.value(ex.program->variables()[0]), std::invalid_argument);
 }
 
-TEST(IpoptLogDet, ParameterChangeResolvesWithoutRebuilding) {
-  // min t s.t. a*M - t I <= 0: optimum a * lambda_max(M) (closed form), for two values of a.
+// min t s.t. a*M - t I <= 0 with M = [2 1; 1 0]: optimum a * lambda_max(M) = a (1 + sqrt 2).
+struct ScaledEigenvalueProgram {
   Program p;
-  auto t = p.scalar("t");
-  auto a = p.parameter("a", 1.0);
-  Matrix M(2, 2);
-  M << 2, 1, 1, 0;
-  p.add("eig", a * Expr(M) - Expr(t) * Matrix(Matrix::Identity(2, 2)) <= 0);
-  p.minimize(t);
-  const double lmax = 1.0 + std::sqrt(2.0);
+  Parameter a = p.parameter("a", 1.0);
+  ScaledEigenvalueProgram() {
+    auto t = p.scalar("t");
+    const Matrix M{{2.0, 1.0}, {1.0, 0.0}};
+    p.add("eig", a * Expr(M) - Expr(t) * Matrix(Matrix::Identity(2, 2)) <= 0);
+    p.minimize(t);
+  }
+};
+const double lmax = 1.0 + std::sqrt(2.0);
+
+TEST(IpoptLogDet, ParameterChangeResolvesWithoutRebuilding) {
+  ScaledEigenvalueProgram e;
+  Program& p = e.p;
+  Parameter& a = e.a;
   EXPECT_TRUE(ScalarsNear(solve(p, IpoptLogDetSolver()).objective, lmax, 1e-8, 1e-8));
   a.set(3.0);
   EXPECT_TRUE(ScalarsNear(solve(p, IpoptLogDetSolver()).objective, 3.0 * lmax, 1e-8, 1e-8));
@@ -111,14 +118,9 @@ TEST(IpoptLogDet, ParameterChangeResolvesWithoutRebuilding) {
 // Warm start: the interior point of the solve at a = 1 (where its central path began) is strictly
 // feasible at a = 0.9, so solve_from skips phase I; the optimum is the closed form 0.9 lambda_max.
 TEST(IpoptLogDet, WarmStartFromAnInteriorPointSkipsPhaseOne) {
-  Program p;
-  auto t = p.scalar("t");
-  auto a = p.parameter("a", 1.0);
-  Matrix M(2, 2);
-  M << 2, 1, 1, 0;
-  p.add("eig", a * Expr(M) - Expr(t) * Matrix(Matrix::Identity(2, 2)) <= 0);
-  p.minimize(t);
-  const double lmax = 1.0 + std::sqrt(2.0);
+  ScaledEigenvalueProgram e;
+  Program& p = e.p;
+  Parameter& a = e.a;
   auto phase1_steps = [](const SdpResult& r) {
     int n = 0;
     for (const auto& h : r.history) n += h.phase == 1;
