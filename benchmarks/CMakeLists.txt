@@ -1,5 +1,7 @@
 # Benchmarks: filtersynth against the reference SDP solvers, measured in the same run.
-add_library(filtersynth_bench_support STATIC thm1_shaped.cpp ${PROJECT_SOURCE_DIR}/tests/support/reference_solvers.cpp)
+# The reference-solver runners and the random SDPs are the test suite's (tests/support).
+add_library(filtersynth_bench_support STATIC thm1_shaped.cpp ${PROJECT_SOURCE_DIR}/tests/support/reference_solvers.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/sdp_examples.cpp)
 target_include_directories(filtersynth_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(filtersynth_bench_support PUBLIC filtersynth::synthesis)
 add_executable(sdp_benchmark sdp_benchmark.cpp)

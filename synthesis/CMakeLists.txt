@@ -14,6 +14,7 @@ add_library(filtersynth_synthesis
   src/search.cpp
   src/ipopt_logdet_solver.cpp
   src/internal/barrier.cpp
+  src/internal/primal_dual.cpp
   src/internal/scaling.cpp
   src/internal/ipopt_centering.cpp)
 add_library(filtersynth::synthesis ALIAS filtersynth_synthesis)

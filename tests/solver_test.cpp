@@ -84,13 +84,20 @@ TEST(IpoptLogDet, BadInputIsInvalidInputNotACrash) {
 }
 
 TEST(IpoptLogDet, IterationLimitIsReportedAsSuch) {
-  IpoptLogDetSolver::Options o;
-  o.max_centering_steps = 2;
-  auto ex = filtersynth::testing::second_order_hinf(0.1, 2.0);
-  const ProgramResult r = solve(*ex.program, IpoptLogDetSolver(o));
-  EXPECT_EQ(r.sdp.status, SolutionStatus::kIterationLimit);
-  EXPECT_FALSE(r.is_success());
-  EXPECT_THROW(r.value(ex.program->variables()[0]), std::invalid_argument);
+  // Two centerings and two primal-dual iterations cannot reach 1e-8 on this H-infinity LMI; the
+  // limit must show in the status, with or without the endgame.
+  for (const bool endgame : {true, false}) {
+    SCOPED_TRACE(endgame ? "with endgame" : "barrier path only");
+    IpoptLogDetSolver::Options o;
+    o.max_centering_steps = 2;
+    o.max_endgame_iterations = 2;
+    o.primal_dual_endgame = endgame;
+    auto ex = filtersynth::testing::second_order_hinf(0.1, 2.0);
+    const ProgramResult r = solve(*ex.program, IpoptLogDetSolver(o));
+    EXPECT_EQ(r.sdp.status, SolutionStatus::kIterationLimit) << r.sdp.message;
+    EXPECT_FALSE(r.is_success());
+    EXPECT_THROW(r.value(ex.program->variables()[0]), std::invalid_argument);
+  }
 }
 
 // min t s.t. a*M - t I <= 0 with M = [2 1; 1 0]: optimum a * lambda_max(M) = a (1 + sqrt 2).

@@ -2,6 +2,7 @@
 
 #include "internal/barrier.hpp"
 #include "internal/ipopt_centering.hpp"
+#include "internal/primal_dual.hpp"
 #include "internal/scaling.hpp"
 
 #include <algorithm>
@@ -47,6 +48,7 @@ struct Path {
   bool pressed = false;  // the last centre lies against the ball
   bool at_ball = false;  // ... and the ball has its largest allowed radius
   std::vector<Eigen::VectorXd> centres;  // every centre reached, in order
+  std::vector<Eigen::MatrixXd> dual;     // the dual point Y_j of the last certified centre
   std::string detail;
 };
 
@@ -200,13 +202,14 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     Eigen::MatrixXd H;
     bool certified = false;
     double bound = -std::numeric_limits<double>::infinity(), residual = 0.0, decrement = 0.0, floor = 0.0;
+    std::vector<Eigen::MatrixXd> dual;
     if (ctx.barrier.derivatives(x, &g, &H)) {
       g += t * c;
       Eigen::VectorXd dx;
       if (jacobi_newton_step(H, g, &dx)) {
         decrement = std::sqrt(std::max(0.0, -g.dot(dx)));
         double gap = 0.0;
-        certified = ctx.barrier.dual_gap(c, dx, t, &gap, &residual, &floor) && std::isfinite(gap);
+        certified = ctx.barrier.dual_gap(c, dx, t, &gap, &residual, &floor, &dual) && std::isfinite(gap);
         bound = c.dot(x) - gap;
       }
     }
@@ -219,6 +222,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       path.bound = std::max(path.bound, bound);
       path.certified = true;
       path.floor = floor;
+      path.dual = std::move(dual);
     }
     path.centres.push_back(x);
     if (cr.failed && !certified) {
@@ -257,6 +261,7 @@ bool IpoptLogDetSolver::Options::is_valid(std::string* error) const {
   if (!(mu > 1.0) || !std::isfinite(mu)) return bad("mu: finite value > 1 expected, " + std::to_string(mu) + " given");
   if (max_centering_steps < 1) return bad("max_centering_steps: >= 1 expected");
   if (max_inner_iterations < 1) return bad("max_inner_iterations: >= 1 expected");
+  if (max_endgame_iterations < 0) return bad("max_endgame_iterations: >= 0 expected");
   if (!(time_limit > 0.0)) return bad("time_limit: > 0 expected");
   if (scaling_passes < 0) return bad("scaling_passes: >= 0 expected");
   if (sparse_threshold < 1) return bad("sparse_threshold: >= 1 expected");
@@ -455,27 +460,78 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     ph2.bound = 0.0;
     ph2.certified = true;
   } else {
-    const double t0 = initial_t(bar, ps.c, x);
-    ph2 = follow(
-        ctx, ps.c, x, t0, [](const Eigen::VectorXd&) { return false; },
-        [&](const Path& p, bool certified, double t) {
-          if (p.at_ball) return true;  // pressed against the largest ball
-          if (certified) {
-            const double gap = (p.objective - p.bound) / sigma, target = gap_target(p.objective);
-            if (gap <= target) return true;
-            // Rounding-limited: accept only once the central-path gap theta/t is below the floor
-            // too (early centres near a nearly singular slack have a large floor and a large gap).
-            const double obj = std::abs(p.objective / sigma);
-            return gap <= p.floor / sigma && gap <= 1e-3 * std::max(1.0, obj) &&
-                   theta / t / sigma <= std::max(target, p.floor / sigma);
-          }
-          // Without a certificate the central-path estimate theta/t is all we have.
-          if (theta / t / sigma <= 1e-2 * gap_target(p.objective)) {
-            gave_up_certificate = true;
-            return true;
-          }
-          return false;
-        });
+    // With the endgame on, the path hands over at its first certified centre (docs/solver.md,
+    // "Primal-dual endgame"); if the endgame stops short, path following resumes where it ended.
+    bool handover = options_.primal_dual_endgame;
+    double t_stop = 0.0;
+    auto at_centre = [&](const Path& p, bool certified, double t) {
+      t_stop = t;
+      if (p.at_ball) return true;  // pressed against the largest ball
+      if (certified) {
+        const double gap = (p.objective - p.bound) / sigma, target = gap_target(p.objective);
+        if (gap <= target) return true;
+        if (handover && !p.dual.empty()) return true;
+        // Rounding-limited: accept only once the central-path gap theta/t is below the floor
+        // too (early centres near a nearly singular slack have a large floor and a large gap).
+        const double obj = std::abs(p.objective / sigma);
+        return gap <= p.floor / sigma && gap <= 1e-3 * std::max(1.0, obj) &&
+               theta / t / sigma <= std::max(target, p.floor / sigma);
+      }
+      // Without a certificate the central-path estimate theta/t is all we have.
+      if (theta / t / sigma <= 1e-2 * gap_target(p.objective)) {
+        gave_up_certificate = true;
+        return true;
+      }
+      return false;
+    };
+    ph2 = follow(ctx, ps.c, x, initial_t(bar, ps.c, x), [](const Eigen::VectorXd&) { return false; }, at_centre);
+    const bool short_of_target = ph2.certified && (ph2.objective - ph2.bound) / sigma > gap_target(ph2.objective);
+    if (handover && ph2.kind == Path::kCentre && short_of_target && !ph2.at_ball && !ph2.dual.empty()) {
+      internal::EndgameOptions eo;
+      eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
+      eo.min_radius = options_.variable_bound;
+      eo.max_iterations = options_.max_endgame_iterations;
+      eo.time_limit = options_.time_limit - seconds_since(start);
+      eo.verbosity = options_.verbosity;
+      const internal::EndgameResult eg = internal::primal_dual_endgame(bar, ps.c, ph2.x, ph2.dual, eo);
+      res.iterations += eg.iterations;
+      if (options_.verbosity >= 1) std::fprintf(stderr, "endgame: %s after %d iterations\n", eg.detail.c_str(), eg.iterations);
+      if (eg.certified && eg.bound > ph2.bound) {
+        ph2.bound = eg.bound;
+        ph2.floor = eg.floor;
+      }
+      IterationRecord rec;
+      rec.phase = 2;
+      rec.t = 0.0;  // primal-dual steps have no barrier weight
+      rec.objective = eg.objective;
+      rec.gap_bound = eg.objective - ph2.bound;
+      rec.inner_iterations = eg.iterations;
+      res.history.push_back(rec);
+      // The endgame's point is used when it lies well inside the ball (on LMIs with directions
+      // along which the objective is flat it can drift out, with no ball to stop it).
+      const bool inside = !eg.iterates.empty() && eg.x.norm() < kBallActive * bar.radius();
+      if (inside && eg.objective <= ph2.objective) {
+        ph2.centres.insert(ph2.centres.end(), eg.iterates.begin(), eg.iterates.end());
+        ph2.x = eg.x;
+        ph2.objective = eg.objective;
+      }
+      if (!eg.converged) {
+        // Resume the barrier path from that point (or the hand-over centre), at the weight its
+        // gap corresponds to.
+        handover = false;
+        const double t_resume = std::max(t_stop * options_.mu, theta / std::max(ph2.objective - ph2.bound, 1e-300));
+        Path more = follow(ctx, ps.c, ph2.x, t_resume, [](const Eigen::VectorXd&) { return false; }, at_centre);
+        more.centres.insert(more.centres.begin(), ph2.centres.begin(), ph2.centres.end());
+        if (ph2.certified && (!more.certified || ph2.bound > more.bound)) {
+          more.bound = ph2.bound;
+          more.floor = ph2.floor;
+          more.certified = true;
+        }
+        // A failed resumption does not void the certificate the endgame already holds.
+        if (more.kind == Path::kFailed && more.certified) more.kind = Path::kCentre;
+        ph2 = std::move(more);
+      }
+    }
   }
   // The last centre whose margins pass the independent check with room above rounding; near the
   // optimum of a problem whose solution lies on the boundary, the very last centre can be within

@@ -96,6 +96,8 @@ class CholmodBlock {
 
 namespace {
 inline double mult(int r, int c) { return r == c ? 1.0 : 2.0; }
+// Hessian work (variables x rows^2) above which add_hessian runs on several threads.
+constexpr double kThreadedWork = 2e6;
 }  // namespace
 
 LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
@@ -278,7 +280,13 @@ bool LogDetBarrier::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
   if (radius_ > 0.0) *grad += (2.0 / slack) * x;
   if (hess) {
     hess->setZero(m_, m_);
-    for (const auto& b : blocks_) add_hessian(b, *hess);
+    for (const auto& b : blocks_) {
+      if (b.diagonal) {
+        add_hessian(b, b.Z, b.s.cwiseInverse(), *hess);
+      } else {
+        add_hessian(b, b.Z, Eigen::VectorXd(), *hess);
+      }
+    }
     if (radius_ > 0.0) {
       // psi = -log(R^2 - |x|^2): Hessian 2 I / s + 4 x x' / s^2 (lower triangle here).
       hess->diagonal().array() += 2.0 / slack;
@@ -289,7 +297,8 @@ bool LogDetBarrier::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
   return true;
 }
 
-void LogDetBarrier::add_hessian(const Block& b, Eigen::MatrixXd& H) const {
+// Lower triangle of H += [tr(F_i Z F_k Z)]; diagonal blocks use z (Z = diag(z)).
+void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z, Eigen::MatrixXd& H) const {
   const int nv = int(b.vars.size());
   auto add = [&H](int gi, int gj, double v) {
     if (gi >= gj) H(gi, gj) += v; else H(gj, gi) += v;
@@ -300,16 +309,18 @@ void LogDetBarrier::add_hessian(const Block& b, Eigen::MatrixXd& H) const {
     for (int l = 0; l < nv; ++l)
       for (int e = b.start[l]; e < b.start[l + 1]; ++e) rows[b.entries[e].r].emplace_back(b.vars[l], b.entries[e].v);
     for (int a = 0; a < b.N; ++a) {
-      const double z2 = 1.0 / (b.s[a] * b.s[a]);
+      const double z2 = z[a] * z[a];
       const auto& row = rows[a];
       for (size_t i = 0; i < row.size(); ++i)
         for (size_t j = 0; j <= i; ++j) add(row[i].first, row[j].first, z2 * row[i].second * row[j].second);
     }
     return;
   }
-  const Eigen::MatrixXd& Z = b.Z;
   const int N = b.N;
-#pragma omp parallel
+  // Threads only pay off on large blocks: starting a team costs more than a small block's work
+  // (on the Theorem-1 n = 4 benchmark, spinning threads took 45 % of the solve).
+  const bool threaded = double(nv) * double(N) * double(N) > kThreadedWork;
+#pragma omp parallel if (threaded)
   {
     Eigen::MatrixXd Zc, Fsub, T, W;
     std::vector<int> where(N, -1);
@@ -363,19 +374,20 @@ void LogDetBarrier::add_hessian(const Block& b, Eigen::MatrixXd& H) const {
   }
 }
 
-// sum_i |x_i| ||F_i||_F at the last x: the size of the terms that cancel in F(x).
-double LogDetBarrier::magnitude(const Block& b) const {
+// sum_i |x_i| ||F_i||_F: the size of the terms that cancel in F(x).
+double LogDetBarrier::magnitude(const Block& b, const Eigen::VectorXd& x) const {
   double m = 0.0;
   for (size_t l = 0; l < b.vars.size(); ++l) {
     double n2 = 0.0;
     for (int e = b.start[l]; e < b.start[l + 1]; ++e) n2 += mult(b.entries[e].r, b.entries[e].c) * b.entries[e].v * b.entries[e].v;
-    m += std::abs(last_x_[b.vars[l]]) * std::sqrt(n2);
+    m += std::abs(x[b.vars[l]]) * std::sqrt(n2);
   }
   return m;
 }
 
 bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap,
-                             double* residual, double* floor) {
+                             double* residual, double* floor, std::vector<Eigen::MatrixXd>* dual) {
+  if (dual) dual->clear();
   Eigen::VectorXd res = c;
   double fl = 0.0;
   double ys = 0.0;  // sum_j tr(Y_j S_j) * t
@@ -391,8 +403,9 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
         y[a] = (z + z * z * df[a]) / t;
         if (y[a] < 0.0) psd = false;
       }
+      if (dual) dual->push_back(y);
       ys += double(b.N) + (df.array() / b.s.array()).sum();
-      fl += y.norm() * (b.f0.norm() + magnitude(b));
+      fl += y.norm() * (b.f0.norm() + magnitude(b, last_x_));
       for (size_t l = 0; l < b.vars.size(); ++l)
         for (int e = b.start[l]; e < b.start[l + 1]; ++e) res[b.vars[l]] += y[b.entries[e].r] * b.entries[e].v;
       continue;
@@ -410,8 +423,9 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
     Y = ((0.5 / t) * (Y + Y.transpose())).eval();  // eval(): Y appears on both sides
     Eigen::LLT<Eigen::MatrixXd> chol(Y);
     if (chol.info() != Eigen::Success) psd = false;
+    if (dual) dual->push_back(Y);
     ys += double(b.N) + (b.Z.array() * dF.array()).sum();
-    fl += Y.norm() * (b.F0.norm() + magnitude(b));
+    fl += Y.norm() * (b.F0.norm() + magnitude(b, last_x_));
     for (size_t l = 0; l < b.vars.size(); ++l)
       for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
         const Entry& en = b.entries[e];
@@ -423,6 +437,71 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
   *gap = ys / t + last_x_.dot(res) + (radius_ > 0.0 ? radius_ * *residual : 0.0);
   *floor = double(theta_) * std::numeric_limits<double>::epsilon() * fl;
   return psd;
+}
+
+Eigen::MatrixXd LogDetBarrier::apply(int j, const Eigen::VectorXd& d) const {
+  const Block& b = blocks_[size_t(j)];
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(b.N, b.diagonal ? 1 : b.N);
+  for (size_t l = 0; l < b.vars.size(); ++l) {
+    const double di = d[b.vars[l]];
+    if (di == 0.0) continue;
+    for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
+      const Entry& en = b.entries[e];
+      if (b.diagonal) {
+        D(en.r, 0) += di * en.v;
+      } else {
+        D(en.r, en.c) += di * en.v;
+        if (en.r != en.c) D(en.c, en.r) += di * en.v;
+      }
+    }
+  }
+  return D;
+}
+
+Eigen::MatrixXd LogDetBarrier::slack(int j, const Eigen::VectorXd& x) const {
+  const Block& b = blocks_[size_t(j)];
+  Eigen::MatrixXd S = apply(j, x);
+  if (b.diagonal) {
+    S.col(0) += b.f0;
+  } else {
+    S += b.F0;
+  }
+  return -S;
+}
+
+void LogDetBarrier::add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const {
+  const Block& b = blocks_[size_t(j)];
+  for (size_t l = 0; l < b.vars.size(); ++l) {
+    double v = 0.0;
+    for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
+      const Entry& en = b.entries[e];
+      v += b.diagonal ? Y(en.r, 0) * en.v : mult(en.r, en.c) * Y(en.r, en.c) * en.v;
+    }
+    (*out)[b.vars[l]] += v;
+  }
+}
+
+double LogDetBarrier::constant_inner(int j, const Eigen::MatrixXd& Y) const {
+  const Block& b = blocks_[size_t(j)];
+  return b.diagonal ? b.f0.dot(Y.col(0)) : (b.F0.array() * Y.array()).sum();
+}
+
+double LogDetBarrier::block_scale(int j, const Eigen::VectorXd& x) const {
+  const Block& b = blocks_[size_t(j)];
+  return (b.diagonal ? b.f0.norm() : b.F0.norm()) + magnitude(b, x);
+}
+
+void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W, Eigen::MatrixXd* M) const {
+  M->setZero(m_, m_);
+  for (size_t j = 0; j < blocks_.size(); ++j) {
+    const Block& b = blocks_[j];
+    if (b.diagonal) {
+      add_hessian(b, Eigen::MatrixXd(), W[j].col(0), *M);
+    } else {
+      add_hessian(b, W[j], Eigen::VectorXd(), *M);
+    }
+  }
+  M->triangularView<Eigen::StrictlyUpper>() = M->transpose();
 }
 
 double LogDetBarrier::ray_max_eigenvalue(const Eigen::VectorXd& d) const {

@@ -60,8 +60,30 @@ class LogDetBarrier {
   ///   gap = sum_j tr(Y_j S_j) + x'r + R ||r||,   tr(Y_j S_j) = (N_j + tr(Z_j dF_j)) / t,
   /// (S_j = -F_j(x)), which avoids the cancellation in c'x - sum_j tr(Y_j F_j0); *residual = ||r||.
   /// *floor estimates the rounding level of the gap: N eps sum_j ||Y_j||_F (||F_j0||_F + sum_i |x_i| ||F_ji||_F).
+  /// If `dual` is given it receives the Y_j (diagonal blocks as N x 1 columns, see BlockValues).
   bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap, double* residual,
-                double* floor);
+                double* floor, std::vector<Eigen::MatrixXd>* dual = nullptr);
+
+  // ---- The linear map A(x) = sum_i x_i F_i and its adjoint, for the primal-dual endgame
+  // (internal/primal_dual.hpp). Block values are dense N x N matrices, or N x 1 columns holding
+  // the diagonal of a diagonal (LP) block.
+  int num_blocks() const { return int(blocks_.size()); }
+  int block_size(int j) const { return blocks_[size_t(j)].N; }
+  bool block_is_diagonal(int j) const { return blocks_[size_t(j)].diagonal; }
+  /// S_j = -F_j(x) = -F_j0 - sum_i x_i F_ji.
+  Eigen::MatrixXd slack(int j, const Eigen::VectorXd& x) const;
+  /// sum_i d_i F_ji (without F_j0).
+  Eigen::MatrixXd apply(int j, const Eigen::VectorXd& d) const;
+  /// out_i += tr(F_ji Y) for every variable i of block j.
+  void add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const;
+  /// tr(F_j0 Y).
+  double constant_inner(int j, const Eigen::MatrixXd& Y) const;
+  /// ||F_j0||_F + sum_i |x_i| ||F_ji||_F: the size of the terms that cancel in F_j(x).
+  double block_scale(int j, const Eigen::VectorXd& x) const;
+  /// M_ik = sum_j tr(F_ji W_j F_jk W_j) for symmetric W_j (diagonal blocks: their diagonal w, an
+  /// N x 1 column), full symmetric m x m. With W_j = S_j^{-1} this is the barrier Hessian; with the
+  /// Nesterov-Todd scaling it is the primal-dual Schur complement.
+  void scaled_hessian(const std::vector<Eigen::MatrixXd>& W, Eigen::MatrixXd* M) const;
 
   /// lambda_max of sum_i d_i F_ji over blocks, in units of its rounding level
   /// 64 eps sum_i |d_i| ||F_ji||_F: at most 1 means d is a recession direction to working accuracy.
@@ -95,8 +117,8 @@ class LogDetBarrier {
 
   bool factor(Block& b, const Eigen::VectorXd& x, double* logdet);
   void inverse(Block& b);
-  void add_hessian(const Block& b, Eigen::MatrixXd& H) const;
-  double magnitude(const Block& b) const;
+  void add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z, Eigen::MatrixXd& H) const;
+  double magnitude(const Block& b, const Eigen::VectorXd& x) const;
 
   int m_ = 0;
   int theta_ = 0;

@@ -43,6 +43,11 @@ class IpoptLogDetSolver final : public SdpSolver {
     /// Initial ball radius in phase I (whose centres press against it; it grows tenfold when no
     /// feasible point fits).
     double phase1_bound = 1e6;
+    /// Hand over from the barrier path to Nesterov-Todd primal-dual steps at the first certified
+    /// centre of phase II (docs/solver.md, "Primal-dual endgame"); if they stop short of the
+    /// tolerance, path following resumes from their last point. false: barrier path only.
+    bool primal_dual_endgame = true;
+    int max_endgame_iterations = 80;  ///< Predictor-corrector iterations of the endgame.
     int verbosity = 0;               ///< 0 silent, 1 one line per centering, 2 plus Ipopt output.
 
     /// @return true if every field is in range; otherwise false, with `error` naming the field.
