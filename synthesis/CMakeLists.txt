@@ -25,5 +25,9 @@ target_include_directories(filtersynth_synthesis
 target_link_libraries(filtersynth_synthesis
   PUBLIC Eigen3::Eigen filtersynth_options
   PRIVATE PkgConfig::IPOPT CHOLMOD::CHOLMOD OpenMP::OpenMP_CXX yaml-cpp NLopt::nlopt)
+# Eigen's own OpenMP GEMM splits even 60 x 60 products across threads; on the 2-core CI machine
+# the team start-up and spin-waits made random_sdp_200_60 2.5x slower than one thread. Threads
+# stay where the work is large (the Hessian loop of barrier.cpp).
+target_compile_definitions(filtersynth_synthesis PRIVATE EIGEN_DONT_PARALLELIZE)
 install(TARGETS filtersynth_synthesis EXPORT filtersynthTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

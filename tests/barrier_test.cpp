@@ -90,6 +90,52 @@ TEST(Barrier, CholmodBlockDerivativesAndAgreementWithDense) {
   EXPECT_NEAR(fd, fs, 1e-10 * std::abs(fd));
 }
 
+// The operator the primal-dual endgame uses, against dense assembly from SdpBlock (an independent
+// path through the packed data): S = -F(x), A(d) = sum d_i F_i, A*(Y)_i = tr(F_i Y), and
+// scaled_hessian(W)_ik = tr(F_i W F_k W) for a random symmetric positive definite W.
+void check_operator(const SdpProblem& p, unsigned seed) {
+  LogDetBarrier bar(p, {});
+  const SdpBlock& b = p.blocks[0];
+  const int m = p.num_variables(), N = b.size;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd;
+  Eigen::VectorXd x(m), d(m);
+  for (int i = 0; i < m; ++i) {
+    x[i] = 0.05 * nd(rng);
+    d[i] = nd(rng);
+  }
+  auto as_dense = [&](const Eigen::MatrixXd& v) { return b.diagonal ? Eigen::MatrixXd(v.col(0).asDiagonal()) : v; };
+  EXPECT_TRUE(MatricesNear(as_dense(bar.slack(0, x)), -b.value(x), 1e-14));
+  Eigen::MatrixXd Ad = Eigen::MatrixXd::Zero(N, N);
+  for (int i = 0; i < m; ++i) Ad += d[i] * b.coefficient(i);
+  EXPECT_TRUE(MatricesNear(as_dense(bar.apply(0, d)), Ad, 1e-13));
+  Eigen::MatrixXd G(N, N);
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < N; ++c) G(r, c) = nd(rng);
+  Eigen::MatrixXd W = G * G.transpose() + Eigen::MatrixXd::Identity(N, N);
+  if (b.diagonal) W = Eigen::MatrixXd(W.diagonal().asDiagonal());
+  const Eigen::MatrixXd Wv = b.diagonal ? Eigen::MatrixXd(W.diagonal()) : W;
+  Eigen::VectorXd adj = Eigen::VectorXd::Zero(m);
+  bar.add_adjoint(0, Wv, &adj);
+  Eigen::MatrixXd M;
+  bar.scaled_hessian({Wv}, &M);
+  Eigen::MatrixXd Mref(m, m);
+  Eigen::VectorXd adj_ref(m);
+  for (int i = 0; i < m; ++i) {
+    adj_ref[i] = (b.coefficient(i).array() * W.array()).sum();
+    for (int k = 0; k < m; ++k) Mref(i, k) = (b.coefficient(i) * W * b.coefficient(k) * W).trace();
+  }
+  EXPECT_TRUE(MatricesNear(adj, adj_ref, 1e-12 * std::max(1.0, adj_ref.lpNorm<Eigen::Infinity>())));
+  EXPECT_TRUE(MatricesNear(M, Mref, 1e-12 * std::max(1.0, Mref.lpNorm<Eigen::Infinity>())));
+  EXPECT_NEAR(bar.constant_inner(0, Wv), (b.coefficient(m).array() * W.array()).sum(), 1e-12 * W.norm());
+}
+
+TEST(Barrier, EndgameOperatorMatchesDenseAssembly) {
+  check_operator(random_problem(30, 12, false, 0.02, 7), 1);  // entry-pair formula
+  check_operator(random_problem(8, 12, false, 0.9, 8), 2);    // W F W formula
+  check_operator(random_problem(7, 10, true, 1.0, 9), 3);     // diagonal block
+}
+
 TEST(Barrier, OutsideTheDomainIsReportedNotThrown) {
   const SdpProblem p = random_problem(3, 4, false, 0.5, 6);
   LogDetBarrier bar(p, {});

@@ -100,6 +100,33 @@ TEST(IpoptLogDet, IterationLimitIsReportedAsSuch) {
   }
 }
 
+// The primal-dual endgame against the barrier path alone, on problems with closed-form optima:
+// both must be solved to the tolerance around the closed form, the endgame with fewer iterations
+// (the history marks its run by t = 0), and its certified bound must lie below the optimum.
+TEST(IpoptLogDet, EndgameReachesTheClosedFormInFewerIterations) {
+  std::vector<filtersynth::testing::SdpExample> examples;
+  examples.push_back(filtersynth::testing::second_order_hinf(0.1, 2.0));
+  examples.push_back(filtersynth::testing::max_eigenvalue(Matrix{{2, -1, 0.5}, {-1, 3, 0.25}, {0.5, 0.25, -1}}));
+  for (const auto& ex : examples) {
+    SCOPED_TRACE(ex.name);
+    ASSERT_TRUE(ex.optimum.has_value());
+    const SdpProblem p = ex.program->canonicalize();
+    IpoptLogDetSolver::Options barrier_only;
+    barrier_only.primal_dual_endgame = false;
+    const SdpResult with = IpoptLogDetSolver().solve(p), without = IpoptLogDetSolver(barrier_only).solve(p);
+    ASSERT_EQ(with.status, SolutionStatus::kSolved) << with.message;
+    ASSERT_EQ(without.status, SolutionStatus::kSolved) << without.message;
+    for (const SdpResult* r : {&with, &without}) {
+      EXPECT_NEAR(r->objective, *ex.optimum, 2e-8 * std::abs(*ex.optimum));
+      EXPECT_LE(r->dual_bound, *ex.optimum + 1e-10 * std::abs(*ex.optimum));
+    }
+    bool ran = false;
+    for (const auto& rec : with.history) ran = ran || (rec.phase == 2 && rec.t == 0.0 && rec.inner_iterations > 0);
+    EXPECT_TRUE(ran) << "no endgame record in the history";
+    EXPECT_LT(with.iterations, without.iterations);
+  }
+}
+
 // min t s.t. a*M - t I <= 0 with M = [2 1; 1 0]: optimum a * lambda_max(M) = a (1 + sqrt 2).
 struct ScaledEigenvalueProgram {
   Program p;

@@ -5,6 +5,15 @@
 
 #include <algorithm>
 
+// OpenBLAS, when it is the system BLAS under MUMPS, runs its own thread pool whose idle threads
+// spin in sched_yield: on random_sdp_200_60 (2 cores) they took 28 % of the solve. The fronts MUMPS
+// factorises here are one dense Hessian, too small to share; the pool is set to one thread for
+// the life of a centering object and restored after. Weak: absent with other BLAS libraries.
+extern "C" {
+void openblas_set_num_threads(int) __attribute__((weak));
+int openblas_get_num_threads() __attribute__((weak));
+}
+
 namespace filtersynth::synthesis::internal {
 namespace {
 
@@ -133,10 +142,15 @@ std::string status_text(Ipopt::ApplicationReturnStatus s) {
 struct IpoptCentering::Impl {
   LogDetBarrier& barrier;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  int blas_threads = 0;  // OpenBLAS's thread count before, 0 if not OpenBLAS
 };
 
 IpoptCentering::IpoptCentering(LogDetBarrier& barrier, int verbosity)
     : impl_(new Impl{barrier, IpoptApplicationFactory()}) {
+  if (openblas_set_num_threads && openblas_get_num_threads) {
+    impl_->blas_threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+  }
   auto& o = *impl_->app->Options();
   o.SetIntegerValue("print_level", verbosity >= 2 ? 5 : 0);
   o.SetStringValue("sb", "yes");
@@ -148,7 +162,9 @@ IpoptCentering::IpoptCentering(LogDetBarrier& barrier, int verbosity)
   impl_->app->Initialize();
 }
 
-IpoptCentering::~IpoptCentering() = default;
+IpoptCentering::~IpoptCentering() {
+  if (impl_->blas_threads > 0) openblas_set_num_threads(impl_->blas_threads);
+}
 
 CenteringResult IpoptCentering::run(const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0,
                                     const Eigen::VectorXd& x_scaling, double tol,

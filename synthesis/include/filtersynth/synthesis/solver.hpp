@@ -57,7 +57,8 @@ struct LmiMargin {
 /// One centering step of the barrier method (history).
 struct IterationRecord {
   int phase = 2;            ///< 1: feasibility, 2: optimisation.
-  double t = 0.0;           ///< Barrier weight on the objective.
+  double t = 0.0;           ///< Barrier weight on the objective; 0 marks a run of the primal-dual
+                            ///< endgame (inner_iterations = its iterations, see docs/solver.md).
   double objective = 0.0;   ///< c'x + c0 (phase 2) or the max-eigenvalue bound s (phase 1).
   double gap_bound = 0.0;   ///< Objective minus the certified dual bound (inf if uncertified).
   int inner_iterations = 0; ///< Ipopt iterations of this centering.
