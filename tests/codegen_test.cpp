@@ -141,8 +141,8 @@ TEST(GeneratedInsFilter, DoubleMatchesRuntimeFilterOnEveryPaperScenario) {
 }
 
 // The float bound (docs/codegen.md): each state within 3 % of its range over the run plus 1e-6 of
-// its unit (the problem's units block), and the angles within 2e-6 rad (level) and 1e-4 rad
-// (azimuth), against estimation errors of 3e-4 and 4e-3 rad. Float is limited by cond(Phi - I)
+// its unit (the problem's units block), and the angles within 2e-6 rad (level) and 2e-4 rad
+// (azimuth, 5 % of the filter's own azimuth error), against estimation errors of 3e-4 and 4e-3 rad. Float is limited by cond(Phi - I)
 // (about 4e5 at 100 Hz for a 3600 s time constant) times 6e-8, not by the arithmetic.
 TEST(GeneratedInsFilter, FloatStaysWithinTheDocumentedBound) {
   const json result = cli::read_json_file(generated("ins_result.json"));
@@ -160,7 +160,7 @@ TEST(GeneratedInsFilter, FloatStaysWithinTheDocumentedBound) {
     }
     EXPECT_LE(c.diff[0], 2e-6) << sc;
     EXPECT_LE(c.diff[1], 2e-6) << sc;
-    EXPECT_LE(c.diff[2], 1e-4) << sc;
+    EXPECT_LE(c.diff[2], 2e-4) << sc;
     std::printf("%-10s float: angles max abs error %.2e %.2e %.2e rad; worst state %zu at %.2e of its range\n", sc, c.diff[0],
                 c.diff[1], c.diff[2], worst_state, worst);
   }

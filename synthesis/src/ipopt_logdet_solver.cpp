@@ -490,6 +490,16 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       internal::EndgameOptions eo;
       eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
       eo.min_radius = options_.variable_bound;
+      // The barrier's ball stays a constraint of the endgame, with its multiplier at the centre:
+      // the dual of -log(R^2 - ||x||^2) at weight t, z = 2 (R, -x) / (t (R^2 - ||x||^2)).
+      const double slack = bar.radius() * bar.radius() - ph2.x.squaredNorm();
+      if (slack > 0.0 && t_stop > 0.0) {
+        eo.ball_radius = bar.radius();
+        eo.ball_dual.resize(ph2.x.size() + 1);
+        eo.ball_dual[0] = bar.radius();
+        eo.ball_dual.tail(ph2.x.size()) = -ph2.x;
+        eo.ball_dual *= 2.0 / (t_stop * slack);
+      }
       eo.max_iterations = options_.max_endgame_iterations;
       eo.time_limit = options_.time_limit - seconds_since(start);
       eo.verbosity = options_.verbosity;

@@ -157,6 +157,11 @@ IpoptCentering::IpoptCentering(LogDetBarrier& barrier, int verbosity)
   o.SetStringValue("nlp_scaling_method", "user-scaling");  // x_scaling from the caller, see run()
   o.SetStringValue("hessian_approximation", "exact");
   o.SetStringValue("linear_solver", "mumps");
+  // The Newton matrix is the dense barrier Hessian, already unit-diagonal in the variables Ipopt
+  // sees (user-scaling, see run()): MUMPS's own scalings only cost time (its symmetric scaling was
+  // 16 % of thm1_n16 in sdp_benchmark).
+  o.SetIntegerValue("mumps_scaling", 0);
+  o.SetIntegerValue("mumps_permuting_scaling", 0);
   o.SetNumericValue("acceptable_tol", 1e300);   // never stop on the "acceptable" test...
   o.SetIntegerValue("acceptable_iter", 1000000);  // ...only on tol or the iteration limit
   impl_->app->Initialize();

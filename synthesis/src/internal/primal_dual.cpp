@@ -80,6 +80,97 @@ double inner(bool diagonal, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) 
   return diagonal ? A.col(0).dot(B.col(0)) : (A.array() * B.array()).sum();
 }
 
+// The ball ||x|| <= R as the second-order cone u = (R, x) in Q = {u0 >= ||u_bar||}, with its dual
+// z in Q and the NT scaling of Andersen, Roos & Terlaky (2003) as ECOS writes it:
+//   gamma(u) = sqrt(u'Ju), J = diag(1, -I);  w = (z/gamma(z) + J u/gamma(u)) / (2 g),
+//   g = sqrt((1 + z'u / (gamma(z) gamma(u))) / 2);  eta = sqrt(gamma(z) / gamma(u));
+//   W = eta [a q'; q I + q q'/(1 + a)] (a = w_0, q = w_bar),  W u = W^-1 z = lambda,
+//   W^2 = eta^2 (2 w w' - J), so the Schur complement gains E'W^2E = eta^2 (I + 2 q q'), E = [0; I].
+// It is the barrier path's ball (docs/solver.md, "Bounded iterates") kept as a constraint: on LMIs
+// with a zero-cost recession direction it keeps the endgame's iterates from drifting along it,
+// and its multiplier makes the dual strictly feasible.
+struct BallCone {
+  double R = 0.0;
+  Eigen::VectorXd z;                    // dual (m + 1)
+  double eta = 1.0, a = 1.0;
+  Eigen::VectorXd w, q, lambda;         // scaling point, its tail, lambda = W u
+
+  static double det(const Eigen::VectorXd& v) { return v[0] * v[0] - v.tail(v.size() - 1).squaredNorm(); }
+  static bool interior(const Eigen::VectorXd& v) { return v[0] > 0.0 && det(v) > 0.0; }
+  Eigen::VectorXd u(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd v(x.size() + 1);
+    v[0] = R;
+    v.tail(x.size()) = x;
+    return v;
+  }
+  bool scale(const Eigen::VectorXd& x) {
+    const Eigen::VectorXd uu = u(x);
+    if (!interior(uu) || !interior(z)) return false;
+    const double gu = std::sqrt(det(uu)), gz = std::sqrt(det(z));
+    Eigen::VectorXd ju = uu / gu;
+    ju.tail(ju.size() - 1) *= -1.0;
+    const double g = std::sqrt(0.5 * (1.0 + z.dot(uu) / (gz * gu)));
+    w = (z / gz + ju) / (2.0 * g);
+    a = w[0];
+    q = w.tail(w.size() - 1);
+    eta = std::sqrt(gz / gu);
+    lambda = apply_W(uu);
+    return true;
+  }
+  Eigen::VectorXd apply_W(const Eigen::VectorXd& v) const {
+    const Eigen::Index m = v.size() - 1;
+    const double qv = q.dot(v.tail(m));
+    Eigen::VectorXd out(v.size());
+    out[0] = a * v[0] + qv;
+    out.tail(m) = q * v[0] + v.tail(m) + q * (qv / (1.0 + a));
+    return eta * out;
+  }
+  Eigen::VectorXd apply_W2(const Eigen::VectorXd& v) const {
+    Eigen::VectorXd jv = v;
+    jv.tail(v.size() - 1) *= -1.0;
+    return eta * eta * (2.0 * w.dot(v) * w - jv);
+  }
+  void add_schur(Eigen::MatrixXd* M) const {
+    M->noalias() += (2.0 * eta * eta) * q * q.transpose();
+    M->diagonal().array() += eta * eta;
+  }
+  // Jordan product and its inverse: (x o y) = (x'y, x0 y_bar + y0 x_bar); solve lambda o h = v.
+  static Eigen::VectorXd jordan(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+    Eigen::VectorXd out(x.size());
+    out[0] = x.dot(y);
+    out.tail(x.size() - 1) = x[0] * y.tail(y.size() - 1) + y[0] * x.tail(x.size() - 1);
+    return out;
+  }
+  Eigen::VectorXd jordan_solve(const Eigen::VectorXd& v) const {
+    const Eigen::Index m = v.size() - 1;
+    const double l0 = lambda[0];
+    const auto lb = lambda.tail(m);
+    Eigen::VectorXd h(v.size());
+    h[0] = (l0 * v[0] - lb.dot(v.tail(m))) / det(lambda);
+    h.tail(m) = (v.tail(m) - lb * h[0]) / l0;
+    return h;
+  }
+  // Largest a with v + a dv in Q (+inf if none binds).
+  static double max_step(const Eigen::VectorXd& v, const Eigen::VectorXd& dv) {
+    // det(v + a dv) = A a^2 + 2 B a + C with C > 0; also v0 + a dv0 > 0.
+    const Eigen::Index m = v.size() - 1;
+    const double A = det(dv), B = v[0] * dv[0] - v.tail(m).dot(dv.tail(m)), C = det(v);
+    double step = kInf;
+    if (dv[0] < 0.0) step = -v[0] / dv[0];
+    if (A == 0.0) {
+      if (B < 0.0) step = std::min(step, -C / (2.0 * B));
+    } else {
+      const double disc = B * B - A * C;
+      if (disc >= 0.0) {
+        const double sq = std::sqrt(disc);
+        for (const double root : {(-B - sq) / A, (-B + sq) / A})
+          if (root > 0.0) step = std::min(step, root);
+      }
+    }
+    return step;
+  }
+};
+
 // Factorisation of the Schur complement M in Jacobi-scaled form (D M D, D = diag(M)^-1/2). Near
 // the optimum of a degenerate LMI M is singular to working accuracy (its smallest eigenvalue falls
 // like mu); a matrix that fails Cholesky is regularised by delta I (delta from 1e-14, times 100
@@ -123,6 +214,20 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
   Eigen::MatrixXd M;
   res.x = x;
   res.objective = c.dot(x);
+  BallCone ball;
+  const bool has_ball = o.ball_radius > 0.0 && o.ball_dual.size() == m + 1;
+  if (has_ball) {
+    ball.R = o.ball_radius;
+    ball.z = o.ball_dual;
+  }
+  Eigen::VectorXd rc_ball, dz;  // the ball's right-hand side and dual step
+  Eigen::VectorXd dS_x;         // the last primal direction dx (the ball's du = (0, dx))
+  auto tail = [m](const Eigen::VectorXd& v) { return Eigen::VectorXd(v.tail(m)); };
+  auto lift = [m](const Eigen::VectorXd& v) {
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(m + 1);
+    u.tail(m) = v;
+    return u;
+  };
 
   // Gram matrix [tr(F_i F_k)] of the constraint map, for the dual projection of the certificate.
   SchurSolver gram;
@@ -141,6 +246,7 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
   // iterative refinement on it, with A* applied to the dY actually formed, keep that residual at
   // rounding level instead of cond(M) eps.
   auto form_dY = [&](const Eigen::VectorXd& dx) {
+    if (has_ball) dz = rc_ball - ball.apply_W2(lift(dx));
     for (int j = 0; j < nb; ++j) {
       const size_t k = size_t(j);
       dS[k] = -op.apply(j, dx);
@@ -157,13 +263,21 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     for (int j = 0; j < nb; ++j) op.add_adjoint(j, Ys[size_t(j)], &a);
     return a;
   };
+  // Dual equation residual of a direction: r_D - (A*(dY) - dz_bar).
+  auto defect_of = [&](const Eigen::VectorXd& rD) {
+    Eigen::VectorXd d = rD - adjoint(dY);
+    if (has_ball) d += tail(dz);
+    return d;
+  };
   auto direction = [&](const Eigen::VectorXd& rD) {
-    Eigen::VectorXd dx = schur.solve(rD - adjoint(Rc));
+    Eigen::VectorXd rhs = rD - adjoint(Rc);
+    if (has_ball) rhs += tail(rc_ball);
+    Eigen::VectorXd dx = schur.solve(rhs);
     form_dY(dx);
     // Refinement rounds until the defect stops shrinking by half (at most kRefinements).
     double last = kInf;
     for (int round = 0; round < kRefinements; ++round) {
-      const Eigen::VectorXd defect = rD - adjoint(dY);
+      const Eigen::VectorXd defect = defect_of(rD);
       const double size = defect.norm();
       if (o.verbosity >= 2) std::fprintf(stderr, "   refine %d  |defect| %.3e  |rD| %.3e\n", round, size, rD.norm());
       if (!(size < 0.5 * last)) break;
@@ -180,11 +294,12 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     // What refinement could not remove (the regularisation acts on directions along which
     // M is singular) is projected out in the Frobenius metric, with the constant Gram matrix.
     {
-      const Eigen::VectorXd defect = rD - adjoint(dY);
+      const Eigen::VectorXd defect = defect_of(rD);
       const Eigen::VectorXd z = gram.solve(defect);
       if (z.allFinite())
         for (int j = 0; j < nb; ++j) dY[size_t(j)] += op.apply(j, z);
     }
+    dS_x = dx;
     return dx;
   };
   // Step lengths to the boundary for S and Y along dS, dY.
@@ -203,16 +318,25 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
         *ad = std::min(*ad, ly.info() == Eigen::Success ? max_step_dense(LY, dY[k]) : 0.0);
       }
     }
+    if (has_ball) {
+      *ap = std::min(*ap, BallCone::max_step(ball.u(x), lift(dS_x)));
+      *ad = std::min(*ad, BallCone::max_step(ball.z, dz));
+    }
   };
 
   for (;; ++res.iterations) {
     // Certificates of the current pair: Y itself, and Y + A(z) with (A*A) z = -r, the nearest
     // (Frobenius) point on the dual affine set, which removes the residual that the Newton steps
     // leave (their Schur complement loses accuracy like 1/mu) when it keeps Y positive semidefinite.
-    const double radius = std::max(o.min_radius, kRadiusFactor * x.norm());
+    const double radius = has_ball ? ball.R : std::max(o.min_radius, kRadiusFactor * x.norm());
+    const double zu = has_ball ? ball.z.dot(ball.u(x)) : 0.0;  // z'u, the ball's complementarity
     auto certify = [&](const Blocks& Yc, bool check_psd) {
       Eigen::VectorXd r = c;
-      double ys = 0.0, fl = 0.0;
+      if (has_ball) {
+        if (ball.z[0] < ball.z.tail(m).norm()) return false;  // z outside the dual cone
+        r -= tail(ball.z);
+      }
+      double ys = zu, fl = 0.0;
       for (int j = 0; j < nb; ++j) {
         const size_t k = size_t(j);
         if (check_psd) {
@@ -237,15 +361,17 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     {
       Blocks Yp = Y;
       for (int round = 0; round < 2; ++round) {
-        const Eigen::VectorXd rp = c + adjoint(Yp);
+        Eigen::VectorXd rp = c + adjoint(Yp);
+        if (has_ball) rp -= tail(ball.z);
         const Eigen::VectorXd z = gram.solve(-rp);
         if (!z.allFinite()) break;
         for (int j = 0; j < nb; ++j) Yp[size_t(j)] += op.apply(j, z);
       }
       certify(Yp, true);
     }
-    const Eigen::VectorXd r = c + adjoint(Y);
-    double ys = 0.0;
+    Eigen::VectorXd r = c + adjoint(Y);
+    if (has_ball) r -= tail(ball.z);
+    double ys = zu;
     for (int j = 0; j < nb; ++j) ys += inner(op.block_is_diagonal(j), Y[size_t(j)], S[size_t(j)]);
     const double gap = res.objective - res.bound;
     const double best_gap = res.objective - res.bound;
@@ -254,7 +380,7 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
       double ynorm = 0.0;
       for (const auto& y : Y) ynorm = std::max(ynorm, y.norm());
       std::fprintf(stderr, "endgame %2d  obj %+.12e  gap %.3e  mu %.3e  dual-res %.2e  |x| %.2e  |Y| %.2e  R %.2e\n",
-                   res.iterations, c.dot(x), gap, ys / n, r.norm(), x.norm(), ynorm, radius);
+                   res.iterations, c.dot(x), gap, ys / (n + (has_ball ? 1 : 0)), r.norm(), x.norm(), ynorm, radius);
     }
     if (best_gap <= o.gap_target(res.objective)) {
       res.converged = true;
@@ -277,8 +403,8 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
       res.detail = "stalled";
       break;
     }
-    const double mu = ys / n;
-    bool ok = true;
+    const double mu = ys / (n + (has_ball ? 1 : 0));
+    bool ok = !has_ball || ball.scale(x);
     for (int j = 0; j < nb && ok; ++j) ok = nt_scaling(op.block_is_diagonal(j), S[size_t(j)], Y[size_t(j)], &sc[size_t(j)]);
     if (!ok) {
       res.detail = "scaling failed (S or Y not positive definite to working accuracy)";
@@ -297,6 +423,7 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     Blocks W(nbs);
     for (int j = 0; j < nb; ++j) W[size_t(j)] = sc[size_t(j)].W;
     op.scaled_hessian(W, &M);
+    if (has_ball) ball.add_schur(&M);
     if (!schur.factor(M)) {
       res.detail = "Schur complement factorisation failed";
       break;
@@ -304,6 +431,7 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     const Eigen::VectorXd rD = -r;
     // Predictor.
     for (int j = 0; j < nb; ++j) Rc[size_t(j)] = -Y[size_t(j)];
+    if (has_ball) rc_ball = -ball.z;
     direction(rD);
     double ap = 0.0, ad = 0.0;
     steps(&ap, &ad);
@@ -314,6 +442,7 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
       const size_t k = size_t(j);
       ys_aff += inner(sc[k].diagonal, Y[k] + ad * dY[k], S[k] + ap * dS[k]);
     }
+    if (has_ball) ys_aff += (ball.z + ad * dz).dot(ball.u(x + ap * dS_x));
     double sigma = std::clamp(std::pow(std::max(ys_aff, 0.0) / ys, 3.0), 0.0, 1.0);
     if (lo < kPoorCentrality) sigma = std::max(sigma, kRecentre);
     // Corrector: R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^), H_ab = R_ab / (v_a + v_b), R_c = G H G'.
@@ -338,6 +467,13 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
         Rc[k] = (0.5 * (Rc[k] + Rc[k].transpose())).eval();
       }
     }
+    if (has_ball) {
+      // v = sigma mu e - lambda o lambda - (W du) o (W^-1 dz), W^-1 dz = -lambda - W du (predictor).
+      const Eigen::VectorXd Wdu = ball.apply_W(lift(dS_x));
+      Eigen::VectorXd v = -BallCone::jordan(ball.lambda, ball.lambda) - BallCone::jordan(Wdu, Eigen::VectorXd(-ball.lambda - Wdu));
+      v[0] += sigma * mu;
+      rc_ball = ball.apply_W(ball.jordan_solve(v));
+    }
     const Eigen::VectorXd dx = direction(rD);
     steps(&ap, &ad);
     if (o.verbosity >= 2) std::fprintf(stderr, "   sigma %.3e  steps %.3e %.3e  delta %.1e\n", sigma, ap, ad, schur.delta);
@@ -349,7 +485,7 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     for (int tries = 0; tries < 30 && !moved; ++tries, ap *= 0.5) {
       const Eigen::VectorXd xn = x + ap * dx;
       Blocks Sn(nbs);
-      bool pd = true;
+      bool pd = !has_ball || xn.norm() < ball.R;
       for (int j = 0; j < nb && pd; ++j) {
         Sn[size_t(j)] = op.slack(j, xn);
         if (op.block_is_diagonal(j)) {
@@ -365,6 +501,7 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
       }
     }
     for (int j = 0; j < nb; ++j) Y[size_t(j)] += ad * dY[size_t(j)];
+    if (has_ball) ball.z += ad * dz;
     if (!moved && !(ad > 0.0)) {
       res.detail = "no step possible";
       break;

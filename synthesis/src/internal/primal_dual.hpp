@@ -37,6 +37,11 @@ struct EndgameOptions {
   /// The bound is on min c'x over ||x|| <= R, R = max(min_radius, 10 ||x||): the rule of the
   /// barrier's ball, which follows the iterates (docs/solver.md, "Bounded iterates").
   double min_radius = 0.0;
+  /// The ball ||x|| <= ball_radius as a constraint of the endgame (a second-order cone), with the
+  /// initial dual ball_dual in R^{m+1}; 0 / empty: no ball (then the min_radius rule above).
+  /// With the ball the bound is over the ball itself, R = ball_radius.
+  double ball_radius = 0.0;
+  Eigen::VectorXd ball_dual;
   int max_iterations = 80;  ///< Predictor-corrector iterations.
   double time_limit = 1e300;  ///< Seconds.
   int verbosity = 0;        ///< 1: one line per iteration on stderr.
