@@ -18,6 +18,7 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
     double rel_tol = 1e-9;
     int verbosity = 0;
     bool no_scale = false;
+    bool no_endgame = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -26,6 +27,8 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--json", args->json, "Write the full result as JSON to this file");
   cmd->add_option("--rel-tol", args->rel_tol, "Relative suboptimality target")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-scale", args->no_scale, "Disable automatic scaling");
+  cmd->add_flag("--no-endgame", args->no_endgame,
+                "Barrier path only: no Nesterov-Todd primal-dual endgame (docs/solver.md), for cross-checks");
   cmd->add_option("-v,--verbosity", args->verbosity, "0 quiet, 1 per centering step, 2 with Ipopt output");
   cmd->callback([args, exit_code] {
     const synthesis::SdpProblem p = synthesis::read_sdpa_file(args->file);
@@ -33,6 +36,7 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
     o.rel_gap_tol = args->rel_tol;
     o.verbosity = args->verbosity;
     o.scale = !args->no_scale;
+    o.primal_dual_endgame = !args->no_endgame;
     const synthesis::SdpResult r = synthesis::IpoptLogDetSolver(o).solve(p);
     std::printf("status: %s\n", synthesis::to_string(r.status).c_str());
     std::printf("message: %s\n", r.message.c_str());

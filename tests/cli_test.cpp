@@ -38,6 +38,29 @@ TEST(Cli, SdpSolvesAndWritesJson) {
   fs::remove(json);
 }
 
+// --no-endgame: the barrier path alone; the history has no primal-dual record (t = 0), the default
+// run has one, and both reach the closed-form H-infinity norm.
+TEST(Cli, NoEndgameRunsTheBarrierPathAlone) {
+  auto ex = filtersynth::testing::second_order_hinf(0.1, 2.0);
+  const std::string file = temp("brl_ne.dat-s"), json = temp("brl_ne.json");
+  filtersynth::synthesis::write_sdpa_file(ex.program->canonicalize(), file);
+  for (const bool endgame : {true, false}) {
+    SCOPED_TRACE(endgame ? "default" : "--no-endgame");
+    fs::remove(json);
+    const auto out = run_command("'" + kCli + "' sdp '" + file + "' --json '" + json + "'" + (endgame ? "" : " --no-endgame"));
+    ASSERT_EQ(out.exit_code, 0) << out.output;
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["status"], "solved");
+    EXPECT_NEAR(j["objective"].get<double>(), *ex.optimum, 1e-7 * *ex.optimum);
+    bool pd_record = false;
+    for (const auto& h : j["history"]) pd_record = pd_record || h["t"].get<double>() == 0.0;
+    EXPECT_EQ(pd_record, endgame);
+  }
+  fs::remove(file);
+  fs::remove(json);
+}
+
 TEST(Cli, InfeasibleIsReportedAsInfeasible) {
   auto ex = filtersynth::testing::contradictory_bounds();
   const std::string file = temp("infeasible.dat-s");

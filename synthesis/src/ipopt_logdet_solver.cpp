@@ -506,7 +506,11 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       const internal::EndgameResult eg = internal::primal_dual_endgame(bar, ps.c, ph2.x, ph2.dual, eo);
       res.iterations += eg.iterations;
       if (options_.verbosity >= 1) std::fprintf(stderr, "endgame: %s after %d iterations\n", eg.detail.c_str(), eg.iterations);
-      if (eg.certified && eg.bound > ph2.bound) {
+      // A last point pressed against the ball (beyond kBallActive R) answers the ball-restricted
+      // problem only: its bound is not taken and the barrier path resumes, which grows the ball
+      // when its centres press against it (see follow()).
+      const bool pressed = eg.iterates.empty() || eg.x.norm() > kBallActive * bar.radius();
+      if (eg.certified && eg.bound > ph2.bound && !pressed) {
         ph2.bound = eg.bound;
         ph2.floor = eg.floor;
       }
@@ -517,15 +521,12 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       rec.gap_bound = eg.objective - ph2.bound;
       rec.inner_iterations = eg.iterations;
       res.history.push_back(rec);
-      // The endgame's point is used when it lies well inside the ball (on LMIs with directions
-      // along which the objective is flat it can drift out, with no ball to stop it).
-      const bool inside = !eg.iterates.empty() && eg.x.norm() < kBallActive * bar.radius();
-      if (inside && eg.objective <= ph2.objective) {
+      if (!pressed && eg.objective <= ph2.objective) {
         ph2.centres.insert(ph2.centres.end(), eg.iterates.begin(), eg.iterates.end());
         ph2.x = eg.x;
         ph2.objective = eg.objective;
       }
-      if (!eg.converged) {
+      if (!eg.converged || pressed) {
         // Resume the barrier path from that point (or the hand-over centre), at the weight its
         // gap corresponds to.
         handover = false;

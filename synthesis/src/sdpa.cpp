@@ -1,14 +1,14 @@
 #include "filtersynth/synthesis/sdpa.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <map>
+#include <unordered_set>
 #include <sstream>
 #include <stdexcept>
-#include <tuple>
 #include <vector>
 
 namespace filtersynth::synthesis {
@@ -32,13 +32,17 @@ std::vector<Token> tokenize(std::istream& in) {
       if (line[first] == '"' || line[first] == '*') continue;  // leading comment lines
       header_done = true;
     }
-    for (char& ch : line)
-      if (ch == ',' || ch == '{' || ch == '}' || ch == '(' || ch == ')' || ch == '\r' || ch == '\t') ch = ' ';
-    std::istringstream ls(line);
-    std::string tok;
-    while (ls >> tok) {
-      if (tok[0] == '=' || tok[0] == '"' || tok[0] == '*') break;  // "=mDIM"-style remarks end the line
-      out.push_back({tok, n});
+    // Split by hand: an istringstream per line was most of the reading time of dense files.
+    auto separator = [](char ch) {
+      return ch == ' ' || ch == ',' || ch == '{' || ch == '}' || ch == '(' || ch == ')' || ch == '\r' || ch == '\t';
+    };
+    for (size_t k = 0; k < line.size();) {
+      while (k < line.size() && separator(line[k])) ++k;
+      if (k == line.size()) break;
+      const size_t e = std::find_if(line.begin() + long(k), line.end(), separator) - line.begin();
+      if (line[k] == '=' || line[k] == '"' || line[k] == '*') break;  // "=mDIM"-style remarks end the line
+      out.push_back({line.substr(k, e - k), n});
+      k = e;
     }
   }
   return out;
@@ -103,7 +107,8 @@ SdpProblem read_sdpa(std::istream& in, const std::string& source) {
   p.c.resize(m);
   for (long i = 0; i < m; ++i) p.c[i] = cur.real("c_" + std::to_string(i + 1));
   std::vector<std::vector<Eigen::Triplet<double>>> trip(nb);
-  std::map<std::tuple<long, long, long, long>, bool> seen;
+  // Entries seen, per block: hash set of (matrix, i, j) packed into one 64-bit key.
+  std::vector<std::unordered_set<unsigned long long>> seen(static_cast<size_t>(nb));
   while (!cur.done()) {
     const long mat = cur.integer("matrix number");
     if (mat < 0 || mat > m) cur.fail("matrix number in 0.." + std::to_string(m) + " expected, " + std::to_string(mat) + " found");
@@ -121,7 +126,9 @@ SdpProblem read_sdpa(std::istream& in, const std::string& source) {
       cur.fail("block " + std::to_string(blk) + " is diagonal (LP): off-diagonal entry (" + std::to_string(i) + "," +
                std::to_string(j) + ") found");
     }
-    if (!seen.emplace(std::make_tuple(mat, blk, i, j), true).second) {
+    const unsigned long long key = (static_cast<unsigned long long>(mat) * 100001ULL + static_cast<unsigned long long>(i)) * 100001ULL +
+                                   static_cast<unsigned long long>(j);
+    if (!seen[size_t(blk - 1)].insert(key).second) {
       cur.fail("entry (" + std::to_string(i) + "," + std::to_string(j) + ") of matrix " + std::to_string(mat) +
                ", block " + std::to_string(blk) + " given twice");
     }

@@ -98,6 +98,9 @@ namespace {
 inline double mult(int r, int c) { return r == c ? 1.0 : 2.0; }
 // Hessian work (variables x rows^2) above which add_hessian runs on several threads.
 constexpr double kThreadedWork = 2e6;
+// Union-pattern density and size (packed entries x variables) of blocks using add_hessian_gemm.
+constexpr double kGemmDensity = 0.5;
+constexpr double kGemmEntries = 2e7;
 }  // namespace
 
 LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
@@ -164,6 +167,19 @@ LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
         const double cost_sparse = 4.0 * double(nnz[l]) * rest;
         b.dense_formula[pos] = cost_dense < cost_sparse;
         rest -= double(nnz[l]);
+      }
+      // The matrix-product form pays off when the coefficient matrices are dense (random dense
+      // SDPs: 60 x 60 blocks, 200 variables) and fits in kGemmEntries doubles.
+      const double packed = 0.5 * double(b.N) * (b.N + 1);
+      const bool all_dense = std::all_of(b.dense_formula.begin(), b.dense_formula.end(), [](char d) { return d != 0; });
+      if (!b.sparse && nv > 0 && all_dense && density >= kGemmDensity && packed * nv <= kGemmEntries) {
+        b.gemm = true;
+        b.Fp = Eigen::MatrixXd::Zero(Eigen::Index(packed), nv);
+        for (int l = 0; l < nv; ++l)
+          for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
+            const Entry& en = b.entries[e];
+            b.Fp(SdpBlock::packed_index(en.r, en.c), l) += mult(en.r, en.c) * en.v;
+          }
       }
     }
   }
@@ -316,6 +332,10 @@ void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const 
     }
     return;
   }
+  if (b.gemm) {
+    add_hessian_gemm(b, Z, H);
+    return;
+  }
   const int N = b.N;
   // Threads only pay off on large blocks: starting a team costs more than a small block's work
   // (on the Theorem-1 n = 4 benchmark, spinning threads took 45 % of the solve).
@@ -372,6 +392,32 @@ void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const 
       }
     }
   }
+}
+
+// H_ik += tr(Z F_i Z F_k) = <packed(Z F_i Z), Fp_k> for all pairs at once (lower triangle of H).
+void LogDetBarrier::add_hessian_gemm(const Block& b, const Eigen::MatrixXd& Z, Eigen::MatrixXd& H) const {
+  const int nv = int(b.vars.size()), N = b.N;
+  Eigen::MatrixXd& Wp = b.Wp;
+  Wp.resize(b.Fp.rows(), nv);
+  Eigen::MatrixXd F(N, N), T(N, N), W(N, N);
+  for (int l = 0; l < nv; ++l) {
+    F.setZero();
+    for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
+      const Entry& en = b.entries[e];
+      F(en.r, en.c) += en.v;
+      if (en.r != en.c) F(en.c, en.r) += en.v;
+    }
+    T.noalias() = Z * F;
+    W.noalias() = T * Z;
+    for (int c = 0; c < N; ++c)
+      for (int r = 0; r <= c; ++r) Wp(SdpBlock::packed_index(r, c), l) = W(r, c);
+  }
+  const Eigen::MatrixXd Hb = Wp.transpose() * b.Fp;
+  for (int l = 0; l < nv; ++l)
+    for (int l2 = 0; l2 < nv; ++l2) {
+      const int gi = b.vars[l], gj = b.vars[l2];
+      if (gi > gj || (gi == gj && l <= l2)) H(gi, gj) += 0.5 * (Hb(l, l2) + Hb(l2, l));
+    }
 }
 
 // sum_i |x_i| ||F_i||_F: the size of the terms that cancel in F(x).

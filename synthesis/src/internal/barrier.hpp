@@ -108,6 +108,12 @@ class LogDetBarrier {
     std::vector<int> order;
     std::vector<char> dense_formula;
     std::vector<std::vector<int>> touched;  // sorted indices a row/column of F_i touches
+    // Dense blocks whose every variable uses the W = Z F Z formula: the inner products with the
+    // other F_k become one matrix product Wp' Fp (Fp: packed upper triangles, off-diagonal
+    // entries doubled, one column per local variable).
+    bool gemm = false;
+    Eigen::MatrixXd Fp;
+    mutable Eigen::MatrixXd Wp;  // workspace of add_hessian_gemm, kept to avoid re-mapping pages
     // State at the last evaluated x.
     Eigen::MatrixXd S;  // -F(x) (dense kinds)
     Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt;
@@ -118,6 +124,7 @@ class LogDetBarrier {
   bool factor(Block& b, const Eigen::VectorXd& x, double* logdet);
   void inverse(Block& b);
   void add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z, Eigen::MatrixXd& H) const;
+  void add_hessian_gemm(const Block& b, const Eigen::MatrixXd& Z, Eigen::MatrixXd& H) const;
   double magnitude(const Block& b, const Eigen::VectorXd& x) const;
 
   int m_ = 0;
