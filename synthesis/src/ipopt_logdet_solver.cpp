@@ -248,6 +248,29 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
   }
 }
 
+// The barrier's ball stays a constraint of the endgame, with its multiplier at the centre x
+// reached at weight t: the dual of -log(R^2 - ||x||^2), z = 2 (R, -x) / (t (R^2 - ||x||^2)).
+void set_ball(internal::EndgameOptions& eo, const LogDetBarrier& barrier, const Eigen::VectorXd& x, double t) {
+  const double R = barrier.radius(), slack = R * R - x.squaredNorm();
+  if (!(slack > 0.0) || !(t > 0.0)) return;
+  eo.ball_radius = R;
+  eo.ball_dual.resize(x.size() + 1);
+  eo.ball_dual[0] = R;
+  eo.ball_dual.tail(x.size()) = -x;
+  eo.ball_dual *= 2.0 / (t * slack);
+}
+
+// One history record per endgame run: t = 0 marks it (primal-dual steps have no barrier weight).
+void record_endgame(SdpResult& res, int phase, const internal::EndgameResult& eg, double bound) {
+  IterationRecord rec;
+  rec.phase = phase;
+  rec.t = 0.0;
+  rec.objective = eg.objective;
+  rec.gap_bound = eg.objective - bound;
+  rec.inner_iterations = eg.iterations;
+  res.history.push_back(rec);
+}
+
 }  // namespace
 
 bool IpoptLogDetSolver::Options::is_valid(std::string* error) const {
@@ -371,9 +394,8 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     const double t1 = initial_t(bar1, p1.c, x1);
     const double target = 1e-3;  // stop Phase I once every block is below -1e-3 I (scaled units)
     int zero_growths = 0, feasible_growths = 0;
-    const Path ph1 = follow(
-        ctx, p1.c, x1, t1, [&](const Eigen::VectorXd& xv) { return xv[mr] < -target; },
-        [&](const Path& p, bool certified, double) {
+    auto feasible_enough = [&](const Eigen::VectorXd& xv) { return xv[mr] < -target; };
+    auto phase1_at_centre = [&](const Path& p, bool certified, double) {
           if (p.objective < 0.0) {
             // Strictly feasible. A margin far below the target with the ball pressed means the
             // margin grows with the ball (badly scaled LMIs whose natural solution is large):
@@ -398,7 +420,42 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
           // its centres press against the ball; only when no feasible point fits does it grow.
           bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
           return false;
-        });
+        };
+    // As in phase II, the path hands over to the primal-dual endgame at its first certified centre
+    // that is not yet feasible; the endgame stops at its first iterate with margin below -target.
+    // If it does not get there (an infeasible or marginal problem), the Ipopt path resumes from
+    // the hand-over centre and decides, with its infeasibility tests, as without the endgame.
+    bool handover1 = options_.primal_dual_endgame, handed_over = false;
+    double t1_stop = 0.0;
+    Path ph1 = follow(ctx, p1.c, x1, t1, feasible_enough, [&](const Path& p, bool certified, double t) {
+      t1_stop = t;
+      if (handover1 && certified && !p.dual.empty() && !(p.objective < 0.0) && !p.pressed) {
+        handed_over = true;
+        return true;
+      }
+      return phase1_at_centre(p, certified, t);
+    });
+    if (handed_over) {
+      internal::EndgameOptions eo;
+      eo.gap_target = [](double) { return kPhase1Zero; };
+      eo.max_iterations = options_.max_endgame_iterations;
+      eo.time_limit = options_.time_limit - seconds_since(start);
+      eo.verbosity = options_.verbosity;
+      eo.stop = feasible_enough;
+      set_ball(eo, bar1, ph1.x, t1_stop);
+      const internal::EndgameResult eg = internal::primal_dual_endgame(bar1, p1.c, ph1.x, ph1.dual, eo);
+      res.iterations += eg.iterations;
+      record_endgame(res, 1, eg, ph1.bound);
+      if (options_.verbosity >= 1) std::fprintf(stderr, "phase 1 endgame: %s after %d iterations\n", eg.detail.c_str(), eg.iterations);
+      if (eg.stopped) {
+        ph1.x = eg.x;
+        ph1.objective = eg.objective;
+        ph1.kind = Path::kStopped;
+      } else {
+        handover1 = false;
+        ph1 = follow(ctx, p1.c, ph1.x, t1_stop * options_.mu, feasible_enough, phase1_at_centre);
+      }
+    }
     const double s_best = ph1.x[mr];
     if (ph1.kind == Path::kIterationLimit || ph1.kind == Path::kTimeLimit) {
       res.x = to_user(ph1.x.head(mr));
@@ -490,16 +547,7 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       internal::EndgameOptions eo;
       eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
       eo.min_radius = options_.variable_bound;
-      // The barrier's ball stays a constraint of the endgame, with its multiplier at the centre:
-      // the dual of -log(R^2 - ||x||^2) at weight t, z = 2 (R, -x) / (t (R^2 - ||x||^2)).
-      const double slack = bar.radius() * bar.radius() - ph2.x.squaredNorm();
-      if (slack > 0.0 && t_stop > 0.0) {
-        eo.ball_radius = bar.radius();
-        eo.ball_dual.resize(ph2.x.size() + 1);
-        eo.ball_dual[0] = bar.radius();
-        eo.ball_dual.tail(ph2.x.size()) = -ph2.x;
-        eo.ball_dual *= 2.0 / (t_stop * slack);
-      }
+      set_ball(eo, bar, ph2.x, t_stop);
       eo.max_iterations = options_.max_endgame_iterations;
       eo.time_limit = options_.time_limit - seconds_since(start);
       eo.verbosity = options_.verbosity;
@@ -514,13 +562,7 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
         ph2.bound = eg.bound;
         ph2.floor = eg.floor;
       }
-      IterationRecord rec;
-      rec.phase = 2;
-      rec.t = 0.0;  // primal-dual steps have no barrier weight
-      rec.objective = eg.objective;
-      rec.gap_bound = eg.objective - ph2.bound;
-      rec.inner_iterations = eg.iterations;
-      res.history.push_back(rec);
+      record_endgame(res, 2, eg, ph2.bound);
       if (!pressed && eg.objective <= ph2.objective) {
         ph2.centres.insert(ph2.centres.end(), eg.iterates.begin(), eg.iterates.end());
         ph2.x = eg.x;

@@ -509,6 +509,12 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     res.iterates.push_back(x);
     res.x = x;
     res.objective = c.dot(x);
+    if (o.stop && o.stop(x)) {
+      res.stopped = true;
+      res.detail = "stop predicate";
+      ++res.iterations;
+      break;
+    }
   }
   return res;
 }

@@ -45,12 +45,16 @@ struct EndgameOptions {
   int max_iterations = 80;  ///< Predictor-corrector iterations.
   double time_limit = 1e300;  ///< Seconds.
   int verbosity = 0;        ///< 1: one line per iteration on stderr.
+  /// Asked at every accepted primal iterate; true ends the run (EndgameResult::stopped), as
+  /// phase I does once its margin is clear of the boundary.
+  std::function<bool(const Eigen::VectorXd&)> stop;
 };
 
 /// Outcome of the endgame; x and bound are usable whenever `certified` is true.
 struct EndgameResult {
   bool certified = false;   ///< Some iterate had a PSD dual point (finite gap).
   bool converged = false;   ///< gap <= gap_target reached.
+  bool stopped = false;     ///< The stop predicate fired at `x`.
   Eigen::VectorXd x;        ///< Last accepted primal iterate (strictly feasible).
   double objective = 0.0;   ///< c'x at `x`.
   double bound = -1e300;    ///< Best certified lower bound over all iterates.
