@@ -241,10 +241,10 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     op.scaled_hessian(I, &Gm);
     gram.factor(Gm);
   }
-  // dx for the right-hand side R_c, then dS, dY. The dual equation A*(dY) = r_D decides the
-  // dual residual of every later iterate, and M's condition grows like 1/mu^2: two rounds of
-  // iterative refinement on it, with A* applied to the dY actually formed, keep that residual at
-  // rounding level instead of cond(M) eps.
+  // dx for the right-hand side R_c, then dS, dY (and dz for the ball). The dual equation
+  // A*(dY) - dz_bar = r_D decides the dual residual of every later iterate, and M's smallest
+  // eigenvalue falls like mu on degenerate LMIs: iterative refinement with A* applied to the dY
+  // actually formed, then the Gram projection, keep that residual at rounding level.
   auto form_dY = [&](const Eigen::VectorXd& dx) {
     if (has_ball) dz = rc_ball - ball.apply_W2(lift(dx));
     for (int j = 0; j < nb; ++j) {
