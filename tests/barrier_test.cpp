@@ -127,7 +127,6 @@ void check_operator(const SdpProblem& p, unsigned seed) {
   }
   EXPECT_TRUE(MatricesNear(adj, adj_ref, 1e-12 * std::max(1.0, adj_ref.lpNorm<Eigen::Infinity>())));
   EXPECT_TRUE(MatricesNear(M, Mref, 1e-12 * std::max(1.0, Mref.lpNorm<Eigen::Infinity>())));
-  EXPECT_NEAR(bar.constant_inner(0, Wv), (b.coefficient(m).array() * W.array()).sum(), 1e-12 * W.norm());
 }
 
 TEST(Barrier, EndgameOperatorMatchesDenseAssembly) {

@@ -248,16 +248,28 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
   }
 }
 
-// The barrier's ball stays a constraint of the endgame, with its multiplier at the centre x
-// reached at weight t: the dual of -log(R^2 - ||x||^2), z = 2 (R, -x) / (t (R^2 - ||x||^2)).
-void set_ball(internal::EndgameOptions& eo, const LogDetBarrier& barrier, const Eigen::VectorXd& x, double t) {
-  const double R = barrier.radius(), slack = R * R - x.squaredNorm();
-  if (!(slack > 0.0) || !(t > 0.0)) return;
-  eo.ball_radius = R;
-  eo.ball_dual.resize(x.size() + 1);
-  eo.ball_dual[0] = R;
-  eo.ball_dual.tail(x.size()) = -x;
-  eo.ball_dual *= 2.0 / (t * slack);
+// Runs the primal-dual endgame of one phase from the certified centre `centre` reached at weight
+// t, with the solver's limits; `eo` brings the phase's stopping rule (gap_target, stop,
+// min_radius). The barrier's ball stays a constraint, with its multiplier at the centre: the dual
+// of -log(R^2 - ||x||^2), z = 2 (R, -x) / (t (R^2 - ||x||^2)).
+internal::EndgameResult run_endgame(const PathContext& ctx, internal::EndgameOptions eo, const Eigen::VectorXd& c,
+                                    const Path& centre, double t) {
+  const Eigen::VectorXd& x = centre.x;
+  const double R = ctx.barrier.radius(), slack = R * R - x.squaredNorm();
+  if (slack > 0.0 && t > 0.0) {
+    eo.ball_radius = R;
+    eo.ball_dual.resize(x.size() + 1);
+    eo.ball_dual[0] = R;
+    eo.ball_dual.tail(x.size()) = -x;
+    eo.ball_dual *= 2.0 / (t * slack);
+  }
+  eo.max_iterations = ctx.options.max_endgame_iterations;
+  eo.time_limit = ctx.options.time_limit - seconds_since(ctx.start);
+  eo.verbosity = ctx.options.verbosity;
+  internal::EndgameResult eg = internal::primal_dual_endgame(ctx.barrier, c, x, centre.dual, eo);
+  ctx.result.iterations += eg.iterations;
+  if (eo.verbosity >= 1) std::fprintf(stderr, "phase %d endgame: %s after %d iterations\n", ctx.phase, eg.detail.c_str(), eg.iterations);
+  return eg;
 }
 
 // One history record per endgame run: t = 0 marks it (primal-dual steps have no barrier weight).
@@ -425,7 +437,8 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     // that is not yet feasible; the endgame stops at its first iterate with margin below -target.
     // If it does not get there (an infeasible or marginal problem), the Ipopt path resumes from
     // the hand-over centre and decides, with its infeasibility tests, as without the endgame.
-    bool handover1 = options_.primal_dual_endgame, handed_over = false;
+    const bool handover1 = options_.primal_dual_endgame;
+    bool handed_over = false;
     double t1_stop = 0.0;
     Path ph1 = follow(ctx, p1.c, x1, t1, feasible_enough, [&](const Path& p, bool certified, double t) {
       t1_stop = t;
@@ -438,21 +451,14 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     if (handed_over) {
       internal::EndgameOptions eo;
       eo.gap_target = [](double) { return kPhase1Zero; };
-      eo.max_iterations = options_.max_endgame_iterations;
-      eo.time_limit = options_.time_limit - seconds_since(start);
-      eo.verbosity = options_.verbosity;
       eo.stop = feasible_enough;
-      set_ball(eo, bar1, ph1.x, t1_stop);
-      const internal::EndgameResult eg = internal::primal_dual_endgame(bar1, p1.c, ph1.x, ph1.dual, eo);
-      res.iterations += eg.iterations;
+      const internal::EndgameResult eg = run_endgame(ctx, eo, p1.c, ph1, t1_stop);
       record_endgame(res, 1, eg, ph1.bound);
-      if (options_.verbosity >= 1) std::fprintf(stderr, "phase 1 endgame: %s after %d iterations\n", eg.detail.c_str(), eg.iterations);
       if (eg.stopped) {
         ph1.x = eg.x;
         ph1.objective = eg.objective;
         ph1.kind = Path::kStopped;
       } else {
-        handover1 = false;
         ph1 = follow(ctx, p1.c, ph1.x, t1_stop * options_.mu, feasible_enough, phase1_at_centre);
       }
     }
@@ -547,13 +553,7 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       internal::EndgameOptions eo;
       eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
       eo.min_radius = options_.variable_bound;
-      set_ball(eo, bar, ph2.x, t_stop);
-      eo.max_iterations = options_.max_endgame_iterations;
-      eo.time_limit = options_.time_limit - seconds_since(start);
-      eo.verbosity = options_.verbosity;
-      const internal::EndgameResult eg = internal::primal_dual_endgame(bar, ps.c, ph2.x, ph2.dual, eo);
-      res.iterations += eg.iterations;
-      if (options_.verbosity >= 1) std::fprintf(stderr, "endgame: %s after %d iterations\n", eg.detail.c_str(), eg.iterations);
+      const internal::EndgameResult eg = run_endgame(ctx, eo, ps.c, ph2, t_stop);
       // A last point pressed against the ball (beyond kBallActive R) answers the ball-restricted
       // problem only: its bound is not taken and the barrier path resumes, which grows the ball
       // when its centres press against it (see follow()).

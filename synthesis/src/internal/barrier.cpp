@@ -438,45 +438,24 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
   double fl = 0.0;
   double ys = 0.0;  // sum_j tr(Y_j S_j) * t
   bool psd = true;
-  for (auto& b : blocks_) {
+  for (int j = 0; j < num_blocks(); ++j) {
+    const Block& b = blocks_[size_t(j)];
+    const Eigen::MatrixXd dF = apply(j, dx);
+    Eigen::MatrixXd Y;
     if (b.diagonal) {
-      Eigen::VectorXd df = Eigen::VectorXd::Zero(b.N);
-      for (size_t l = 0; l < b.vars.size(); ++l)
-        for (int e = b.start[l]; e < b.start[l + 1]; ++e) df[b.entries[e].r] += dx[b.vars[l]] * b.entries[e].v;
-      Eigen::VectorXd y(b.N);
-      for (int a = 0; a < b.N; ++a) {
-        const double z = 1.0 / b.s[a];
-        y[a] = (z + z * z * df[a]) / t;
-        if (y[a] < 0.0) psd = false;
-      }
-      if (dual) dual->push_back(y);
-      ys += double(b.N) + (df.array() / b.s.array()).sum();
-      fl += y.norm() * (b.f0.norm() + magnitude(b, last_x_));
-      for (size_t l = 0; l < b.vars.size(); ++l)
-        for (int e = b.start[l]; e < b.start[l + 1]; ++e) res[b.vars[l]] += y[b.entries[e].r] * b.entries[e].v;
-      continue;
+      const Eigen::ArrayXd z = b.s.array().inverse();
+      Y = ((z + z * z * dF.col(0).array()) / t).matrix();
+      psd = psd && (Y.array() >= 0.0).all();
+      ys += double(b.N) + (dF.col(0).array() / b.s.array()).sum();
+    } else {
+      Y = b.Z + b.Z * dF * b.Z;
+      Y = ((0.5 / t) * (Y + Y.transpose())).eval();  // eval(): Y appears on both sides
+      psd = psd && Eigen::LLT<Eigen::MatrixXd>(Y).info() == Eigen::Success;
+      ys += double(b.N) + (b.Z.array() * dF.array()).sum();
     }
-    Eigen::MatrixXd dF = Eigen::MatrixXd::Zero(b.N, b.N);
-    for (size_t l = 0; l < b.vars.size(); ++l) {
-      const double d = dx[b.vars[l]];
-      for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
-        const Entry& en = b.entries[e];
-        dF(en.r, en.c) += d * en.v;
-        if (en.r != en.c) dF(en.c, en.r) += d * en.v;
-      }
-    }
-    Eigen::MatrixXd Y = b.Z + b.Z * dF * b.Z;
-    Y = ((0.5 / t) * (Y + Y.transpose())).eval();  // eval(): Y appears on both sides
-    Eigen::LLT<Eigen::MatrixXd> chol(Y);
-    if (chol.info() != Eigen::Success) psd = false;
-    if (dual) dual->push_back(Y);
-    ys += double(b.N) + (b.Z.array() * dF.array()).sum();
-    fl += Y.norm() * (b.F0.norm() + magnitude(b, last_x_));
-    for (size_t l = 0; l < b.vars.size(); ++l)
-      for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
-        const Entry& en = b.entries[e];
-        res[b.vars[l]] += mult(en.r, en.c) * Y(en.r, en.c) * en.v;
-      }
+    fl += Y.norm() * block_scale(j, last_x_);
+    add_adjoint(j, Y, &res);
+    if (dual) dual->push_back(std::move(Y));
   }
   *residual = res.norm();
   // min over ||x|| <= R of r'x is -R ||r||: the price of the ball.
@@ -525,11 +504,6 @@ void LogDetBarrier::add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd
     }
     (*out)[b.vars[l]] += v;
   }
-}
-
-double LogDetBarrier::constant_inner(int j, const Eigen::MatrixXd& Y) const {
-  const Block& b = blocks_[size_t(j)];
-  return b.diagonal ? b.f0.dot(Y.col(0)) : (b.F0.array() * Y.array()).sum();
 }
 
 double LogDetBarrier::block_scale(int j, const Eigen::VectorXd& x) const {

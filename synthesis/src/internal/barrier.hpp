@@ -60,7 +60,7 @@ class LogDetBarrier {
   ///   gap = sum_j tr(Y_j S_j) + x'r + R ||r||,   tr(Y_j S_j) = (N_j + tr(Z_j dF_j)) / t,
   /// (S_j = -F_j(x)), which avoids the cancellation in c'x - sum_j tr(Y_j F_j0); *residual = ||r||.
   /// *floor estimates the rounding level of the gap: N eps sum_j ||Y_j||_F (||F_j0||_F + sum_i |x_i| ||F_ji||_F).
-  /// If `dual` is given it receives the Y_j (diagonal blocks as N x 1 columns, see BlockValues).
+  /// If `dual` is given it receives the Y_j (diagonal blocks as N x 1 columns, as for apply()).
   bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap, double* residual,
                 double* floor, std::vector<Eigen::MatrixXd>* dual = nullptr);
 
@@ -76,8 +76,6 @@ class LogDetBarrier {
   Eigen::MatrixXd apply(int j, const Eigen::VectorXd& d) const;
   /// out_i += tr(F_ji Y) for every variable i of block j.
   void add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const;
-  /// tr(F_j0 Y).
-  double constant_inner(int j, const Eigen::MatrixXd& Y) const;
   /// ||F_j0||_F + sum_i |x_i| ||F_ji||_F: the size of the terms that cancel in F_j(x).
   double block_scale(int j, const Eigen::VectorXd& x) const;
   /// M_ik = sum_j tr(F_ji W_j F_jk W_j) for symmetric W_j (diagonal blocks: their diagonal w, an

@@ -34,6 +34,7 @@ struct Scaling {
   Eigen::MatrixXd G;   // dense: L^-T U D^{1/4};  diagonal: sqrt(w) as a column
   Eigen::MatrixXd W;   // dense: G G';           diagonal: w = sqrt(y/s) as a column
   Eigen::VectorXd v;   // sqrt of the eigenvalues of Y S
+  Eigen::MatrixXd LY;  // chol(Y), lower (dense; empty if Y fails Cholesky), for the dual step length
 };
 
 bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& Y, Scaling* sc) {
@@ -57,6 +58,8 @@ bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& 
   // G = L^-T U D^{1/4}
   sc->G = sc->L.transpose().triangularView<Eigen::Upper>().solve(eig.eigenvectors() * d.cwiseSqrt().cwiseSqrt().asDiagonal());
   sc->W.noalias() = sc->G * sc->G.transpose();
+  Eigen::LLT<Eigen::MatrixXd> ly(Y);
+  sc->LY = ly.info() == Eigen::Success ? Eigen::MatrixXd(ly.matrixL()) : Eigen::MatrixXd();
   return true;
 }
 
@@ -173,8 +176,8 @@ struct BallCone {
 
 // Factorisation of the Schur complement M in Jacobi-scaled form (D M D, D = diag(M)^-1/2). Near
 // the optimum of a degenerate LMI M is singular to working accuracy (its smallest eigenvalue falls
-// like mu); a matrix that fails Cholesky is regularised by delta I (delta from 1e-14, times 100
-// until it factorises), and iterative refinement against the exact operator removes the bias.
+// like mu); it is regularised by kStaticDelta I (times 100 while Cholesky still fails), and
+// iterative refinement against the exact operator removes the bias.
 struct SchurSolver {
   Eigen::VectorXd D;
   Eigen::LLT<Eigen::MatrixXd> llt;
@@ -313,9 +316,7 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
         *ad = std::min(*ad, max_step_diagonal(Y[k].col(0), dY[k].col(0)));
       } else {
         *ap = std::min(*ap, max_step_dense(sc[k].L, dS[k]));
-        Eigen::LLT<Eigen::MatrixXd> ly(Y[k]);
-        const Eigen::MatrixXd LY = ly.matrixL();
-        *ad = std::min(*ad, ly.info() == Eigen::Success ? max_step_dense(LY, dY[k]) : 0.0);
+        *ad = std::min(*ad, sc[k].LY.size() > 0 ? max_step_dense(sc[k].LY, dY[k]) : 0.0);
       }
     }
     if (has_ball) {
@@ -330,57 +331,52 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     // leave (their Schur complement loses accuracy like 1/mu) when it keeps Y positive semidefinite.
     const double radius = has_ball ? ball.R : std::max(o.min_radius, kRadiusFactor * x.norm());
     const double zu = has_ball ? ball.z.dot(ball.u(x)) : 0.0;  // z'u, the ball's complementarity
-    auto certify = [&](const Blocks& Yc, bool check_psd) {
-      Eigen::VectorXd r = c;
-      if (has_ball) {
-        if (ball.z[0] < ball.z.tail(m).norm()) return false;  // z outside the dual cone
-        r -= tail(ball.z);
-      }
-      double ys = zu, fl = 0.0;
-      for (int j = 0; j < nb; ++j) {
-        const size_t k = size_t(j);
-        if (check_psd) {
-          const bool psd = op.block_is_diagonal(j) ? (Yc[k].col(0).array() >= 0.0).all()
-                                                   : Eigen::LLT<Eigen::MatrixXd>(Yc[k]).info() == Eigen::Success;
-          if (!psd) return false;
-        }
-        op.add_adjoint(j, Yc[k], &r);
-        ys += inner(op.block_is_diagonal(j), Yc[k], S[k]);
-        fl += Yc[k].norm() * op.block_scale(j, x);
-      }
-      const double gap = ys + x.dot(r) + radius * r.norm();
-      const double bound = c.dot(x) - gap;
+    // r = c + A*(Y) - z_bar and tr(Y S) + z'u of a dual point.
+    auto residual = [&](const Blocks& Yc) {
+      Eigen::VectorXd rr = c + adjoint(Yc);
+      if (has_ball) rr -= tail(ball.z);
+      return rr;
+    };
+    auto complementarity = [&](const Blocks& Yc) {
+      double v = zu;
+      for (int j = 0; j < nb; ++j) v += inner(op.block_is_diagonal(j), Yc[size_t(j)], S[size_t(j)]);
+      return v;
+    };
+    auto certify = [&](const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) {
+      if (has_ball && ball.z[0] < ball.z.tail(m).norm()) return;  // z outside the dual cone
+      double fl = 0.0;
+      for (int j = 0; j < nb; ++j) fl += Yc[size_t(j)].norm() * op.block_scale(j, x);
+      const double bound = c.dot(x) - (ys_c + x.dot(rr) + radius * rr.norm());
       if (std::isfinite(bound) && bound > res.bound) {
         res.bound = bound;
         res.floor = double(n) * std::numeric_limits<double>::epsilon() * fl;
         res.certified = true;
       }
-      return true;
     };
-    certify(Y, false);
+    const Eigen::VectorXd r = residual(Y);
+    const double ys = complementarity(Y);
+    certify(Y, r, ys);
     {
       Blocks Yp = Y;
       for (int round = 0; round < 2; ++round) {
-        Eigen::VectorXd rp = c + adjoint(Yp);
-        if (has_ball) rp -= tail(ball.z);
-        const Eigen::VectorXd z = gram.solve(-rp);
-        if (!z.allFinite()) break;
-        for (int j = 0; j < nb; ++j) Yp[size_t(j)] += op.apply(j, z);
+        const Eigen::VectorXd g = gram.solve(-residual(Yp));
+        if (!g.allFinite()) break;
+        for (int j = 0; j < nb; ++j) Yp[size_t(j)] += op.apply(j, g);
       }
-      certify(Yp, true);
+      bool psd = true;
+      for (int j = 0; j < nb && psd; ++j) {
+        const Eigen::MatrixXd& y = Yp[size_t(j)];
+        psd = op.block_is_diagonal(j) ? (y.col(0).array() >= 0.0).all() : Eigen::LLT<Eigen::MatrixXd>(y).info() == Eigen::Success;
+      }
+      if (psd) certify(Yp, residual(Yp), complementarity(Yp));
     }
-    Eigen::VectorXd r = c + adjoint(Y);
-    if (has_ball) r -= tail(ball.z);
-    double ys = zu;
-    for (int j = 0; j < nb; ++j) ys += inner(op.block_is_diagonal(j), Y[size_t(j)], S[size_t(j)]);
-    const double gap = res.objective - res.bound;
     const double best_gap = res.objective - res.bound;
     gaps.push_back(best_gap);
     if (o.verbosity >= 1) {
       double ynorm = 0.0;
       for (const auto& y : Y) ynorm = std::max(ynorm, y.norm());
       std::fprintf(stderr, "endgame %2d  obj %+.12e  gap %.3e  mu %.3e  dual-res %.2e  |x| %.2e  |Y| %.2e  R %.2e\n",
-                   res.iterations, c.dot(x), gap, ys / (n + (has_ball ? 1 : 0)), r.norm(), x.norm(), ynorm, radius);
+                   res.iterations, c.dot(x), best_gap, ys / (n + (has_ball ? 1 : 0)), r.norm(), x.norm(), ynorm, radius);
     }
     if (best_gap <= o.gap_target(res.objective)) {
       res.converged = true;
