@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <regex>
 
 namespace filtersynth::testing {
@@ -96,9 +97,13 @@ ReferenceAnswer run_sdpa(const std::string& file) {
   });
 }
 
-// DSDP maximises b'y with b = -c, so filtersynth's objective is minus its "DSDP Solution".
+// DSDP maximises b'y with b = -c, so filtersynth's objective is minus its "DSDP Solution". It
+// appends a summary to results-dsdp-5.8 in its working directory, so it runs in the temporary one
+// (from the source tree it had left that file in the repository).
 ReferenceAnswer run_dsdp(const std::string& file) {
-  return timed("dsdp", "dsdp5 '" + file + "' -gaptol 1e-9", [](const CommandOutput& o, ReferenceAnswer& a) {
+  const std::string cmd = "cd '" + std::filesystem::temp_directory_path().string() + "' && dsdp5 '" +
+                          std::filesystem::absolute(file).string() + "' -gaptol 1e-9";
+  return timed("dsdp", cmd, [](const CommandOutput& o, ReferenceAnswer& a) {
     if (o.output.find("DSDP Converged") != std::string::npos) {
       if (auto v = find_number(o.output, std::string("DSDP Solution: *") + kNumber)) {
         a.status = ReferenceAnswer::Status::kOptimal;
