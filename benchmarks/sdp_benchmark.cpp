@@ -78,8 +78,7 @@ int main(int argc, char** argv) {
   }
   std::printf("%-22s %6s %6s | %10s %10s | %10s %10s %10s | %8s | %-18s %10s\n", "problem", "vars", "rows", "filtersynth",
               "barrier", "csdp", "sdpa", "dsdp", "ratio", "status", "max|dobj|");
-  std::vector<double> ratios;
-  std::vector<std::pair<std::string, double>> family_ratios;
+  std::vector<std::pair<std::string, double>> family_ratios;  // (family, ratio) per problem
   for (const auto& f : files) {
     const synthesis::SdpProblem p = synthesis::read_sdpa_file(f);
     int rows = 0;
@@ -106,7 +105,6 @@ int main(int argc, char** argv) {
     const double ratio = r.seconds / fastest;
     const std::string name = fs::path(f).filename().string();
     if (std::isfinite(ratio)) {
-      ratios.push_back(ratio);
       family_ratios.emplace_back(name.rfind("thm1_", 0) == 0 ? "thm1" : name.rfind("random_sdp", 0) == 0 ? "random" : "files", ratio);
     }
     std::printf("%-22s %6d %6d | %10.3f %10.3f | %s %s %s | %8.2f | %-18s %10.2e\n", name.c_str(), p.num_variables(), rows,
@@ -119,6 +117,8 @@ int main(int argc, char** argv) {
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
   };
+  std::vector<double> ratios;
+  for (const auto& fr : family_ratios) ratios.push_back(fr.second);
   for (const char* fam : {"thm1", "random", "files"}) {
     std::vector<double> v;
     for (const auto& [f, x] : family_ratios)
