@@ -8,6 +8,7 @@ option(FILTERSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSa
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
+include(FiltersynthLibrary)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
@@ -32,10 +33,20 @@ if(FILTERSYNTH_SANITIZE)
 endif()
 install(TARGETS filtersynth_options EXPORT filtersynthTargets)
 
-add_subdirectory(synthesis)
-add_subdirectory(models)
-add_subdirectory(filters)
-add_subdirectory(cli)
+# One library per job (README, "Layout"); each folder's CMakeLists.txt says what it links.
+add_subdirectory(lmi)        # filtersynth::lmi: LMI builder, canonical SDP, SDPA I/O, SdpSolver
+add_subdirectory(solvers)    # filtersynth::ipopt_logdet, ...: the back-ends
+add_subdirectory(analysis)   # filtersynth::analysis: generic LTI analysis
+add_subdirectory(theorem1)   # filtersynth::theorem1: plant, supply rates, LMI (29), design
+add_subdirectory(search)     # filtersynth::search: NLopt search over alpha, lambda
+add_subdirectory(io)         # filtersynth::io: problem files, result JSON; expression language
+add_subdirectory(filters)    # filtersynth::filters: runtime ADFT filter, UKF
+add_subdirectory(codegen)    # filtersynth::codegen: filters as self-contained C++ classes
+add_subdirectory(models)     # filtersynth::models: Earth, INS error model, INS simulator
+add_subdirectory(cli)        # the filtersynth command
+if(FILTERSYNTH_BUILD_TESTS OR FILTERSYNTH_BUILD_BENCHMARKS)
+  add_subdirectory(testing)  # filtersynth::testing_support: shared by tests and benchmarks
+endif()
 
 if(FILTERSYNTH_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -58,4 +69,5 @@ install(EXPORT filtersynthTargets NAMESPACE filtersynth::
   DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/filtersynth")
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfigVersion.cmake" cmake/FindCHOLMOD.cmake
+  cmake/FiltersynthLibrary.cmake
   DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/filtersynth")

@@ -1,16 +1,12 @@
 # Benchmarks: filtersynth against the reference SDP solvers, measured in the same run.
 # The reference-solver runners and the random SDPs are the test suite's (tests/support).
-add_library(filtersynth_bench_support STATIC thm1_shaped.cpp ${PROJECT_SOURCE_DIR}/tests/support/reference_solvers.cpp
-  ${PROJECT_SOURCE_DIR}/tests/support/sdp_examples.cpp)
-target_include_directories(filtersynth_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(filtersynth_bench_support PUBLIC filtersynth::synthesis)
 add_executable(sdp_benchmark sdp_benchmark.cpp)
-target_link_libraries(sdp_benchmark PRIVATE filtersynth_bench_support)
+target_link_libraries(sdp_benchmark PRIVATE filtersynth::testing_support filtersynth::ipopt_logdet filtersynth::io)
 
 # The generated INS filter against the runtime ADFT filter and the UKF (Google Benchmark).
 find_package(benchmark REQUIRED)
 add_executable(filter_step_benchmark filter_step_benchmark.cpp)
-target_link_libraries(filter_step_benchmark PRIVATE filtersynth_ins_experiment filtersynth_cli_lib benchmark::benchmark)
+target_link_libraries(filter_step_benchmark PRIVATE filtersynth_ins_experiment filtersynth::io benchmark::benchmark)
 target_include_directories(filter_step_benchmark PRIVATE ${FILTERSYNTH_GENERATED_DIR})
 target_compile_definitions(filter_step_benchmark PRIVATE FS_GENERATED_DIR="${FILTERSYNTH_GENERATED_DIR}")
 add_dependencies(filter_step_benchmark ins_generated_filter)

@@ -9,8 +9,8 @@
 #include "nav/InsAdftFilter.hpp"
 
 #include "ins_experiment.hpp"
-#include "result_json.hpp"
-#include "synth_command.hpp"
+#include "filtersynth/io/result_json.hpp"
+#include "filtersynth/io/result_json.hpp"
 
 #include "filtersynth/filters/adft_filter.hpp"
 #include "filtersynth/filters/ukf.hpp"
@@ -31,7 +31,7 @@ using namespace filtersynth;
 struct Data {
   std::vector<Eigen::Vector3d> y;
   double dt = 0.0;
-  cli::FilterData fd;
+  io::FilterData fd;
 };
 
 const Data& data() {
@@ -43,7 +43,7 @@ const Data& data() {
     c.faults = examples::paper_scenarios(g).front().faults;  // gyro_z
     const models::InsRecord rec = models::simulate_ins(c);
     out.y = rec.y, out.dt = rec.dt;
-    out.fd = cli::filter_data_from_result(cli::read_json_file(std::string(FS_GENERATED_DIR) + "/ins_result.json"));
+    out.fd = io::filter_data_from_result(io::read_json_file(std::string(FS_GENERATED_DIR) + "/ins_result.json"));
     return out;
   }();
   return d;

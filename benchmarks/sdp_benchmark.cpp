@@ -12,11 +12,11 @@
 // Usage: sdp_benchmark [--sizes 4,8,16,24,32] [--random 20x20,50x30,100x40,200x60]
 //                      [--time-limit SECONDS] [--out DIR] [FILE.dat-s ...]
 
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
-#include "filtersynth/synthesis/sdpa.hpp"
-#include "support/reference_solvers.hpp"
-#include "support/sdp_examples.hpp"
-#include "thm1_shaped.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/lmi/sdpa.hpp"
+#include "filtersynth/testing/reference_solvers.hpp"
+#include "filtersynth/testing/sdp_examples.hpp"
+#include "filtersynth/testing/thm1_shaped.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,8 @@
 # The `filtersynth` command-line tool.
-add_library(filtersynth_cli_lib STATIC atomic_file.cpp result_json.cpp sdp_command.cpp synth_command.cpp sweep_command.cpp gnuplot.cpp codegen_command.cpp)
+add_library(filtersynth_cli_lib STATIC atomic_file.cpp exit_status.cpp sdp_command.cpp synth_command.cpp sweep_command.cpp gnuplot.cpp codegen_command.cpp)
 target_include_directories(filtersynth_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(filtersynth_cli_lib PUBLIC filtersynth::synthesis filtersynth::filters nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(filtersynth_cli_lib PUBLIC filtersynth::io filtersynth::search filtersynth::ipopt_logdet filtersynth::codegen
+  nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(filtersynth_cli_lib PRIVATE FILTERSYNTH_VERSION="${PROJECT_VERSION}")
 add_executable(filtersynth main.cpp)
 target_link_libraries(filtersynth PRIVATE filtersynth_cli_lib)

@@ -1,7 +1,7 @@
 #include "codegen_command.hpp"
 
 #include "atomic_file.hpp"
-#include "result_json.hpp"
+#include "filtersynth/io/result_json.hpp"
 #include "synth_command.hpp"
 
 #include <cstdio>
@@ -69,9 +69,9 @@ filters::CodegenInput codegen_input_from_result(const json& j, const std::string
   if (!j.value("usable", false))
     throw std::invalid_argument(source + ": the synthesis result is not usable (status '" + status +
                                 "'): codegen needs a solved result with a certified gain (\"usable\": true)");
-  FilterData fd;
+  io::FilterData fd;
   try {
-    fd = filter_data_from_result(j);
+    fd = io::filter_data_from_result(j);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": " + e.what());
   } catch (const json::exception& e) {
@@ -109,7 +109,7 @@ void add_codegen_command(CLI::App& app, int* exit_code) {
   cg->add_option("--out", a->out, "Output directory (created if missing)")->required();
   cg->add_option("--dt", a->dt, "Nominal step, s, whose Phi and Gamma become constants (default 0.01: 100 Hz)")->check(CLI::PositiveNumber);
   cg->callback([a, exit_code] {
-    const filters::CodegenInput in = codegen_input_from_result(read_json_file(a->result), a->result);
+    const filters::CodegenInput in = codegen_input_from_result(io::read_json_file(a->result), a->result);
     filters::CodegenOptions o;
     o.class_name = a->class_name, o.name_space = a->name_space, o.nominal_dt = a->dt, o.generator_version = FILTERSYNTH_VERSION;
     const std::string text = filters::generate_filter_header(in, o);  // validates before anything is written

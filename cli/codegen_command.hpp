@@ -2,7 +2,7 @@
 // `filtersynth codegen`: a synthesis result JSON to a self-contained C++17 filter header
 // (filters/codegen.hpp, docs/codegen.md).
 
-#include "filtersynth/filters/codegen.hpp"
+#include "filtersynth/codegen/codegen.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

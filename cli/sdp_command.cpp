@@ -1,10 +1,11 @@
 #include "sdp_command.hpp"
 
 #include "atomic_file.hpp"
-#include "result_json.hpp"
+#include "exit_status.hpp"
+#include "filtersynth/io/result_json.hpp"
 
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
-#include "filtersynth/synthesis/sdpa.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/lmi/sdpa.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -57,7 +58,7 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
       std::printf("margin: %.3e (largest eigenvalue of F_0 - sum x_i F_i, in %s)\n", worst, where.c_str());
     }
     std::printf("iterations: %d  seconds: %.3f\n", r.iterations, r.seconds);
-    if (!args->json.empty()) write_file_atomically(args->json, to_json(r).dump(2) + "\n");
+    if (!args->json.empty()) write_file_atomically(args->json, io::to_json(r).dump(2) + "\n");
     *exit_code = exit_status(r.status);
   });
 }

@@ -1,6 +1,6 @@
 // The H-infinity norm of a lightly damped second-order system by the bounded-real lemma, written
 // the way a control paper writes it, and checked against the closed form 1/(2 zeta sqrt(1-zeta^2)).
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 
 #include <cmath>
 #include <cstdio>

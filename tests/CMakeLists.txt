@@ -1,15 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(filtersynth_test_support STATIC support/sdp_examples.cpp support/reference_solvers.cpp)
-target_include_directories(filtersynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(filtersynth_test_support PUBLIC filtersynth::synthesis GTest::gtest)
 
 # One executable per area keeps translation units small and lets ctest run them in parallel.
 function(filtersynth_test name)
   cmake_parse_arguments(T "SLOW" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE filtersynth_test_support GTest::gmock GTest::gtest_main ${T_LIBS})
+  target_link_libraries(${name} PRIVATE filtersynth::testing_support filtersynth::ipopt_logdet
+    filtersynth::io filtersynth::search GTest::gmock GTest::gtest_main ${T_LIBS})
   if(T_SLOW)
     gtest_discover_tests(${name} PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
   else()
@@ -22,7 +20,7 @@ filtersynth_test(program_test)
 filtersynth_test(solver_test)
 filtersynth_test(sdpa_test)
 filtersynth_test(barrier_test)
-target_include_directories(barrier_test PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/src)
+target_include_directories(barrier_test PRIVATE ${PROJECT_SOURCE_DIR}/solvers/ipopt_logdet/src)
 target_link_libraries(barrier_test PRIVATE CHOLMOD::CHOLMOD)
 filtersynth_test(reference_solvers_test SLOW)
 filtersynth_test(cli_test LIBS nlohmann_json::nlohmann_json)
@@ -105,7 +103,7 @@ add_dependencies(codegen_test filtersynth ins_simulate deploy)
 
 # Zero allocations during step(): global operator new (and, outside the sanitizer build, malloc)
 # replaced by counting versions, in an executable of its own.
-filtersynth_test(codegen_alloc_test LIBS codegen_harnesses filtersynth_ins_experiment filtersynth_cli_lib)
+filtersynth_test(codegen_alloc_test LIBS codegen_harnesses filtersynth_ins_experiment)
 target_sources(codegen_alloc_test PRIVATE codegen/allocation_counter.cpp)
 target_include_directories(codegen_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/codegen)
 target_compile_definitions(codegen_alloc_test PRIVATE FS_GENERATED_DIR="${gen}")

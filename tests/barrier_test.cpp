@@ -1,7 +1,7 @@
 // Exact derivatives of the log-det barrier against central finite differences, for dense,
 // diagonal (LP) and CHOLMOD-factorised blocks, and CHOLMOD against the dense path.
-#include "internal/barrier.hpp"
-#include "support/matrix_compare.hpp"
+#include "barrier.hpp"
+#include "filtersynth/testing/matrix_compare.hpp"
 
 #include <gtest/gtest.h>
 

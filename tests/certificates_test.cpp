@@ -1,6 +1,6 @@
 // Certificates against closed forms and the SLICOT AB13DD documentation example.
 
-#include "filtersynth/synthesis/certificates.hpp"
+#include "filtersynth/analysis/lti_analysis.hpp"
 
 #include <gtest/gtest.h>
 

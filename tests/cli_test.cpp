@@ -1,7 +1,7 @@
 // The `filtersynth` executable: exit statuses, one-line errors, and the JSON it writes.
-#include "filtersynth/synthesis/sdpa.hpp"
-#include "support/reference_solvers.hpp"
-#include "support/sdp_examples.hpp"
+#include "filtersynth/lmi/sdpa.hpp"
+#include "filtersynth/testing/reference_solvers.hpp"
+#include "filtersynth/testing/sdp_examples.hpp"
 
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
@@ -66,7 +66,7 @@ TEST(Cli, InfeasibleIsReportedAsInfeasible) {
   const std::string file = temp("infeasible.dat-s");
   filtersynth::synthesis::write_sdpa_file(ex.program->canonicalize(), file);
   const auto out = run_command("'" + kCli + "' sdp '" + file + "'");
-  EXPECT_EQ(out.exit_code, 0) << out.output;
+  EXPECT_EQ(out.exit_code, 1) << out.output;
   EXPECT_THAT(out.output, HasSubstr("status: infeasible"));
   fs::remove(file);
 }

@@ -4,8 +4,7 @@
 #include "allocation_counter.hpp"
 #include "strict_harness.hpp"
 
-#include "result_json.hpp"
-#include "synth_command.hpp"
+#include "filtersynth/io/result_json.hpp"
 
 #include "filtersynth/filters/adft_filter.hpp"
 
@@ -47,8 +46,8 @@ TEST(AllocationCounter, SeesOperatorNew) {
 // Eigen allocates with malloc, which only the build without AddressSanitizer can count.
 TEST(AllocationCounter, SeesTheRuntimeFiltersAllocations) {
   if (!alloc_probe::counts_malloc()) GTEST_SKIP() << "malloc belongs to AddressSanitizer in this build";
-  const auto fd = filtersynth::cli::filter_data_from_result(
-      filtersynth::cli::read_json_file(std::string(FS_GENERATED_DIR) + "/ins_result.json"));
+  const auto fd = filtersynth::io::filter_data_from_result(
+      filtersynth::io::read_json_file(std::string(FS_GENERATED_DIR) + "/ins_result.json"));
   filtersynth::filters::AdftFilter f(fd.plant, fd.Lbar, fd.g, fd.h);
   const Eigen::Vector3d y(1e-3, -1e-3, 1e-5);
   f.step(y, 0.01);

@@ -9,12 +9,12 @@
 
 #include "codegen_command.hpp"
 #include "ins_experiment.hpp"
-#include "result_json.hpp"
+#include "filtersynth/io/result_json.hpp"
 #include "synth_command.hpp"
-#include "support/reference_solvers.hpp"
+#include "filtersynth/testing/reference_solvers.hpp"
 
 #include "filtersynth/filters/adft_filter.hpp"
-#include "filtersynth/filters/codegen.hpp"
+#include "filtersynth/codegen/codegen.hpp"
 #include "filtersynth/models/earth.hpp"
 #include "filtersynth/models/ins_simulator.hpp"
 
@@ -44,7 +44,7 @@ std::string read_text(const std::string& path) {
 }
 
 filters::AdftFilter runtime_filter(const json& result) {
-  const cli::FilterData fd = cli::filter_data_from_result(result);
+  const io::FilterData fd = io::filter_data_from_result(result);
   return filters::AdftFilter(fd.plant, fd.Lbar, fd.g, fd.h);
 }
 
@@ -127,7 +127,7 @@ const RandomCase kRandom[] = {{"random1.json", codegen_harness::random1_double, 
 const char* kScenarios[] = {"gyro_z", "accel_x", "accel_y", "accel_z", "fault_free"};
 
 TEST(GeneratedInsFilter, DoubleMatchesRuntimeFilterOnEveryPaperScenario) {
-  const json result = cli::read_json_file(generated("ins_result.json"));
+  const json result = io::read_json_file(generated("ins_result.json"));
   const Harness h = codegen_harness::ins_double();
   ASSERT_EQ(h.sizes.states, 9u);
   ASSERT_EQ(h.sizes.outputs, 3u);
@@ -145,7 +145,7 @@ TEST(GeneratedInsFilter, DoubleMatchesRuntimeFilterOnEveryPaperScenario) {
 // (azimuth, 5 % of the filter's own azimuth error), against estimation errors of 3e-4 and 4e-3 rad. Float is limited by cond(Phi - I)
 // (about 4e5 at 100 Hz for a 3600 s time constant) times 6e-8, not by the arithmetic.
 TEST(GeneratedInsFilter, FloatStaysWithinTheDocumentedBound) {
-  const json result = cli::read_json_file(generated("ins_result.json"));
+  const json result = io::read_json_file(generated("ins_result.json"));
   const std::vector<double> unit = result.at("units").at("state").get<std::vector<double>>();
   const Harness h = codegen_harness::ins_float();
   for (const char* sc : kScenarios) {
@@ -171,8 +171,8 @@ TEST(GeneratedInsFilter, FloatStaysWithinTheDocumentedBound) {
 // double. Both double implementations must be within 1e-12 of it; at 0.02 s the class uses its
 // own exponential.
 TEST(GeneratedInsFilter, BothFiltersAgreeWithALongDoubleReference) {
-  const json result = cli::read_json_file(generated("ins_result.json"));
-  const cli::FilterData fd = cli::filter_data_from_result(result);
+  const json result = io::read_json_file(generated("ins_result.json"));
+  const io::FilterData fd = io::filter_data_from_result(result);
   const filters::AdftContinuous c = filters::adft_continuous(fd.plant, fd.Lbar);
   using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   using VectorL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
@@ -210,7 +210,7 @@ TEST(GeneratedInsFilter, BothFiltersAgreeWithALongDoubleReference) {
 
 TEST(GeneratedRandomFilters, DoubleMatchesRuntimeFilterAtTheNominalStep) {
   for (const RandomCase& rc : kRandom) {
-    const json result = cli::read_json_file(generated(rc.result));
+    const json result = io::read_json_file(generated(rc.result));
     const Harness h = rc.dbl();
     const Comparison c = compare(h, result, random_signals(h.sizes.outputs, 5000, {0.01}, 7));
     double range = 0.0;
@@ -224,7 +224,7 @@ TEST(GeneratedRandomFilters, DoubleMatchesRuntimeFilterAtTheNominalStep) {
 // the runtime filter uses Eigen's. Both are accurate to a few ulps of ||Phi||.
 TEST(GeneratedRandomFilters, DoubleMatchesRuntimeFilterWithVaryingSteps) {
   for (const RandomCase& rc : kRandom) {
-    const json result = cli::read_json_file(generated(rc.result));
+    const json result = io::read_json_file(generated(rc.result));
     const Harness h = rc.dbl();
     const Comparison c = compare(h, result, random_signals(h.sizes.outputs, 3000, {0.01, 0.004, 0.0251, 0.5, 0.0137}, 11));
     double range = 0.0;
@@ -235,7 +235,7 @@ TEST(GeneratedRandomFilters, DoubleMatchesRuntimeFilterWithVaryingSteps) {
 }
 
 TEST(GeneratedInsFilter, DoubleMatchesRuntimeFilterWithAnotherStep) {
-  const json result = cli::read_json_file(generated("ins_result.json"));
+  const json result = io::read_json_file(generated("ins_result.json"));
   Signals s = ins_signals("gyro_z");
   for (double& dt : s.dt) dt = 0.02;  // 50 Hz: the class's own exponential
   const Comparison c = compare(codegen_harness::ins_double(), result, s);
@@ -245,7 +245,7 @@ TEST(GeneratedInsFilter, DoubleMatchesRuntimeFilterWithAnotherStep) {
 
 TEST(GeneratedRandomFilters, FloatStaysWithinTheDocumentedBound) {
   for (const RandomCase& rc : kRandom) {
-    const json result = cli::read_json_file(generated(rc.result));
+    const json result = io::read_json_file(generated(rc.result));
     const Harness h = rc.flt();
     const Comparison c = compare(h, result, random_signals(h.sizes.outputs, 5000, {0.01, 0.004}, 7));
     for (size_t i = 0; i < c.diff.size(); ++i) EXPECT_LE(c.diff[i], 1e-3 * c.range[i] + 1e-6) << h.name << " state " << i;
@@ -270,7 +270,7 @@ TEST(GeneratedFilters, PredictedOutputMatchesRuntimeFilter) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-0.2, 0.2);
   for (const RandomCase& rc : kRandom) {
-    const json result = cli::read_json_file(generated(rc.result));
+    const json result = io::read_json_file(generated(rc.result));
     const Harness h = rc.dbl();
     filters::AdftFilter f = runtime_filter(result);
     Eigen::VectorXd x0(Eigen::Index(h.sizes.states));
@@ -318,7 +318,7 @@ TEST(IntegrationRule, IsTheExactZeroOrderHoldOfTheLinearPart) {
 
 TEST(GeneratedHeader, IsSelfContainedAndCarriesItsProvenance) {
   const std::string text = read_text(generated("nav/InsAdftFilter.hpp"));
-  const json result = cli::read_json_file(generated("ins_result.json"));
+  const json result = io::read_json_file(generated("ins_result.json"));
   std::vector<std::string> includes;
   const std::regex inc("#include\\s*<([^>]+)>");
   for (std::sregex_iterator it(text.begin(), text.end(), inc), end; it != end; ++it) includes.push_back((*it)[1]);
@@ -340,7 +340,7 @@ TEST(GeneratedHeader, IsSelfContainedAndCarriesItsProvenance) {
 // ---------- Bad input to the generator.
 
 filters::CodegenInput ins_input() {
-  return cli::codegen_input_from_result(cli::read_json_file(generated("ins_result.json")), "ins_result.json");
+  return cli::codegen_input_from_result(io::read_json_file(generated("ins_result.json")), "ins_result.json");
 }
 
 std::string error_of(const std::function<void()>& f) {
@@ -370,7 +370,7 @@ TEST(CodegenErrors, ClassAndNamespaceMustBeIdentifiers) {
 }
 
 TEST(CodegenErrors, ResultMustBeUsableAndComplete) {
-  json j = cli::read_json_file(generated("ins_result.json"));
+  json j = io::read_json_file(generated("ins_result.json"));
   json bad = j;
   bad["usable"] = false, bad["status"] = "infeasible";
   EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("not usable (status 'infeasible')"), std::string::npos);
@@ -417,7 +417,7 @@ TEST(CodegenCli, BadInputExitsWithStatus2AndWritesNothing) {
   EXPECT_NE(o.output.find("class name '9lives' is not a C++ identifier"), std::string::npos) << o.output;
   EXPECT_FALSE(std::filesystem::exists(dir));
   // A result that is not solved.
-  json j = cli::read_json_file(res);
+  json j = io::read_json_file(res);
   j["usable"] = false, j["status"] = "iteration-limit";
   const std::string bad = ::testing::TempDir() + "/unsolved.json";
   std::ofstream(bad) << j.dump();
@@ -441,7 +441,7 @@ TEST(DeployExample, ReproducesTheRuntimeFilterFromACsv) {
   o = testing::run_command(std::string(FS_DEPLOY) + " " + meas + " " + est + " 2>&1");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("20000 steps, 0 rejected"), std::string::npos) << o.output;
-  filters::AdftFilter f = runtime_filter(cli::read_json_file(generated("ins_result.json")));
+  filters::AdftFilter f = runtime_filter(io::read_json_file(generated("ins_result.json")));
   std::ifstream m(meas), e(est);
   std::string lm, le;
   std::getline(m, lm), std::getline(e, le);

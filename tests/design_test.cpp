@@ -3,9 +3,9 @@
 // against closed forms in certificates_test, the exact J2), and exact reformulations (units,
 // supply scaling) give the same gamma.
 
-#include "filtersynth/synthesis/design.hpp"
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
-#include "support/small_plant.hpp"
+#include "filtersynth/theorem1/design.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/testing/small_plant.hpp"
 
 #include <gtest/gtest.h>
 

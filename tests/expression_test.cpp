@@ -1,7 +1,7 @@
 // The LMI builder's expressions, checked against direct Eigen arithmetic on random values.
-#include "filtersynth/synthesis/expression.hpp"
-#include "filtersynth/synthesis/program.hpp"
-#include "support/matrix_compare.hpp"
+#include "filtersynth/lmi/expression.hpp"
+#include "filtersynth/lmi/program.hpp"
+#include "filtersynth/testing/matrix_compare.hpp"
 
 #include <gmock/gmock.h>
 

@@ -2,7 +2,7 @@
 
 #include "ins_experiment.hpp"
 
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Expressions and the paper's problem file, against values computed by hand from the paper.
 
 #include "filtersynth/models/ins_error_model.hpp"
-#include "filtersynth/synthesis/problem_file.hpp"
+#include "filtersynth/io/problem_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Block matrices, named LMIs and the canonical form: the canonical F(x) must equal the program's
 // own expression evaluation at random points (two independent code paths).
-#include "filtersynth/synthesis/program.hpp"
-#include "support/matrix_compare.hpp"
+#include "filtersynth/lmi/program.hpp"
+#include "filtersynth/testing/matrix_compare.hpp"
 
 #include <gmock/gmock.h>
 

@@ -1,11 +1,11 @@
 // filtersynth against independent SDP solvers (CSDP, SDPA, DSDP) on the shared set, exported
 // through the SDPA writer. Closed-form optima are also checked against the references, which
 // validates the export itself.
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
-#include "filtersynth/synthesis/sdpa.hpp"
-#include "support/matrix_compare.hpp"
-#include "support/reference_solvers.hpp"
-#include "support/sdp_examples.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/lmi/sdpa.hpp"
+#include "filtersynth/testing/matrix_compare.hpp"
+#include "filtersynth/testing/reference_solvers.hpp"
+#include "filtersynth/testing/sdp_examples.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // SDPA sparse format: round trip through the writer and reader, SDPA's own example 1 (optimum
 // 41.9 for the maximisation form, i.e. c'x = -41.9, as printed in the SDPA manual and by CSDP),
 // and malformed files.
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
-#include "filtersynth/synthesis/sdpa.hpp"
-#include "support/matrix_compare.hpp"
-#include "support/sdp_examples.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/lmi/sdpa.hpp"
+#include "filtersynth/testing/matrix_compare.hpp"
+#include "filtersynth/testing/sdp_examples.hpp"
 
 #include <gmock/gmock.h>
 

@@ -1,9 +1,9 @@
 // The NLopt search against a dense grid on the same box (issue #3: within 1 % of the grid's best
 // value, with fewer solves). Label slow: about a hundred small solves.
 
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
-#include "filtersynth/synthesis/search.hpp"
-#include "support/small_plant.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/search/search.hpp"
+#include "filtersynth/testing/small_plant.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // Every problem of the shared set (support/sdp_examples.hpp) through the Ipopt log-det back-end.
 // Closed-form optima are checked here; reference-solver optima in reference_solvers_test.cpp.
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
-#include "support/matrix_compare.hpp"
-#include "support/sdp_examples.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/testing/matrix_compare.hpp"
+#include "filtersynth/testing/sdp_examples.hpp"
 
 #include <gmock/gmock.h>
 

@@ -1,7 +1,7 @@
 // LMI (29) as built by build_theorem1, against the blocks written out by hand here from the
 // derivation in docs/theorem1.md (P2 in the (1,1) block), at random values of the variables.
-#include "filtersynth/synthesis/theorem1.hpp"
-#include "support/matrix_compare.hpp"
+#include "filtersynth/theorem1/lmi29.hpp"
+#include "filtersynth/testing/matrix_compare.hpp"
 
 #include <gmock/gmock.h>
 

@@ -93,7 +93,7 @@ ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, doubl
 
 }  // namespace filtersynth::examples
 
-#include "filtersynth/synthesis/plant.hpp"
+#include "filtersynth/theorem1/plant.hpp"
 
 #include <unsupported/Eigen/MatrixFunctions>
 

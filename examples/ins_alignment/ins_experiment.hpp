@@ -7,7 +7,7 @@
 #include "filtersynth/filters/ukf.hpp"
 #include "filtersynth/models/ins_error_model.hpp"
 #include "filtersynth/models/ins_simulator.hpp"
-#include "filtersynth/synthesis/design.hpp"
+#include "filtersynth/theorem1/design.hpp"
 
 #include <array>
 #include <string>

@@ -6,12 +6,12 @@
 
 #include "atomic_file.hpp"
 #include "gnuplot.hpp"
-#include "filtersynth/synthesis/design.hpp"
-#include "filtersynth/synthesis/ipopt_logdet_solver.hpp"
+#include "filtersynth/theorem1/design.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/models/earth.hpp"
 
-#include "result_json.hpp"
-#include "synth_command.hpp"
+#include "filtersynth/io/result_json.hpp"
+#include "filtersynth/io/result_json.hpp"
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Eigenvalues>
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
       for (auto e : ev) a.push_back({e.real(), e.imag()});
       return a;
     };
-    design["paper_gain"] = {{"Lbar", cli::to_json(examples::paper_gain())}, {"poles", poles_json(examples::paper_gain())}};
+    design["paper_gain"] = {{"Lbar", io::to_json(examples::paper_gain())}, {"poles", poles_json(examples::paper_gain())}};
     const synthesis::DesignOptions dopt = examples::paper_design_options();
     synthesis::IpoptLogDetSolver::Options sopt;
     sopt.time_limit = 100;
@@ -126,18 +126,18 @@ int main(int argc, char** argv) {
     int standin_iterations = 0;
     const Eigen::MatrixXd standin = examples::kalman_standin_gain(plant, 1.0 / rate, examples::kStandinAngleDensity,
                                                                   std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &standin_iterations);
-    design["kalman_standin"] = {{"iterations", standin_iterations}, {"Lbar", cli::to_json(standin)}, {"poles", poles_json(standin)}};
+    design["kalman_standin"] = {{"iterations", standin_iterations}, {"Lbar", io::to_json(standin)}, {"poles", poles_json(standin)}};
     synthesis::Plant adft_plant = plant;
     if (thm1.is_usable()) {
       // The runtime filter is built from the result JSON, as a deployment would be.
-      const nlohmann::json result = cli::design_to_json(thm1, sys, dopt, "examples::paper_design_options()", "");
+      const nlohmann::json result = io::design_to_json(thm1, sys, dopt, "examples::paper_design_options()", "");
       cli::write_file_atomically(out + "/design.json", result.dump(2) + "\n");
-      const cli::FilterData fd = cli::filter_data_from_result(nlohmann::json::parse(result.dump()));
+      const io::FilterData fd = io::filter_data_from_result(nlohmann::json::parse(result.dump()));
       adft_plant = fd.plant, gain = fd.Lbar, gain_source = "theorem1";
     } else {
       gain = standin, gain_source = "kalman-standin";
     }
-    design["used"] = {{"source", gain_source}, {"Lbar", cli::to_json(gain)}, {"poles", poles_json(gain)},
+    design["used"] = {{"source", gain_source}, {"Lbar", io::to_json(gain)}, {"poles", poles_json(gain)},
                       {"fault_channel", "eps_D (gyro down)"}};
     if (sys.X0)
       design["used"]["settling_time_5pct"] = synthesis::settling_time(sys.Abar - gain * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);

@@ -19,7 +19,7 @@
 // same rule with the same Phi, Gamma.
 
 #include "filtersynth/filters/estimator.hpp"
-#include "filtersynth/synthesis/plant.hpp"
+#include "filtersynth/theorem1/plant.hpp"
 
 #include <functional>
 

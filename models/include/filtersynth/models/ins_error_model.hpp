@@ -11,7 +11,7 @@
 // With these, phi' = A phi + G g(phi) + B w (+ faults) and y = C phi + H h(phi) + D w hold with
 // the paper's A, C, G, H and D whose east-gyro row measures eps_E (notes, section 2).
 
-#include "filtersynth/synthesis/plant.hpp"
+#include "filtersynth/theorem1/plant.hpp"
 
 #include <Eigen/Dense>
 

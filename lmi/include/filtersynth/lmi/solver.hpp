@@ -1,0 +1,138 @@
+#pragma once
+// The narrow interface between problems and solver back-ends, and the result every back-end
+// returns. A result starts "not solved"; it is "solved" only when the margins recomputed
+// independently of the back-end's own arithmetic (dense assembly + symmetric eigensolver) confirm
+// strict feasibility.
+
+#include "filtersynth/lmi/jacobi.hpp"
+#include "filtersynth/lmi/program.hpp"
+#include "filtersynth/lmi/sdp.hpp"
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace filtersynth::synthesis {
+
+/// Outcome of a solve. Only kSolved and kSolvedInaccurate carry a usable x.
+enum class SolutionStatus {
+  kNotSolved,          ///< No solve attempted yet.
+  kSolved,             ///< Strictly feasible, suboptimality within tolerance, margins verified.
+  kSolvedInaccurate,   ///< Feasible and verified, but the optimality or margin test is only
+                       ///< met loosely (gap above tolerance, or a margin within rounding of 0).
+  kInfeasible,         ///< No strictly feasible point (certified by a phase-I dual bound, or
+                       ///< the phase-I optimum is 0 to within tolerance).
+  kUnbounded,          ///< The objective decreases without bound along a verified recession ray.
+  kIterationLimit,     ///< Stopped by the iteration or time limit.
+  kNumericalError,     ///< The inner solver failed or the independent check disagreed.
+  kInvalidInput,       ///< The problem was rejected before solving (see message).
+};
+
+/// "solved", "solved-inaccurate", "infeasible", ...
+std::string to_string(SolutionStatus s);
+
+/// Largest eigenvalue of one LMI at the returned point, recomputed independently.
+struct LmiMargin {
+  std::string name;
+  /// lambda_max of the canonical F(x) (so the margin is negative when satisfied). In the
+  /// user's units: for E < 0 this is lambda_max(E) + margin; for E > 0 it is lambda_max(-E).
+  double max_eigenvalue = 0.0;
+  /// Rounding level of that eigenvalue: 64 * eps * ||F(x)||_F; a |margin| below it is not
+  /// distinguishable from 0.
+  double rounding = 0.0;
+  /// Diagonal block (0-based) in which the top eigenvector has most of its mass: the binding block.
+  int binding_block = 0;
+  /// The same test after the diagonal congruence D F D, D = diag(|F_ii|)^{-1/2} (same inertia),
+  /// with the rounding level 64 eps ||D |F| D||_F where |F| = |F0| + sum |x_i| |F_i| bounds the
+  /// entries' accumulated rounding. It decides definiteness when F's rows span many decades
+  /// (set by solve(Program, ...); 0 / +inf when not computed).
+  double scaled_max_eigenvalue = 0.0;
+  double scaled_rounding = std::numeric_limits<double>::infinity();
+  /// lambda_max < -rounding, or the scaled test passes.
+  [[nodiscard]] bool strictly_satisfied() const {
+    return strictly_negative(max_eigenvalue, rounding, scaled_max_eigenvalue, scaled_rounding);
+  }
+};
+
+/// One centering step of the barrier method (history).
+struct IterationRecord {
+  int phase = 2;            ///< 1: feasibility, 2: optimisation.
+  double t = 0.0;           ///< Barrier weight on the objective; 0 marks a run of the primal-dual
+                            ///< endgame (inner_iterations = its iterations, see docs/solver.md).
+  double objective = 0.0;   ///< c'x + c0 (phase 2) or the max-eigenvalue bound s (phase 1).
+  double gap_bound = 0.0;   ///< Objective minus the certified dual bound (inf if uncertified).
+  int inner_iterations = 0; ///< Ipopt iterations of this centering.
+};
+
+/// What every back-end returns.
+struct SdpResult {
+  SolutionStatus status = SolutionStatus::kNotSolved;
+  std::string message;
+  Eigen::VectorXd x;             ///< Solution (user's units), when solved.
+  /// A strictly feasible point well inside the LMIs (user's units; empty if none was found): where
+  /// the central path started. The warm start for a nearby problem (solve_from): a solution sits
+  /// on the boundary, and a path started there is slower than one started from scratch.
+  Eigen::VectorXd interior;
+  double objective = 0.0;        ///< c'x + c0 at x.
+  double dual_bound = -1e300;    ///< Certified lower bound on the optimum (-1e300 if none).
+  double suboptimality = 1e300;  ///< objective - dual_bound.
+  std::vector<LmiMargin> margins;
+  int iterations = 0;            ///< Inner (Newton) iterations in total.
+  double seconds = 0.0;          ///< Wall time of the solve.
+  std::vector<IterationRecord> history;
+
+  [[nodiscard]] bool is_success() const {
+    return status == SolutionStatus::kSolved || status == SolutionStatus::kSolvedInaccurate;
+  }
+};
+
+/// A solver back-end for the canonical form. Implementations must fill every field of SdpResult
+/// and must not report success unless verify() agrees.
+class SdpSolver {
+ public:
+  virtual ~SdpSolver() = default;
+  /// Short identifier ("ipopt-logdet").
+  virtual std::string name() const = 0;
+  /// Solves p. Invalid input yields status kInvalidInput with the validation message; never throws
+  /// for numerical trouble.
+  virtual SdpResult solve(const SdpProblem& p) const = 0;
+  /// Solves p starting from a hint: a point in p's variables, typically the solution of a nearby
+  /// problem (the previous alpha, lambda of a search). A back-end may use it or ignore it; the
+  /// answer must not depend on it beyond the tolerances. The default ignores it.
+  virtual SdpResult solve_from(const SdpProblem& p, const Eigen::VectorXd& hint) const {
+    static_cast<void>(hint);
+    return solve(p);
+  }
+};
+
+/// Margins of every block at x, from the dense F_j(x) and a symmetric eigensolver.
+std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorXd& x);
+
+/// A solved Program: the SdpResult with variable values and margins recomputed from the
+/// program's own expressions (independent of canonicalisation).
+struct ProgramResult {
+  SdpResult sdp;
+  VariableLayout layout;
+  /// Value of a variable at the solution. @throws std::invalid_argument if not solved.
+  Matrix value(const Variable& v) const;
+  /// Objective in the user's sense (maximisation problems report the maximum).
+  double objective = 0.0;
+  [[nodiscard]] bool is_success() const { return sdp.is_success(); }
+  /// True when the back-end returned a point and every LMI, re-evaluated from the expressions,
+  /// is strictly satisfied beyond its rounding level, whatever the status says about optimality
+  /// (a feasible point of an LMI still carries every guarantee the LMI encodes).
+  [[nodiscard]] bool is_feasible_point() const;
+  /// Value of a variable at a feasible point (is_feasible_point()). @throws std::invalid_argument otherwise.
+  Matrix point_value(const Variable& v) const;
+};
+
+/// Canonicalises and solves a program, then re-checks every LMI by evaluating its expressions
+/// at the solution; a disagreement with the back-end downgrades the status to kNumericalError.
+ProgramResult solve(const Program& program, const SdpSolver& solver);
+/// The same, started from `hint` (the program's scalar layout, e.g. a previous result's
+/// sdp.interior):
+/// SdpSolver::solve_from. A hint of the wrong size is ignored.
+ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen::VectorXd& hint);
+
+}  // namespace filtersynth::synthesis

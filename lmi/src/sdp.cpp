@@ -1,0 +1,70 @@
+#include "filtersynth/lmi/sdp.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace filtersynth::synthesis {
+
+std::pair<int, int> SdpBlock::unpack_index(Eigen::Index p) {
+  // Column c is the largest with c(c+1)/2 <= p; the float estimate is corrected exactly.
+  int c = int((std::sqrt(8.0 * double(p) + 1.0) - 1.0) / 2.0);
+  while (Eigen::Index(c) * (c + 1) / 2 > p) --c;
+  while (Eigen::Index(c + 1) * (c + 2) / 2 <= p) ++c;
+  return {int(p - Eigen::Index(c) * (c + 1) / 2), c};
+}
+
+Eigen::MatrixXd SdpBlock::coefficient(int i) const {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(size, size);
+  for (Eigen::SparseMatrix<double>::InnerIterator it(data, i); it; ++it) {
+    const auto [r, c] = unpack_index(it.row());
+    M(r, c) = it.value();
+    M(c, r) = it.value();
+  }
+  return M;
+}
+
+Eigen::MatrixXd SdpBlock::value(const Eigen::VectorXd& x) const {
+  const int m = int(data.cols()) - 1;
+  Eigen::MatrixXd F = coefficient(m);
+  for (int i = 0; i < m; ++i) {
+    if (x[i] != 0.0 && data.col(i).nonZeros() > 0) F += x[i] * coefficient(i);
+  }
+  return F;
+}
+
+void SdpProblem::validate() const {
+  const int m = num_variables();
+  if (!c.allFinite()) throw std::invalid_argument("cost vector c: contains NaN or Inf");
+  if (!std::isfinite(c0)) throw std::invalid_argument("objective constant c0: NaN or Inf");
+  if (blocks.empty()) throw std::invalid_argument("problem: at least one LMI block expected, none given");
+  if (!variable_names.empty() && int(variable_names.size()) != m) {
+    throw std::invalid_argument("variable_names: " + std::to_string(m) + " names expected, " +
+                                std::to_string(variable_names.size()) + " given");
+  }
+  for (const auto& b : blocks) {
+    const std::string who = "block '" + b.name + "'";
+    if (b.size <= 0) throw std::invalid_argument(who + ": positive size expected, " + std::to_string(b.size) + " given");
+    const Eigen::Index packed = Eigen::Index(b.size) * (b.size + 1) / 2;
+    if (b.data.rows() != packed || b.data.cols() != m + 1) {
+      throw std::invalid_argument(who + ": data " + std::to_string(packed) + "x" + std::to_string(m + 1) +
+                                  " expected, " + std::to_string(b.data.rows()) + "x" +
+                                  std::to_string(b.data.cols()) + " given");
+    }
+    for (int k = 0; k < b.data.outerSize(); ++k) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it) {
+        if (!std::isfinite(it.value())) {
+          throw std::invalid_argument(who + ": " + (k == m ? std::string("constant F0") : "F_" + std::to_string(k + 1)) +
+                                      " contains NaN or Inf");
+        }
+        if (b.diagonal) {
+          const auto [r, cc] = SdpBlock::unpack_index(it.row());
+          if (r != cc) {
+            throw std::invalid_argument(who + ": diagonal (LP) block has an off-diagonal entry");
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace filtersynth::synthesis

@@ -1,0 +1,141 @@
+#include "filtersynth/lmi/solver.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace filtersynth::synthesis {
+namespace {
+
+// lambda_max, rounding level and binding diagonal block of a symmetric matrix.
+LmiMargin margin_of(const std::string& name, const Matrix& F, const std::vector<int>& block_sizes, bool diagonal) {
+  LmiMargin mg;
+  mg.name = name;
+  mg.rounding = kRoundingFactor * std::numeric_limits<double>::epsilon() * F.norm();
+  if (diagonal) {
+    Eigen::Index k = 0;
+    mg.max_eigenvalue = F.diagonal().maxCoeff(&k);
+    return mg;
+  }
+  Eigen::SelfAdjointEigenSolver<Matrix> es(F);
+  const Eigen::Index top = F.rows() - 1;
+  mg.max_eigenvalue = es.eigenvalues()[top];
+  const Vector v = es.eigenvectors().col(top);
+  double best = -1.0;
+  int off = 0;
+  for (size_t b = 0; b < block_sizes.size(); ++b) {
+    const double mass = v.segment(off, block_sizes[b]).squaredNorm();
+    if (mass > best) {
+      best = mass;
+      mg.binding_block = int(b);
+    }
+    off += block_sizes[b];
+  }
+  return mg;
+}
+
+// The Jacobi-scaled definiteness test of LmiMargin (see its doc comment).
+void add_scaled_margin(const SdpBlock& b, const Eigen::VectorXd& x, LmiMargin* mg) {
+  const Matrix F = b.value(x);
+  Matrix Fabs = b.coefficient(int(x.size())).cwiseAbs();
+  for (int i = 0; i < int(x.size()); ++i)
+    if (x[i] != 0.0) Fabs += std::abs(x[i]) * b.coefficient(i).cwiseAbs();
+  const Vector d = jacobi_scaling(F.diagonal());
+  const Matrix Fs = d.asDiagonal() * F * d.asDiagonal();
+  mg->scaled_max_eigenvalue = b.diagonal ? Fs.diagonal().maxCoeff()
+                                         : Eigen::SelfAdjointEigenSolver<Matrix>(Fs, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  mg->scaled_rounding = kRoundingFactor * std::numeric_limits<double>::epsilon() * (d.asDiagonal() * Fabs * d.asDiagonal()).norm();
+}
+
+}  // namespace
+
+std::string to_string(SolutionStatus s) {
+  switch (s) {
+    case SolutionStatus::kNotSolved: return "not-solved";
+    case SolutionStatus::kSolved: return "solved";
+    case SolutionStatus::kSolvedInaccurate: return "solved-inaccurate";
+    case SolutionStatus::kInfeasible: return "infeasible";
+    case SolutionStatus::kUnbounded: return "unbounded";
+    case SolutionStatus::kIterationLimit: return "iteration-limit";
+    case SolutionStatus::kNumericalError: return "numerical-error";
+    case SolutionStatus::kInvalidInput: return "invalid-input";
+  }
+  return "unknown";
+}
+
+std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorXd& x) {
+  std::vector<LmiMargin> out;
+  for (const auto& b : p.blocks) {
+    out.push_back(margin_of(b.name, b.value(x), {b.size}, b.diagonal));
+    add_scaled_margin(b, x, &out.back());
+  }
+  return out;
+}
+
+Matrix ProgramResult::value(const Variable& v) const {
+  if (!is_success()) {
+    throw std::invalid_argument("variable '" + v.name() + "': no value, the solve ended with status " +
+                                to_string(sdp.status));
+  }
+  return layout.value(v, sdp.x);
+}
+
+bool ProgramResult::is_feasible_point() const {
+  if (sdp.x.size() != layout.num_scalars || sdp.x.size() == 0 || sdp.margins.empty()) return false;
+  for (const auto& mg : sdp.margins)
+    if (!mg.strictly_satisfied()) return false;
+  return true;
+}
+
+Matrix ProgramResult::point_value(const Variable& v) const {
+  if (!is_feasible_point())
+    throw std::invalid_argument("variable '" + v.name() + "': the solve returned no strictly feasible point (status " +
+                                to_string(sdp.status) + ")");
+  return layout.value(v, sdp.x);
+}
+
+ProgramResult solve(const Program& program, const SdpSolver& solver) { return solve(program, solver, Eigen::VectorXd()); }
+
+ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen::VectorXd& hint) {
+  ProgramResult out;
+  out.layout = program.layout();
+  SdpProblem p;
+  try {
+    p = program.canonicalize();
+  } catch (const std::invalid_argument& e) {
+    out.sdp.status = SolutionStatus::kInvalidInput;
+    out.sdp.message = e.what();
+    return out;
+  }
+  out.sdp = hint.size() == p.num_variables() && hint.allFinite() ? solver.solve_from(p, hint) : solver.solve(p);
+  if (out.sdp.x.size() != out.layout.num_scalars) return out;
+  // Re-check every LMI from the program's own expressions, in the canonical sign convention.
+  std::vector<LmiMargin> margins;
+  for (size_t k = 0; k < program.lmis().size(); ++k) {
+    const Lmi& l = program.lmis()[k];
+    Matrix E = program.evaluate_lmi(int(k), out.sdp.x);
+    const bool negative = l.sense == Sense::kNegativeDefinite || l.sense == Sense::kNegativeSemidefinite;
+    if (!negative) E = -E;
+    E.diagonal().array() += l.margin;
+    margins.push_back(margin_of(l.name, E, l.block_sizes, false));
+  }
+  // Jacobi-scaled test with an entrywise rounding bound, from the canonical blocks (same LMIs).
+  for (auto& mg : margins)
+    for (const auto& b : p.blocks)
+      if (b.name == mg.name) add_scaled_margin(b, out.sdp.x, &mg);
+  if (out.sdp.is_success()) {
+    for (const auto& mg : margins) {
+      if (!(mg.max_eigenvalue < 0.0) && !(mg.scaled_max_eigenvalue < -mg.scaled_rounding)) {
+        out.sdp.status = SolutionStatus::kNumericalError;
+        out.sdp.message = "independent check of LMI '" + mg.name + "' failed: lambda_max " +
+                          std::to_string(mg.max_eigenvalue) + " >= 0 (block " + std::to_string(mg.binding_block) + ")";
+      }
+    }
+  }
+  out.sdp.margins = std::move(margins);
+  const double obj = out.sdp.objective;
+  out.objective = program.is_maximization() ? -obj : obj;
+  return out;
+}
+
+}  // namespace filtersynth::synthesis

@@ -1,0 +1,137 @@
+#pragma once
+// phi(x) = -sum_j log det(-F_j(x)) with exact gradient and Hessian (internal; see docs/solver.md).
+//
+//   d phi / dx_i        = sum_j tr(Z_j F_ji),              Z_j = (-F_j(x))^{-1}
+//   d2 phi / dx_i dx_k  = sum_j tr(Z_j F_ji Z_j F_jk)
+//
+// Hessian entries use, per variable and block, the cheaper of two formulas (the choice Fujisawa,
+// Kojima and Nakata made for SDPA):
+//   dense : W = Z F_i Z from the columns F_i touches (cost N^2 k + N k^2), then <W, F_k>;
+//   sparse: sum over entry pairs, 2 (Z_bc Z_ad + Z_bd Z_ac) for entries (a,b) of F_i, (c,d) of F_k.
+
+#include "filtersynth/lmi/sdp.hpp"
+
+#include <Eigen/Dense>
+
+#include <memory>
+#include <vector>
+
+namespace filtersynth::synthesis::internal {
+
+class CholmodBlock;  // CHOLMOD-backed factorisation, defined in barrier.cpp.
+
+/// How the barrier factorises blocks.
+struct BarrierOptions {
+  int sparse_threshold = 200;    ///< Blocks with at least this many rows...
+  double sparse_density = 0.05;  ///< ...and a union pattern at most this dense use CHOLMOD.
+  /// Radius R of the ball ||x|| <= R whose barrier -log(R^2 - ||x||^2) is added, so that every
+  /// centering problem has a minimiser (docs/solver.md, "Bounded iterates"). 0: no ball.
+  double radius = 0.0;
+};
+
+class LogDetBarrier {
+ public:
+  LogDetBarrier(const SdpProblem& p, const BarrierOptions& options);
+  ~LogDetBarrier();
+  LogDetBarrier(const LogDetBarrier&) = delete;
+  LogDetBarrier& operator=(const LogDetBarrier&) = delete;
+
+  int num_variables() const { return m_; }
+  /// Sum of the block sizes (+1 for the ball): the barrier parameter theta (gap at a centre is theta/t).
+  int theta() const { return theta_; }
+  double radius() const { return radius_; }
+  /// Changes the ball radius (> 0 when the barrier was built with a ball).
+  void set_radius(double r) {
+    radius_ = r;
+    last_ok_ = false;
+  }
+  /// Number of blocks factorised by CHOLMOD.
+  int num_sparse_blocks() const;
+
+  /// phi(x); false if some F_j(x) is not negative definite (x outside the domain).
+  bool value(const Eigen::VectorXd& x, double* phi);
+  /// Gradient and (if hess != nullptr) the full symmetric Hessian at x; false outside the domain.
+  bool derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad, Eigen::MatrixXd* hess);
+
+  /// Dual point from a Newton step dx at x (after derivatives(x)):
+  ///   Y_j = (Z_j + Z_j dF_j Z_j) / t,  dF_j = sum_i dx_i F_ji,  r = c + sum_j A_j^*(Y_j).
+  /// Returns false if some Y_j is not positive definite. On success *gap is such that
+  /// c'x - *gap is a lower bound on min c'x over {F_j(x) <= 0, ||x|| <= R}:
+  ///   gap = sum_j tr(Y_j S_j) + x'r + R ||r||,   tr(Y_j S_j) = (N_j + tr(Z_j dF_j)) / t,
+  /// (S_j = -F_j(x)), which avoids the cancellation in c'x - sum_j tr(Y_j F_j0); *residual = ||r||.
+  /// *floor estimates the rounding level of the gap: N eps sum_j ||Y_j||_F (||F_j0||_F + sum_i |x_i| ||F_ji||_F).
+  /// If `dual` is given it receives the Y_j (diagonal blocks as N x 1 columns, as for apply()).
+  bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap, double* residual,
+                double* floor, std::vector<Eigen::MatrixXd>* dual = nullptr);
+
+  // ---- The linear map A(x) = sum_i x_i F_i and its adjoint, for the primal-dual endgame
+  // (internal/primal_dual.hpp). Block values are dense N x N matrices, or N x 1 columns holding
+  // the diagonal of a diagonal (LP) block.
+  int num_blocks() const { return int(blocks_.size()); }
+  int block_size(int j) const { return blocks_[size_t(j)].N; }
+  bool block_is_diagonal(int j) const { return blocks_[size_t(j)].diagonal; }
+  /// S_j = -F_j(x) = -F_j0 - sum_i x_i F_ji.
+  Eigen::MatrixXd slack(int j, const Eigen::VectorXd& x) const;
+  /// sum_i d_i F_ji (without F_j0).
+  Eigen::MatrixXd apply(int j, const Eigen::VectorXd& d) const;
+  /// out_i += tr(F_ji Y) for every variable i of block j.
+  void add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const;
+  /// ||F_j0||_F + sum_i |x_i| ||F_ji||_F: the size of the terms that cancel in F_j(x).
+  double block_scale(int j, const Eigen::VectorXd& x) const;
+  /// M_ik = sum_j tr(F_ji W_j F_jk W_j) for symmetric W_j (diagonal blocks: their diagonal w, an
+  /// N x 1 column), full symmetric m x m. With W_j = S_j^{-1} this is the barrier Hessian; with the
+  /// Nesterov-Todd scaling it is the primal-dual Schur complement.
+  void scaled_hessian(const std::vector<Eigen::MatrixXd>& W, Eigen::MatrixXd* M) const;
+
+  /// lambda_max of sum_i d_i F_ji over blocks, in units of its rounding level
+  /// 64 eps sum_i |d_i| ||F_ji||_F: at most 1 means d is a recession direction to working accuracy.
+  double ray_max_eigenvalue(const Eigen::VectorXd& d) const;
+
+ private:
+  struct Entry {
+    int r, c;  // r <= c
+    double v;
+  };
+  struct Block {
+    int N = 0;
+    bool diagonal = false;
+    std::unique_ptr<CholmodBlock> sparse;
+    Eigen::MatrixXd F0;  // dense symmetric (dense/sparse kinds)
+    Eigen::VectorXd f0;  // diagonal kind
+    // Variables touching the block, their entries (CSR over local variables).
+    std::vector<int> vars;
+    std::vector<int> start;
+    std::vector<Entry> entries;
+    // Hessian plan: local variables in decreasing nnz; per position, dense formula or not.
+    std::vector<int> order;
+    std::vector<char> dense_formula;
+    std::vector<std::vector<int>> touched;  // sorted indices a row/column of F_i touches
+    // Dense blocks whose every variable uses the W = Z F Z formula: the inner products with the
+    // other F_k become one matrix product Wp' Fp (Fp: packed upper triangles, off-diagonal
+    // entries doubled, one column per local variable).
+    bool gemm = false;
+    Eigen::MatrixXd Fp;
+    mutable Eigen::MatrixXd Wp;  // workspace of add_hessian_gemm, kept to avoid re-mapping pages
+    // State at the last evaluated x.
+    Eigen::MatrixXd S;  // -F(x) (dense kinds)
+    Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt;
+    Eigen::VectorXd s;  // -f(x) (diagonal kind)
+    Eigen::MatrixXd Z;  // (-F(x))^{-1}
+  };
+
+  bool factor(Block& b, const Eigen::VectorXd& x, double* logdet);
+  void inverse(Block& b);
+  void add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z, Eigen::MatrixXd& H) const;
+  void add_hessian_gemm(const Block& b, const Eigen::MatrixXd& Z, Eigen::MatrixXd& H) const;
+  double magnitude(const Block& b, const Eigen::VectorXd& x) const;
+
+  int m_ = 0;
+  int theta_ = 0;
+  double radius_ = 0.0;
+  std::vector<Block> blocks_;
+  Eigen::VectorXd last_x_;
+  bool last_ok_ = false;
+  bool have_inverse_ = false;
+};
+
+}  // namespace filtersynth::synthesis::internal
