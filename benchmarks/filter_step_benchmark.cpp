@@ -8,9 +8,8 @@
 // the UKF step.
 #include "nav/InsAdftFilter.hpp"
 
+#include "filtersynth/io/result_json.hpp"
 #include "ins_experiment.hpp"
-#include "filtersynth/io/result_json.hpp"
-#include "filtersynth/io/result_json.hpp"
 
 #include "filtersynth/filters/adft_filter.hpp"
 #include "filtersynth/filters/ukf.hpp"
@@ -43,7 +42,8 @@ const Data& data() {
     c.faults = examples::paper_scenarios(g).front().faults;  // gyro_z
     const models::InsRecord rec = models::simulate_ins(c);
     out.y = rec.y, out.dt = rec.dt;
-    out.fd = io::filter_data_from_result(io::read_json_file(std::string(FS_GENERATED_DIR) + "/ins_result.json"));
+    out.fd = io::filter_data_from_result(
+        io::read_json_file(std::string(FS_GENERATED_DIR) + "/ins_result.json"));
     return out;
   }();
   return d;
@@ -80,7 +80,8 @@ void run_estimator(benchmark::State& state, Filter& f) {
 void runtime_adft(benchmark::State& state) {
   const Data& d = data();
   filters::AdftFilter f(
-      d.fd.plant, d.fd.Lbar, [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
+      d.fd.plant, d.fd.Lbar,
+      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
       [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); });
   run_estimator(state, f);
 }
@@ -104,7 +105,8 @@ class Collector : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::RegisterBenchmark("generated<double>", generated<double>)->Unit(benchmark::kNanosecond);
+  benchmark::RegisterBenchmark("generated<double>", generated<double>)
+      ->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("generated<float>", generated<float>)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("runtime_adft", runtime_adft)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("ukf", ukf)->Unit(benchmark::kNanosecond);
@@ -114,12 +116,16 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks(&c);
   benchmark::Shutdown();
   auto get = [&](const char* n) { return c.ns.count(n) ? c.ns.at(n) : -1.0; };
-  const double gd = get("generated<double>"), gf = get("generated<float>"), rt = get("runtime_adft"), uk = get("ukf");
+  const double gd = get("generated<double>"), gf = get("generated<float>"),
+               rt = get("runtime_adft"), uk = get("ukf");
   if (gd <= 0 || rt <= 0 || uk <= 0) return 0;  // a filtered run
   std::printf("\nINS filter step (9 states, 3 outputs, 100 Hz), ns per step, same run:\n");
-  std::printf("  generated<double> %8.1f   generated<float> %8.1f   runtime ADFT %8.1f   UKF %8.1f\n", gd, gf, rt, uk);
+  std::printf(
+      "  generated<double> %8.1f   generated<float> %8.1f   runtime ADFT %8.1f   UKF %8.1f\n", gd,
+      gf, rt, uk);
   std::printf("  runtime ADFT / generated<double> = %.1f\n", rt / gd);
-  std::printf("  UKF / generated<double>          = %.1f  (goal >= 20: %s)\n", uk / gd, uk / gd >= 20 ? "met" : "NOT met");
+  std::printf("  UKF / generated<double>          = %.1f  (goal >= 20: %s)\n", uk / gd,
+              uk / gd >= 20 ? "met" : "NOT met");
   std::printf("  generated<double> <= 50 ns        : %s\n", gd <= 50 ? "met" : "NOT met");
   return 0;
 }

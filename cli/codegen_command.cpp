@@ -38,25 +38,35 @@ std::vector<std::string> provenance(const json& j, const std::string& source) {
   std::vector<std::string> out;
   const json problem = j.value("problem", json::object());
   out.push_back("Result: " + source);
-  out.push_back("Problem file: " + problem.value("path", std::string("?")) + " (sha256 " + problem.value("sha256", std::string("?")) + ")");
+  out.push_back("Problem file: " + problem.value("path", std::string("?")) + " (sha256 " +
+                problem.value("sha256", std::string("?")) + ")");
   const json setting = j.value("setting", json::object());
   std::string s = "Setting: " + setting.value("name", std::string("?"));
-  if (setting.contains("theta") && setting.at("theta").is_number()) s += fmt(" (theta %.6g)", setting.at("theta").get<double>());
+  if (setting.contains("theta") && setting.at("theta").is_number())
+    s += fmt(" (theta %.6g)", setting.at("theta").get<double>());
   s += ", objective " + j.value("objective_type", std::string("?"));
   out.push_back(s);
-  out.push_back("alpha " + fmt("%.17g", number_or_nan(j, {"alpha"})) + ", lambda1 " + fmt("%.17g", number_or_nan(j, {"lambda1"})) +
-                ", lambda2 " + fmt("%.17g", number_or_nan(j, {"lambda2"})) + ", gamma " + fmt("%.9e", number_or_nan(j, {"gamma"})));
-  out.push_back("Solver status: " + j.value("status", std::string("?")) + (j.value("feasible_point", false) ? " (strictly feasible point of LMI (29))" : ""));
+  out.push_back("alpha " + fmt("%.17g", number_or_nan(j, {"alpha"})) + ", lambda1 " +
+                fmt("%.17g", number_or_nan(j, {"lambda1"})) + ", lambda2 " +
+                fmt("%.17g", number_or_nan(j, {"lambda2"})) + ", gamma " +
+                fmt("%.9e", number_or_nan(j, {"gamma"})));
+  out.push_back("Solver status: " + j.value("status", std::string("?")) +
+                (j.value("feasible_point", false) ? " (strictly feasible point of LMI (29))" : ""));
   const json c = j.value("certificates", json::object());
-  out.push_back(std::string("Certificates: ") + (c.value("passed", false) ? "passed" : "FAILED") + "; slowest closed-loop pole " +
-                fmt("%.6e", number_or_nan(c, {"closed_loop", "slowest_pole"})) + " 1/s; H-infinity norm^2 " +
-                fmt("%.6e", number_or_nan(c, {"hinf", "squared"})) + ";");
-  out.push_back("  guaranteed cost J2 " + fmt("%.6e", number_or_nan(c, {"guaranteed_cost", "j2"})) + " <= X(0)'P1 X(0) " +
-                fmt("%.6e", number_or_nan(c, {"guaranteed_cost", "bound"})) + "; LMI (29) Jacobi-scaled lambda_max " +
+  out.push_back(std::string("Certificates: ") + (c.value("passed", false) ? "passed" : "FAILED") +
+                "; slowest closed-loop pole " +
+                fmt("%.6e", number_or_nan(c, {"closed_loop", "slowest_pole"})) +
+                " 1/s; H-infinity norm^2 " + fmt("%.6e", number_or_nan(c, {"hinf", "squared"})) +
+                ";");
+  out.push_back("  guaranteed cost J2 " + fmt("%.6e", number_or_nan(c, {"guaranteed_cost", "j2"})) +
+                " <= X(0)'P1 X(0) " + fmt("%.6e", number_or_nan(c, {"guaranteed_cost", "bound"})) +
+                "; LMI (29) Jacobi-scaled lambda_max " +
                 fmt("%.3e", number_or_nan(c, {"lmi29", "max_eigenvalue_jacobi_scaled"})) + ";");
   if (c.contains("lipschitz"))
-    out.push_back("  Lipschitz bound (20) sampled: g ratio " + fmt("%.3g", number_or_nan(c, {"lipschitz", "g_ratio"})) + ", h ratio " +
-                  fmt("%.3g", number_or_nan(c, {"lipschitz", "h_ratio"})) + (c.at("lipschitz").value("passed", false) ? " (passed)" : " (FAILED)"));
+    out.push_back("  Lipschitz bound (20) sampled: g ratio " +
+                  fmt("%.3g", number_or_nan(c, {"lipschitz", "g_ratio"})) + ", h ratio " +
+                  fmt("%.3g", number_or_nan(c, {"lipschitz", "h_ratio"})) +
+                  (c.at("lipschitz").value("passed", false) ? " (passed)" : " (FAILED)"));
   out.push_back(std::string("Generator: filtersynth ") + FILTERSYNTH_VERSION);
   return out;
 }
@@ -67,8 +77,9 @@ filters::CodegenInput codegen_input_from_result(const json& j, const std::string
   if (!j.is_object()) throw std::invalid_argument(source + ": a result object expected");
   const std::string status = j.value("status", std::string("missing"));
   if (!j.value("usable", false))
-    throw std::invalid_argument(source + ": the synthesis result is not usable (status '" + status +
-                                "'): codegen needs a solved result with a certified gain (\"usable\": true)");
+    throw std::invalid_argument(
+        source + ": the synthesis result is not usable (status '" + status +
+        "'): codegen needs a solved result with a certified gain (\"usable\": true)");
   io::FilterData fd;
   try {
     fd = io::filter_data_from_result(j);
@@ -78,7 +89,10 @@ filters::CodegenInput codegen_input_from_result(const json& j, const std::string
     throw std::invalid_argument(source + ": malformed result: " + e.what());
   }
   if ((fd.plant.G.cols() > 0 || fd.plant.H.cols() > 0) && !j.contains("nonlinearity"))
-    throw std::invalid_argument(source + ": G or H has columns but the result has no 'nonlinearity' expressions (write them in the problem file's nonlinearity block and synthesise again)");
+    throw std::invalid_argument(
+        source +
+        ": G or H has columns but the result has no 'nonlinearity' expressions (write them in the "
+        "problem file's nonlinearity block and synthesise again)");
   filters::CodegenInput in;
   in.plant = fd.plant;
   in.Lbar = fd.Lbar;
@@ -102,23 +116,33 @@ void add_codegen_command(CLI::App& app, int* exit_code) {
     double dt = 0.01;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* cg = app.add_subcommand("codegen", "Emit a synthesised filter as a self-contained C++17 header DIR/NAME.hpp");
-  cg->add_option("result", a->result, "Result JSON written by synth or search")->required()->check(CLI::ExistingFile);
+  CLI::App* cg = app.add_subcommand(
+      "codegen", "Emit a synthesised filter as a self-contained C++17 header DIR/NAME.hpp");
+  cg->add_option("result", a->result, "Result JSON written by synth or search")
+      ->required()
+      ->check(CLI::ExistingFile);
   cg->add_option("--class", a->class_name, "Class name (a C++ identifier)")->required();
   cg->add_option("--namespace", a->name_space, "Namespace, e.g. nav or nav::ins (default: global)");
   cg->add_option("--out", a->out, "Output directory (created if missing)")->required();
-  cg->add_option("--dt", a->dt, "Nominal step, s, whose Phi and Gamma become constants (default 0.01: 100 Hz)")->check(CLI::PositiveNumber);
+  cg->add_option("--dt", a->dt,
+                 "Nominal step, s, whose Phi and Gamma become constants (default 0.01: 100 Hz)")
+      ->check(CLI::PositiveNumber);
   cg->callback([a, exit_code] {
-    const filters::CodegenInput in = codegen_input_from_result(io::read_json_file(a->result), a->result);
+    const filters::CodegenInput in =
+        codegen_input_from_result(io::read_json_file(a->result), a->result);
     filters::CodegenOptions o;
-    o.class_name = a->class_name, o.name_space = a->name_space, o.nominal_dt = a->dt, o.generator_version = FILTERSYNTH_VERSION;
-    const std::string text = filters::generate_filter_header(in, o);  // validates before anything is written
+    o.class_name = a->class_name, o.name_space = a->name_space, o.nominal_dt = a->dt,
+    o.generator_version = FILTERSYNTH_VERSION;
+    const std::string text =
+        filters::generate_filter_header(in, o);  // validates before anything is written
     std::error_code ec;
     std::filesystem::create_directories(a->out, ec);
-    if (ec) throw std::invalid_argument(a->out + ": cannot create the output directory: " + ec.message());
+    if (ec)
+      throw std::invalid_argument(a->out + ": cannot create the output directory: " + ec.message());
     const std::string path = (std::filesystem::path(a->out) / (a->class_name + ".hpp")).string();
     write_file_atomically(path, text);
-    std::printf("wrote %s (%zu states, %zu outputs)\n", path.c_str(), size_t(in.Lbar.rows()), size_t(in.Lbar.cols()));
+    std::printf("wrote %s (%zu states, %zu outputs)\n", path.c_str(), size_t(in.Lbar.rows()),
+                size_t(in.Lbar.cols()));
     *exit_code = 0;
   });
 }

@@ -16,6 +16,7 @@ void add_codegen_command(CLI::App& app, int* exit_code);
 /// The generator's input from a result JSON written by `filtersynth synth` or `search`.
 /// @throws std::invalid_argument unless the result is usable (a certified gain) and complete:
 /// every matrix, and one expression per column of G and H.
-filters::CodegenInput codegen_input_from_result(const nlohmann::json& result, const std::string& source);
+filters::CodegenInput codegen_input_from_result(const nlohmann::json& result,
+                                                const std::string& source);
 
 }  // namespace filtersynth::cli

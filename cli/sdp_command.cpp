@@ -4,8 +4,8 @@
 #include "exit_status.hpp"
 #include "filtersynth/io/result_json.hpp"
 
-#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/lmi/sdpa.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -22,15 +22,19 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
     bool no_endgame = false;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "sdp", "Solve an SDPA sparse file (min c'x s.t. sum x_i F_i - F_0 >= 0) with the Ipopt log-det barrier back-end");
+  CLI::App* cmd = app.add_subcommand("sdp",
+                                     "Solve an SDPA sparse file (min c'x s.t. sum x_i F_i - F_0 >= "
+                                     "0) with the Ipopt log-det barrier back-end");
   cmd->add_option("file", args->file, "SDPA sparse (.dat-s) file")->required();
   cmd->add_option("--json", args->json, "Write the full result as JSON to this file");
-  cmd->add_option("--rel-tol", args->rel_tol, "Relative suboptimality target")->check(CLI::PositiveNumber);
+  cmd->add_option("--rel-tol", args->rel_tol, "Relative suboptimality target")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-scale", args->no_scale, "Disable automatic scaling");
-  cmd->add_flag("--no-endgame", args->no_endgame,
-                "Barrier path only: no Nesterov-Todd primal-dual endgame (docs/solver.md), for cross-checks");
-  cmd->add_option("-v,--verbosity", args->verbosity, "0 quiet, 1 per centering step, 2 with Ipopt output");
+  cmd->add_flag(
+      "--no-endgame", args->no_endgame,
+      "Barrier path only: no Nesterov-Todd primal-dual endgame (docs/solver.md), for cross-checks");
+  cmd->add_option("-v,--verbosity", args->verbosity,
+                  "0 quiet, 1 per centering step, 2 with Ipopt output");
   cmd->callback([args, exit_code] {
     const synthesis::SdpProblem p = synthesis::read_sdpa_file(args->file);
     synthesis::IpoptLogDetSolver::Options o;
@@ -55,7 +59,8 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
         where = mg.name;
       }
     if (!r.margins.empty()) {
-      std::printf("margin: %.3e (largest eigenvalue of F_0 - sum x_i F_i, in %s)\n", worst, where.c_str());
+      std::printf("margin: %.3e (largest eigenvalue of F_0 - sum x_i F_i, in %s)\n", worst,
+                  where.c_str());
     }
     std::printf("iterations: %d  seconds: %.3f\n", r.iterations, r.seconds);
     if (!args->json.empty()) write_file_atomically(args->json, io::to_json(r).dump(2) + "\n");

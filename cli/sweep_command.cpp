@@ -43,14 +43,17 @@ std::vector<std::pair<std::string, double>> parse_settings(const std::string& te
       try {
         theta = std::stod(item.substr(colon + 1));
       } catch (const std::exception&) {
-        throw std::invalid_argument("sweep: --settings entry '" + item + "': theta must be a number");
+        throw std::invalid_argument("sweep: --settings entry '" + item +
+                                    "': theta must be a number");
       }
     } else if (name == "dissipative") {
       theta = 0.5;
     }
     if (name != "hinf" && name != "passive" && name != "dissipative")
-      throw std::invalid_argument("sweep: --settings entry '" + item + "': hinf, passive or dissipative[:theta] expected");
-    if (!(theta >= 0 && theta <= 1)) throw std::invalid_argument("sweep: theta in [0, 1] expected in '" + item + "'");
+      throw std::invalid_argument("sweep: --settings entry '" + item +
+                                  "': hinf, passive or dissipative[:theta] expected");
+    if (!(theta >= 0 && theta <= 1))
+      throw std::invalid_argument("sweep: theta in [0, 1] expected in '" + item + "'");
     out.emplace_back(name, theta);
   }
   if (out.empty()) throw std::invalid_argument("sweep: --settings is empty");
@@ -66,7 +69,8 @@ std::vector<double> log_grid(double a, double b, int n) {
 std::string self_exe() {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("sweep: cannot find the filtersynth executable (/proc/self/exe)");
+  if (n <= 0)
+    throw std::runtime_error("sweep: cannot find the filtersynth executable (/proc/self/exe)");
   buf[n] = '\0';
   return buf;
 }
@@ -90,8 +94,8 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
 void progress(size_t done, size_t total) {
   const int width = 40;
   const int fill = total ? int(width * done / total) : width;
-  std::fprintf(stderr, "\rsweep [%s%s] %zu/%zu", std::string(size_t(fill), '#').c_str(), std::string(size_t(width - fill), '.').c_str(), done,
-               total);
+  std::fprintf(stderr, "\rsweep [%s%s] %zu/%zu", std::string(size_t(fill), '#').c_str(),
+               std::string(size_t(width - fill), '.').c_str(), done, total);
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
 }
@@ -106,18 +110,22 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
     double time_limit = 300;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("sweep", "Grid over settings x alpha x lambda (lambda1 = lambda2), in parallel processes");
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Grid over settings x alpha x lambda (lambda1 = lambda2), in parallel processes");
   cmd->add_option("problem", a->problem, "YAML problem file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", a->out, "Output directory")->required();
   cmd->add_option("--settings", a->settings, "Comma list: hinf, passive, dissipative[:theta]");
   cmd->add_option("--alpha-min", a->alpha_min)->check(CLI::PositiveNumber);
   cmd->add_option("--alpha-max", a->alpha_max)->check(CLI::PositiveNumber);
-  cmd->add_option("--alphas", a->alphas, "Number of alpha values (log-spaced)")->check(CLI::PositiveNumber);
+  cmd->add_option("--alphas", a->alphas, "Number of alpha values (log-spaced)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--lambda-min", a->lambda_min)->check(CLI::PositiveNumber);
   cmd->add_option("--lambda-max", a->lambda_max)->check(CLI::PositiveNumber);
-  cmd->add_option("--lambdas", a->lambdas, "Number of lambda values (log-spaced)")->check(CLI::PositiveNumber);
+  cmd->add_option("--lambdas", a->lambdas, "Number of lambda values (log-spaced)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--jobs", a->jobs, "Parallel solves (default: the number of cores)");
-  cmd->add_option("--time-limit", a->time_limit, "Solver time limit per point, s")->check(CLI::PositiveNumber);
+  cmd->add_option("--time-limit", a->time_limit, "Solver time limit per point, s")
+      ->check(CLI::PositiveNumber);
   cmd->callback([a, exit_code] {
     if (a->alpha_max < a->alpha_min || a->lambda_max < a->lambda_min)
       throw std::invalid_argument("sweep: the grid bounds must satisfy min <= max");
@@ -129,7 +137,8 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       for (double al : log_grid(a->alpha_min, a->alpha_max, a->alphas))
         for (double la : log_grid(a->lambda_min, a->lambda_max, a->lambdas)) {
           Point p{name, theta, al, la, ""};
-          p.json_path = (fs::path(a->out) / "runs" / ("run" + std::to_string(pts.size()) + ".json")).string();
+          p.json_path =
+              (fs::path(a->out) / "runs" / ("run" + std::to_string(pts.size()) + ".json")).string();
           pts.push_back(p);
         }
     const std::string exe = self_exe();
@@ -142,11 +151,14 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       while (int(running.size()) < jobs && next < pts.size()) {
         const Point& p = pts[next];
         char buf[64];
-        std::vector<std::string> args{"synth", a->problem, "--json", p.json_path, "--setting", p.setting};
+        std::vector<std::string> args{"synth",     a->problem,  "--json",
+                                      p.json_path, "--setting", p.setting};
         std::snprintf(buf, sizeof buf, "%.17g", p.theta), args.insert(args.end(), {"--theta", buf});
         std::snprintf(buf, sizeof buf, "%.17g", p.alpha), args.insert(args.end(), {"--alpha", buf});
-        std::snprintf(buf, sizeof buf, "%.17g", p.lambda), args.insert(args.end(), {"--lambda1", buf, "--lambda2", buf});
-        std::snprintf(buf, sizeof buf, "%.17g", a->time_limit), args.insert(args.end(), {"--time-limit", buf});
+        std::snprintf(buf, sizeof buf, "%.17g", p.lambda),
+            args.insert(args.end(), {"--lambda1", buf, "--lambda2", buf});
+        std::snprintf(buf, sizeof buf, "%.17g", a->time_limit),
+            args.insert(args.end(), {"--time-limit", buf});
         running[spawn(exe, args, p.json_path + ".log")] = next;
         ++next;
       }
@@ -162,8 +174,10 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
     // Collect.
     json all = json::array();
     std::ostringstream csv;
-    csv << "setting,theta,alpha,lambda,status,usable,gamma,objective,certificates_passed,hinf_squared,gain_norm,slowest_pole,seconds,reason\n";
-    std::map<std::string, std::map<double, double>> best;  // setting label -> alpha -> min gamma over lambda
+    csv << "setting,theta,alpha,lambda,status,usable,gamma,objective,certificates_passed,hinf_"
+           "squared,gain_norm,slowest_pole,seconds,reason\n";
+    std::map<std::string, std::map<double, double>>
+        best;  // setting label -> alpha -> min gamma over lambda
     int usable = 0;
     for (size_t k = 0; k < pts.size(); ++k) {
       const Point& p = pts[k];
@@ -176,8 +190,13 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
           r = json::object();
         }
       }
-      json row = {{"setting", p.setting}, {"theta", p.theta}, {"alpha", p.alpha}, {"lambda", p.lambda}, {"exit_code", codes[k]}};
-      const std::string status = r.value("status", std::string(codes[k] == 2 ? "invalid-input" : "no-result"));
+      json row = {{"setting", p.setting},
+                  {"theta", p.theta},
+                  {"alpha", p.alpha},
+                  {"lambda", p.lambda},
+                  {"exit_code", codes[k]}};
+      const std::string status =
+          r.value("status", std::string(codes[k] == 2 ? "invalid-input" : "no-result"));
       std::string reason = r.value("message", std::string());
       if (!in) {
         std::ifstream lg(p.json_path + ".log");
@@ -193,19 +212,30 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
         }
         return q->is_number() ? q->get<double>() : NAN;
       };
-      const double gamma = num(r, {"gamma"}), obj = num(r, {"objective"}), h2 = num(r, {"certificates", "hinf", "squared"});
-      const double gn = num(r, {"certificates", "gain_norm"}), sp = num(r, {"certificates", "closed_loop", "slowest_pole"});
+      const double gamma = num(r, {"gamma"}), obj = num(r, {"objective"}),
+                   h2 = num(r, {"certificates", "hinf", "squared"});
+      const double gn = num(r, {"certificates", "gain_norm"}),
+                   sp = num(r, {"certificates", "closed_loop", "slowest_pole"});
       const double secs = num(r, {"seconds"});
       const bool cert = r.contains("certificates") && r["certificates"].value("passed", false);
-      row.update({{"status", status}, {"usable", ok}, {"gamma", gamma}, {"objective", obj}, {"certificates_passed", cert},
-                  {"hinf_squared", h2}, {"gain_norm", gn}, {"slowest_pole", sp}, {"seconds", secs}, {"reason", reason}});
+      row.update({{"status", status},
+                  {"usable", ok},
+                  {"gamma", gamma},
+                  {"objective", obj},
+                  {"certificates_passed", cert},
+                  {"hinf_squared", h2},
+                  {"gain_norm", gn},
+                  {"slowest_pole", sp},
+                  {"seconds", secs},
+                  {"reason", reason}});
       all.push_back(row);
       std::string clean = reason;
       for (char& ch : clean)
         if (ch == ',' || ch == '\n' || ch == '"') ch = ';';
       char line[512];
-      std::snprintf(line, sizeof line, "%s,%g,%.6g,%.6g,%s,%d,%.9g,%.9g,%d,%.6g,%.6g,%.6g,%.3f,", p.setting.c_str(), p.theta, p.alpha,
-                    p.lambda, status.c_str(), int(ok), gamma, obj, int(cert), h2, gn, sp, secs);
+      std::snprintf(line, sizeof line, "%s,%g,%.6g,%.6g,%s,%d,%.9g,%.9g,%d,%.6g,%.6g,%.6g,%.3f,",
+                    p.setting.c_str(), p.theta, p.alpha, p.lambda, status.c_str(), int(ok), gamma,
+                    obj, int(cert), h2, gn, sp, secs);
       csv << line << clean << "\n";
       if (ok && std::isfinite(gamma)) {
         char label[64];
@@ -215,7 +245,8 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       }
     }
     write_file_atomically(a->out + "/sweep.csv", csv.str());
-    write_file_atomically(a->out + "/sweep.json", json{{"problem", a->problem}, {"points", all}}.dump(2) + "\n");
+    write_file_atomically(a->out + "/sweep.json",
+                          json{{"problem", a->problem}, {"points", all}}.dump(2) + "\n");
     // Plot: min over lambda of gamma against alpha, one curve per setting.
     std::ostringstream dat;
     std::vector<std::string> labels;
@@ -228,15 +259,19 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
     if (!labels.empty()) {
       const std::string png = a->out + "/gamma_vs_alpha.png", tmp = png + ".tmp";
       std::ostringstream gp;
-      gp << "set terminal pngcairo size 900,600 noenhanced\nset output '" << tmp << "'\nset logscale xy\nset grid\n"
-         << "set xlabel 'alpha'\nset ylabel 'gamma (min over lambda, usable designs)'\nset key outside right\nplot ";
+      gp << "set terminal pngcairo size 900,600 noenhanced\nset output '" << tmp
+         << "'\nset logscale xy\nset grid\n"
+         << "set xlabel 'alpha'\nset ylabel 'gamma (min over lambda, usable designs)'\nset key "
+            "outside right\nplot ";
       for (size_t i = 0; i < labels.size(); ++i)
-        gp << (i ? ", " : "") << "'" << a->out << "/gamma_vs_alpha.dat' index " << i << " using 1:2 with linespoints lw 2 title '" << labels[i] << "'";
+        gp << (i ? ", " : "") << "'" << a->out << "/gamma_vs_alpha.dat' index " << i
+           << " using 1:2 with linespoints lw 2 title '" << labels[i] << "'";
       gp << "\n";
       plot_with_gnuplot(gp.str(), tmp, png);
     }
-    std::printf("sweep: %zu points, %d usable; results in %s (sweep.csv, sweep.json, gamma_vs_alpha.png)\n", pts.size(), usable,
-                a->out.c_str());
+    std::printf(
+        "sweep: %zu points, %d usable; results in %s (sweep.csv, sweep.json, gamma_vs_alpha.png)\n",
+        pts.size(), usable, a->out.c_str());
     *exit_code = 0;
   });
 }

@@ -4,10 +4,10 @@
 #include "exit_status.hpp"
 #include "filtersynth/io/result_json.hpp"
 
-#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/lmi/sdpa.hpp"
 #include "filtersynth/search/search.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -37,42 +37,56 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     int verbosity = 0;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* synth = app.add_subcommand("synth", "Theorem 1: synthesise the ADFT filter gain for a YAML problem file");
-  synth->add_option("problem", args->problem, "YAML problem file")->required()->check(CLI::ExistingFile);
+  CLI::App* synth = app.add_subcommand(
+      "synth", "Theorem 1: synthesise the ADFT filter gain for a YAML problem file");
+  synth->add_option("problem", args->problem, "YAML problem file")
+      ->required()
+      ->check(CLI::ExistingFile);
   synth->add_option("--json", args->json, "Result JSON (written atomically)")->required();
   synth->add_option("--setting", args->setting, "Supply rate preset: hinf, passive or dissipative");
   synth->add_option("--theta", args->theta, "Parameter of the dissipative family, in [0, 1]");
-  synth->add_option("--alpha", args->alpha, "Tuning scalar alpha (> 0)")->check(CLI::PositiveNumber);
+  synth->add_option("--alpha", args->alpha, "Tuning scalar alpha (> 0)")
+      ->check(CLI::PositiveNumber);
   synth->add_option("--lambda1", args->lambda1, "lambda1 (> 0)")->check(CLI::PositiveNumber);
   synth->add_option("--lambda2", args->lambda2, "lambda2 (> 0)")->check(CLI::PositiveNumber);
-  synth->add_option("--time-limit", args->time_limit, "Solver time limit, s")->check(CLI::PositiveNumber);
+  synth->add_option("--time-limit", args->time_limit, "Solver time limit, s")
+      ->check(CLI::PositiveNumber);
   synth->add_option("-v,--verbosity", args->verbosity, "Solver log level");
   synth->callback([args, exit_code] {
     synthesis::ProblemFile pf = synthesis::read_problem_file(args->problem);
     auto& o = pf.options;
     if (!args->setting.empty() || args->theta >= 0) {
       const auto sys0 = synthesis::augment(pf.plant);
-      o.supply = synthesis::make_supply_rate(args->setting.empty() ? std::string("dissipative") : args->setting,
-                                             args->theta >= 0 ? args->theta : 1.0, int(sys0.Cd.rows()), int(sys0.Bbar1.cols()));
+      o.supply = synthesis::make_supply_rate(
+          args->setting.empty() ? std::string("dissipative") : args->setting,
+          args->theta >= 0 ? args->theta : 1.0, int(sys0.Cd.rows()), int(sys0.Bbar1.cols()));
     }
     if (args->alpha > 0) o.alpha = args->alpha;
     if (args->lambda1 > 0) o.lambda1 = args->lambda1;
     if (args->lambda2 > 0) o.lambda2 = args->lambda2;
     const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
-    synthesis::Design d = synthesis::synthesize(sys, o, make_solver(args->verbosity, args->time_limit));
+    synthesis::Design d =
+        synthesis::synthesize(sys, o, make_solver(args->verbosity, args->time_limit));
     json j = io::design_to_json(d, sys, o, pf.path, pf.sha256);
     io::add_problem_context(j, pf);
     if (d.P1.size() && pf.g && pf.region_lower.size()) {
-      const double rg = synthesis::lipschitz_ratio(pf.g, pf.plant.U1, pf.region_lower, pf.region_upper, 20000, 1);
-      const double rh = synthesis::lipschitz_ratio(pf.h, pf.plant.U2, pf.region_lower, pf.region_upper, 20000, 1);
-      j["certificates"]["lipschitz"] = {{"g_ratio", rg}, {"h_ratio", rh}, {"samples", 20000}, {"passed", rg <= 1.0 && rh <= 1.0}};
+      const double rg =
+          synthesis::lipschitz_ratio(pf.g, pf.plant.U1, pf.region_lower, pf.region_upper, 20000, 1);
+      const double rh =
+          synthesis::lipschitz_ratio(pf.h, pf.plant.U2, pf.region_lower, pf.region_upper, 20000, 1);
+      j["certificates"]["lipschitz"] = {
+          {"g_ratio", rg}, {"h_ratio", rh}, {"samples", 20000}, {"passed", rg <= 1.0 && rh <= 1.0}};
     }
     write_file_atomically(args->json, j.dump(2) + "\n");
-    std::printf("status: %s%s\n", j["status"].get<std::string>().c_str(), d.feasible && !d.is_success() ? " (strictly feasible point, optimality uncertified)" : "");
+    std::printf(
+        "status: %s%s\n", j["status"].get<std::string>().c_str(),
+        d.feasible && !d.is_success() ? " (strictly feasible point, optimality uncertified)" : "");
     std::printf("message: %s\n", d.message.c_str());
     if (d.P1.size()) {
-      std::printf("gamma: %.9e\nobjective: %.9e\ncertificates: %s\nslowest closed-loop pole: %.6e 1/s\n", d.gamma, d.objective,
-                  d.certificates.passed ? "passed" : "FAILED", d.certificates.slowest_pole);
+      std::printf(
+          "gamma: %.9e\nobjective: %.9e\ncertificates: %s\nslowest closed-loop pole: %.6e 1/s\n",
+          d.gamma, d.objective, d.certificates.passed ? "passed" : "FAILED",
+          d.certificates.slowest_pole);
     }
     *exit_code = d.is_usable() ? 0 : exit_status(d.status);
   });
@@ -84,48 +98,78 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     bool separate_lambdas = false, warm = false;
   };
   auto sa = std::make_shared<SearchArgs>();
-  CLI::App* search = app.add_subcommand("search", "NLopt search over alpha and lambda minimising the problem's objective");
-  search->add_option("problem", sa->problem, "YAML problem file")->required()->check(CLI::ExistingFile);
-  search->add_option("--json", sa->json, "Result JSON: the best design (as synth writes it) plus the evaluation log")->required();
-  search->add_option("--algorithm", sa->algorithm, "neldermead (default), sbplx, bobyqa, cobyla; direct or crs for a global search");
-  search->add_option("--max-evaluations", sa->max_evaluations, "Solves at most")->check(CLI::PositiveNumber);
+  CLI::App* search = app.add_subcommand(
+      "search", "NLopt search over alpha and lambda minimising the problem's objective");
+  search->add_option("problem", sa->problem, "YAML problem file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  search
+      ->add_option("--json", sa->json,
+                   "Result JSON: the best design (as synth writes it) plus the evaluation log")
+      ->required();
+  search->add_option(
+      "--algorithm", sa->algorithm,
+      "neldermead (default), sbplx, bobyqa, cobyla; direct or crs for a global search");
+  search->add_option("--max-evaluations", sa->max_evaluations, "Solves at most")
+      ->check(CLI::PositiveNumber);
   search->add_option("--alpha-min", sa->alpha_min)->check(CLI::PositiveNumber);
   search->add_option("--alpha-max", sa->alpha_max)->check(CLI::PositiveNumber);
   search->add_option("--lambda-min", sa->lambda_min)->check(CLI::PositiveNumber);
   search->add_option("--lambda-max", sa->lambda_max)->check(CLI::PositiveNumber);
-  search->add_flag("--separate-lambdas", sa->separate_lambdas, "Search lambda1 and lambda2 separately (default: equal)");
-  search->add_flag("--warm", sa->warm, "Start each solve from the last usable design's interior point (default: from scratch)");
-  search->add_option("--time-limit", sa->time_limit, "Solver time limit per solve, s")->check(CLI::PositiveNumber);
+  search->add_flag("--separate-lambdas", sa->separate_lambdas,
+                   "Search lambda1 and lambda2 separately (default: equal)");
+  search->add_flag(
+      "--warm", sa->warm,
+      "Start each solve from the last usable design's interior point (default: from scratch)");
+  search->add_option("--time-limit", sa->time_limit, "Solver time limit per solve, s")
+      ->check(CLI::PositiveNumber);
   search->callback([sa, exit_code] {
     const synthesis::ProblemFile pf = synthesis::read_problem_file(sa->problem);
     synthesis::SearchOptions so;
     so.algorithm = sa->algorithm, so.max_evaluations = sa->max_evaluations;
-    so.alpha_min = sa->alpha_min, so.alpha_max = sa->alpha_max, so.lambda_min = sa->lambda_min, so.lambda_max = sa->lambda_max;
+    so.alpha_min = sa->alpha_min, so.alpha_max = sa->alpha_max, so.lambda_min = sa->lambda_min,
+    so.lambda_max = sa->lambda_max;
     so.equal_lambdas = !sa->separate_lambdas;
     so.warm_start = sa->warm;
     const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
-    const synthesis::SearchResult r = synthesis::search_design(sys, pf.options, so, make_solver(0, sa->time_limit));
+    const synthesis::SearchResult r =
+        synthesis::search_design(sys, pf.options, so, make_solver(0, sa->time_limit));
     synthesis::DesignOptions o = pf.options;
     o.alpha = r.alpha, o.lambda1 = r.lambda1, o.lambda2 = r.lambda2;
-    json j = r.found ? io::design_to_json(r.best, sys, o, pf.path, pf.sha256) : json{{"status", "not-found"}};
+    json j = r.found ? io::design_to_json(r.best, sys, o, pf.path, pf.sha256)
+                     : json{{"status", "not-found"}};
     if (r.found) io::add_problem_context(j, pf);
     json log = json::array();
     for (const auto& e : r.log)
-      log.push_back({{"alpha", e.alpha}, {"lambda1", e.lambda1}, {"lambda2", e.lambda2}, {"status", e.status}, {"usable", e.usable},
-                     {"objective", e.objective}, {"seconds", e.seconds}, {"iterations", e.iterations}, {"warm_started", e.warm_started}});
-    j["search"] = {{"algorithm", r.algorithm}, {"stop_reason", r.stop_reason}, {"evaluations", r.log.size()}, {"log", log}};
+      log.push_back({{"alpha", e.alpha},
+                     {"lambda1", e.lambda1},
+                     {"lambda2", e.lambda2},
+                     {"status", e.status},
+                     {"usable", e.usable},
+                     {"objective", e.objective},
+                     {"seconds", e.seconds},
+                     {"iterations", e.iterations},
+                     {"warm_started", e.warm_started}});
+    j["search"] = {{"algorithm", r.algorithm},
+                   {"stop_reason", r.stop_reason},
+                   {"evaluations", r.log.size()},
+                   {"log", log}};
     write_file_atomically(sa->json, j.dump(2) + "\n");
     std::printf("search: %zu solves, %s\n", r.log.size(), r.stop_reason.c_str());
     if (r.found)
-      std::printf("best: alpha %.6g lambda1 %.6g lambda2 %.6g objective %.9e (%s)\n", r.alpha, r.lambda1, r.lambda2, r.best.objective,
+      std::printf("best: alpha %.6g lambda1 %.6g lambda2 %.6g objective %.9e (%s)\n", r.alpha,
+                  r.lambda1, r.lambda2, r.best.objective,
                   synthesis::to_string(r.best.status).c_str());
     else
       std::printf("no usable design in the box\n");
     *exit_code = r.found ? 0 : 1;
   });
 
-  CLI::App* exp = app.add_subcommand("export-sdpa", "Write LMI (29) of a YAML problem as an SDPA sparse file (solver units)");
-  exp->add_option("problem", args->problem, "YAML problem file")->required()->check(CLI::ExistingFile);
+  CLI::App* exp = app.add_subcommand(
+      "export-sdpa", "Write LMI (29) of a YAML problem as an SDPA sparse file (solver units)");
+  exp->add_option("problem", args->problem, "YAML problem file")
+      ->required()
+      ->check(CLI::ExistingFile);
   exp->add_option("out", args->out, "Output .dat-s file")->required();
   exp->callback([args, exit_code] {
     const synthesis::ProblemFile pf = synthesis::read_problem_file(args->problem);
@@ -135,23 +179,33 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     *exit_code = 0;
   });
 
-  CLI::App* cert = app.add_subcommand("certify", "Re-check a result JSON from its own matrices (no solver involved)");
-  cert->add_option("result", args->result, "Result JSON written by synth")->required()->check(CLI::ExistingFile);
+  CLI::App* cert = app.add_subcommand(
+      "certify", "Re-check a result JSON from its own matrices (no solver involved)");
+  cert->add_option("result", args->result, "Result JSON written by synth")
+      ->required()
+      ->check(CLI::ExistingFile);
   cert->callback([args, exit_code] {
     const json j = io::read_json_file(args->result);
-    if (!j.contains("Lbar")) throw std::invalid_argument(args->result + ": no gain 'Lbar' (the synthesis did not produce one)");
+    if (!j.contains("Lbar"))
+      throw std::invalid_argument(args->result +
+                                  ": no gain 'Lbar' (the synthesis did not produce one)");
     const json& m = j.at("matrices");
     synthesis::AugmentedSystem s;
-    s.Abar = io::get_matrix(m, "Abar"), s.Cbar = io::get_matrix(m, "Cbar"), s.Bbar1 = io::get_matrix(m, "Bbar1");
-    s.Dbar1 = io::get_matrix(m, "Dbar1"), s.Gbar = io::get_matrix(m, "Gbar"), s.H = io::get_matrix(m, "H");
-    s.U1 = io::get_matrix(m, "U1"), s.U2 = io::get_matrix(m, "U2"), s.Cd = io::get_matrix(m, "Cd"), s.C2 = io::get_matrix(m, "C2");
-    s.Ebar = Matrix::Zero(s.Abar.rows(), 0);  // the noise input does not enter (29) or the certificates
+    s.Abar = io::get_matrix(m, "Abar"), s.Cbar = io::get_matrix(m, "Cbar"),
+    s.Bbar1 = io::get_matrix(m, "Bbar1");
+    s.Dbar1 = io::get_matrix(m, "Dbar1"), s.Gbar = io::get_matrix(m, "Gbar"),
+    s.H = io::get_matrix(m, "H");
+    s.U1 = io::get_matrix(m, "U1"), s.U2 = io::get_matrix(m, "U2"), s.Cd = io::get_matrix(m, "Cd"),
+    s.C2 = io::get_matrix(m, "C2");
+    s.Ebar =
+        Matrix::Zero(s.Abar.rows(), 0);  // the noise input does not enter (29) or the certificates
     if (m.contains("X0")) {
       const Matrix x = io::matrix_from_json(json::array({m.at("X0")}), "X0");
       s.X0 = synthesis::Vector(x.row(0).transpose());
     }
     const auto& dims = j.at("dimensions");
-    s.nx = dims.at("nx").get<int>(), s.nw = dims.at("nw").get<int>(), s.nf = dims.at("nf").get<int>();
+    s.nx = dims.at("nx").get<int>(), s.nw = dims.at("nw").get<int>(),
+    s.nf = dims.at("nf").get<int>();
     synthesis::SupplyRate sr;
     sr.setting = j.at("setting").at("name").get<std::string>();
     sr.Q = io::get_matrix(j.at("setting"), "Q"), sr.S = io::get_matrix(j.at("setting"), "S");
@@ -159,15 +213,21 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     synthesis::DesignOptions o;
     o.alpha = io::get_number(j, "alpha");
     o.decay_rate = io::get_number(j, "decay_rate");
-    const synthesis::Certificates c =
-        synthesis::certify(s, o, sr, io::get_matrix(j, "Lbar"), io::get_matrix(j, "P1"), io::get_matrix(j, "P2"), io::get_matrix(j, "R1"),
-                           io::get_number(j, "gamma"), io::get_number(j, "lambda1"), io::get_number(j, "lambda2"));
-    std::printf("closed loop: %s (slowest pole %.6e 1/s)\n", c.stable ? "stable" : "NOT stable", c.slowest_pole);
-    std::printf("LMI (29): Jacobi-scaled lambda_max %.3e (%s)\n", c.lmi_max_eigenvalue, c.lmi_max_eigenvalue < 0 ? "negative definite" : "NOT negative definite");
-    std::printf("H-infinity norm^2 %.6e vs gamma %.6e (%s)\n", c.hinf_squared, io::get_number(j, "gamma"), c.hinf_within_gamma ? "within" : "above");
-    std::printf("dissipativity: min eigenvalue %.3e over %d frequencies (%s)\n", c.dissipativity.min_eigenvalue, c.dissipativity.frequencies,
+    const synthesis::Certificates c = synthesis::certify(
+        s, o, sr, io::get_matrix(j, "Lbar"), io::get_matrix(j, "P1"), io::get_matrix(j, "P2"),
+        io::get_matrix(j, "R1"), io::get_number(j, "gamma"), io::get_number(j, "lambda1"),
+        io::get_number(j, "lambda2"));
+    std::printf("closed loop: %s (slowest pole %.6e 1/s)\n", c.stable ? "stable" : "NOT stable",
+                c.slowest_pole);
+    std::printf("LMI (29): Jacobi-scaled lambda_max %.3e (%s)\n", c.lmi_max_eigenvalue,
+                c.lmi_max_eigenvalue < 0 ? "negative definite" : "NOT negative definite");
+    std::printf("H-infinity norm^2 %.6e vs gamma %.6e (%s)\n", c.hinf_squared,
+                io::get_number(j, "gamma"), c.hinf_within_gamma ? "within" : "above");
+    std::printf("dissipativity: min eigenvalue %.3e over %d frequencies (%s)\n",
+                c.dissipativity.min_eigenvalue, c.dissipativity.frequencies,
                 c.dissipativity.passed ? "passed" : "FAILED");
-    std::printf("guaranteed cost: J2 %.6e <= %.6e (%s)\n", c.j2, c.cost_bound, c.j2_within_bound ? "yes" : "NO");
+    std::printf("guaranteed cost: J2 %.6e <= %.6e (%s)\n", c.j2, c.cost_bound,
+                c.j2_within_bound ? "yes" : "NO");
     std::printf("certificates: %s\n", c.passed ? "passed" : "FAILED");
     *exit_code = c.passed ? 0 : 1;
   });

@@ -2,8 +2,8 @@
 // `filtersynth synth`, `filtersynth export-sdpa` and `filtersynth certify`: Theorem 1 from a YAML
 // problem file to a self-contained result JSON, and its independent re-check.
 
-#include "filtersynth/theorem1/design.hpp"
 #include "filtersynth/io/problem_file.hpp"
+#include "filtersynth/theorem1/design.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

@@ -30,8 +30,12 @@ int main() {
   std::printf("status %s: %s\n", to_string(r.sdp.status).c_str(), r.sdp.message.c_str());
   if (!r.is_success()) return 1;
   const double exact = 1.0 / (2 * zeta * std::sqrt(1 - zeta * zeta));
-  std::printf("||G||_inf = %.10f (closed form %.10f), certified suboptimality %.1e, %d Newton iterations, %.3f s\n",
-              r.objective, exact, r.sdp.suboptimality, r.sdp.iterations, r.sdp.seconds);
-  for (const auto& m : r.sdp.margins) std::printf("  LMI %-13s lambda_max %.3e (binding block %d)\n", m.name.c_str(), m.max_eigenvalue, m.binding_block);
+  std::printf(
+      "||G||_inf = %.10f (closed form %.10f), certified suboptimality %.1e, %d Newton iterations, "
+      "%.3f s\n",
+      r.objective, exact, r.sdp.suboptimality, r.sdp.iterations, r.sdp.seconds);
+  for (const auto& m : r.sdp.margins)
+    std::printf("  LMI %-13s lambda_max %.3e (binding block %d)\n", m.name.c_str(),
+                m.max_eigenvalue, m.binding_block);
   return std::abs(r.objective - exact) <= 1e-6 * exact ? 0 : 1;
 }

@@ -8,6 +8,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=$(nproc)
 
 "$here/scripts/setup.sh" "$here/build"
+"$here/scripts/check_format.sh"
 ctest --test-dir "$here/build" --output-on-failure -j "$jobs"
 
 if [ "${1:-}" != "--no-sanitizers" ]; then

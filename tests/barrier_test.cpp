@@ -65,19 +65,24 @@ void check_derivatives(const SdpProblem& p, const BarrierOptions& o, int expect_
     ASSERT_TRUE(bar.derivatives(xm, &gm, nullptr));
     Hfd.col(i) = (gp - gm) / (2 * h);
   }
-  const double gs = std::max(1.0, g.lpNorm<Eigen::Infinity>()), hs = std::max(1.0, H.lpNorm<Eigen::Infinity>());
+  const double gs = std::max(1.0, g.lpNorm<Eigen::Infinity>()),
+               hs = std::max(1.0, H.lpNorm<Eigen::Infinity>());
   EXPECT_TRUE(MatricesNear(g, gfd, 1e-6 * gs));
   EXPECT_TRUE(MatricesNear(H, Hfd, 1e-5 * hs));
   EXPECT_TRUE(MatricesNear(H, H.transpose(), 0.0));
 }
 
-TEST(Barrier, DenseBlockDerivatives) { check_derivatives(random_problem(12, 9, false, 0.3, 1), {}, 0); }
+TEST(Barrier, DenseBlockDerivatives) {
+  check_derivatives(random_problem(12, 9, false, 0.3, 1), {}, 0);
+}
 TEST(Barrier, DenseBlockBothHessianFormulas) {
   // Very sparse coefficients select the entry-pair formula, dense ones the W = Z F Z formula.
   check_derivatives(random_problem(30, 12, false, 0.02, 2), {}, 0);
   check_derivatives(random_problem(8, 12, false, 0.9, 3), {}, 0);
 }
-TEST(Barrier, DiagonalBlockDerivatives) { check_derivatives(random_problem(7, 10, true, 1.0, 4), {}, 0); }
+TEST(Barrier, DiagonalBlockDerivatives) {
+  check_derivatives(random_problem(7, 10, true, 1.0, 4), {}, 0);
+}
 TEST(Barrier, CholmodBlockDerivativesAndAgreementWithDense) {
   const SdpProblem p = random_problem(6, 60, false, 0.01, 5);
   check_derivatives(p, BarrierOptions{50, 0.2}, 1);
@@ -104,7 +109,9 @@ void check_operator(const SdpProblem& p, unsigned seed) {
     x[i] = 0.05 * nd(rng);
     d[i] = nd(rng);
   }
-  auto as_dense = [&](const Eigen::MatrixXd& v) { return b.diagonal ? Eigen::MatrixXd(v.col(0).asDiagonal()) : v; };
+  auto as_dense = [&](const Eigen::MatrixXd& v) {
+    return b.diagonal ? Eigen::MatrixXd(v.col(0).asDiagonal()) : v;
+  };
   EXPECT_TRUE(MatricesNear(as_dense(bar.slack(0, x)), -b.value(x), 1e-14));
   Eigen::MatrixXd Ad = Eigen::MatrixXd::Zero(N, N);
   for (int i = 0; i < m; ++i) Ad += d[i] * b.coefficient(i);

@@ -10,7 +10,8 @@ using namespace filtersynth::synthesis;
 
 // SLICOT AB13DD example (three lightly damped modes; the documentation reports the peak gain
 // 5.000000001e+05 at 1.414213562 rad/s). Closed form for the dominant mode x5' = x6 + u,
-// x6' = -2 x5 - c x6: G(jw) = (jw + c)/(2 - w^2 + j c w), at w = sqrt(2): |G| = sqrt(2 + c^2)/(c sqrt 2).
+// x6' = -2 x5 - c x6: G(jw) = (jw + c)/(2 - w^2 + j c w), at w = sqrt(2): |G| = sqrt(2 + c^2)/(c
+// sqrt 2).
 TEST(HinfNorm, SlicotAb13ddExample) {
   Matrix A = Matrix::Zero(6, 6);
   A(0, 1) = 1, A(1, 0) = -0.5, A(1, 1) = -0.0002;
@@ -51,13 +52,16 @@ TEST(HinfNorm, FeedthroughClosedForm) {
 
 TEST(HinfNorm, UnstableAndBadInput) {
   EXPECT_FALSE(hinf_norm(Matrix{{1.0}}, Matrix{{1.0}}, Matrix{{1.0}}, Matrix{{0.0}}).stable);
-  EXPECT_THROW(hinf_norm(Matrix{{-1.0}}, Matrix{{1.0, 2.0}}, Matrix{{1.0}}, Matrix{{0.0}}), std::invalid_argument);
-  EXPECT_THROW(hinf_norm(Matrix{{std::nan("")}}, Matrix{{1.0}}, Matrix{{1.0}}, Matrix{{0.0}}), std::invalid_argument);
+  EXPECT_THROW(hinf_norm(Matrix{{-1.0}}, Matrix{{1.0, 2.0}}, Matrix{{1.0}}, Matrix{{0.0}}),
+               std::invalid_argument);
+  EXPECT_THROW(hinf_norm(Matrix{{std::nan("")}}, Matrix{{1.0}}, Matrix{{1.0}}, Matrix{{0.0}}),
+               std::invalid_argument);
 }
 
 // J2 for x' = -a x, z = c x from x0: c^2 x0^2 / (2a).
 TEST(GuaranteedCost, ScalarClosedForm) {
-  EXPECT_NEAR(guaranteed_cost(Matrix{{-0.5}}, Matrix{{2.0}}, Vector::Constant(1, 3.0)), 4.0 * 9.0 / 1.0, 1e-9);
+  EXPECT_NEAR(guaranteed_cost(Matrix{{-0.5}}, Matrix{{2.0}}, Vector::Constant(1, 3.0)),
+              4.0 * 9.0 / 1.0, 1e-9);
   EXPECT_TRUE(std::isinf(guaranteed_cost(Matrix{{0.1}}, Matrix{{1.0}}, Vector::Constant(1, 1.0))));
 }
 
@@ -74,8 +78,11 @@ TEST(Dissipativity, FirstOrderHinfSupply) {
 // |sin x1 - sin x2| <= |x1 - x2|: ratio at most 1, and close to 1 near 0.
 TEST(Lipschitz, SineIsOneLipschitz) {
   auto f = [](const Vector& x) { return Vector::Constant(1, std::sin(x[0])); };
-  const double r = lipschitz_ratio(f, Matrix{{1.0}}, Vector::Constant(1, -0.1), Vector::Constant(1, 0.1), 2000, 7);
+  const double r = lipschitz_ratio(f, Matrix{{1.0}}, Vector::Constant(1, -0.1),
+                                   Vector::Constant(1, 0.1), 2000, 7);
   EXPECT_LE(r, 1.0);
   EXPECT_GT(r, 0.99);
-  EXPECT_GT(lipschitz_ratio(f, Matrix{{0.5}}, Vector::Constant(1, -0.1), Vector::Constant(1, 0.1), 2000, 7), 1.0);
+  EXPECT_GT(lipschitz_ratio(f, Matrix{{0.5}}, Vector::Constant(1, -0.1), Vector::Constant(1, 0.1),
+                            2000, 7),
+            1.0);
 }

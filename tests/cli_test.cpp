@@ -17,7 +17,9 @@ using ::testing::HasSubstr;
 
 const std::string kCli = FILTERSYNTH_CLI_PATH;
 
-std::string temp(const std::string& name) { return (fs::temp_directory_path() / ("filtersynth_cli_" + name)).string(); }
+std::string temp(const std::string& name) {
+  return (fs::temp_directory_path() / ("filtersynth_cli_" + name)).string();
+}
 
 TEST(Cli, SdpSolvesAndWritesJson) {
   auto ex = filtersynth::testing::second_order_hinf(0.1, 2.0);
@@ -29,7 +31,8 @@ TEST(Cli, SdpSolvesAndWritesJson) {
   EXPECT_THAT(out.output, HasSubstr("status: solved"));
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* key : {"status", "objective", "x", "iterations", "seconds", "margins"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"status", "objective", "x", "iterations", "seconds", "margins"})
+    EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["status"], "solved");
   EXPECT_NEAR(j["objective"].get<double>(), *ex.optimum, 1e-7 * *ex.optimum);
   EXPECT_EQ(j["x"].size(), size_t(ex.program->layout().num_scalars));
@@ -47,7 +50,8 @@ TEST(Cli, NoEndgameRunsTheBarrierPathAlone) {
   for (const bool endgame : {true, false}) {
     SCOPED_TRACE(endgame ? "default" : "--no-endgame");
     fs::remove(json);
-    const auto out = run_command("'" + kCli + "' sdp '" + file + "' --json '" + json + "'" + (endgame ? "" : " --no-endgame"));
+    const auto out = run_command("'" + kCli + "' sdp '" + file + "' --json '" + json + "'" +
+                                 (endgame ? "" : " --no-endgame"));
     ASSERT_EQ(out.exit_code, 0) << out.output;
     std::ifstream in(json);
     const nlohmann::json j = nlohmann::json::parse(in);
@@ -77,7 +81,8 @@ TEST(Cli, BadInputGivesOneLineAndNonZeroStatus) {
   fs::remove(json);
   auto out = run_command("'" + kCli + "' sdp '" + file + "' --json '" + json + "'");
   EXPECT_EQ(out.exit_code, 2);
-  EXPECT_THAT(out.output, HasSubstr("filtersynth: error: " + file + ":5: entry (3,1) of block 1: indices in 1..2 expected"));
+  EXPECT_THAT(out.output, HasSubstr("filtersynth: error: " + file +
+                                    ":5: entry (3,1) of block 1: indices in 1..2 expected"));
   EXPECT_FALSE(fs::exists(json)) << "nothing may be written on error";
   out = run_command("'" + kCli + "' sdp /nonexistent.dat-s");
   EXPECT_EQ(out.exit_code, 2);
@@ -137,10 +142,11 @@ TEST(Cli, SynthWritesASelfContainedResultThatCertifies) {
   ASSERT_EQ(out.exit_code, 0) << out.output;
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* key : {"status", "gamma", "objective", "setting", "alpha", "lambda1", "lambda2", "Lbar", "P1", "P2", "R1",
-                          "matrices", "certificates"})
+  for (const char* key : {"status", "gamma", "objective", "setting", "alpha", "lambda1", "lambda2",
+                          "Lbar", "P1", "P2", "R1", "matrices", "certificates"})
     EXPECT_TRUE(j.contains(key)) << key;
-  for (const char* key : {"Abar", "Cbar", "Bbar1", "Dbar1", "Gbar", "H", "U1", "U2", "Cd", "C2", "X0"})
+  for (const char* key :
+       {"Abar", "Cbar", "Bbar1", "Dbar1", "Gbar", "H", "U1", "U2", "Cd", "C2", "X0"})
     EXPECT_TRUE(j["matrices"].contains(key)) << key;
   EXPECT_EQ(j["Lbar"].size(), 4u);  // rows: N = 2 + 1 + 1
   EXPECT_TRUE(j["certificates"]["passed"].get<bool>());
@@ -172,7 +178,8 @@ TEST(Cli, BadProblemFilesNameTheEntry) {
     std::string text, expect;
   };
   const std::vector<Case> cases = {
-      {"plant: {A: [[1, 2], [3]], C: [[1, 0]], Cd: [[1, 0]]}", "plant.A: row 2 has 1 entries, 2 expected"},
+      {"plant: {A: [[1, 2], [3]], C: [[1, 0]], Cd: [[1, 0]]}",
+       "plant.A: row 2 has 1 entries, 2 expected"},
       {"plant: {A: [[1]], C: [[1]], Cd: [[1]]}\nsupply: {setting: passivity}", "supply"},
       {"plant: {A: [[foo]], C: [[1]], Cd: [[1]]}", "unknown name 'foo'"},
       {"plant: {A: [[1/0]], C: [[1]], Cd: [[1]]}", "not finite"},

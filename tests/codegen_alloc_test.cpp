@@ -18,15 +18,19 @@ namespace {
 using codegen_harness::Harness;
 
 TEST(GeneratedFilters, StepAllocatesNothing) {
-  std::printf("malloc counted: %s\n", alloc_probe::counts_malloc() ? "yes" : "no (AddressSanitizer build: operator new only)");
-  for (Harness (*make)() : {codegen_harness::ins_double, codegen_harness::ins_float, codegen_harness::random1_double,
-                            codegen_harness::random1_float, codegen_harness::random2_double, codegen_harness::random2_float,
+  std::printf("malloc counted: %s\n", alloc_probe::counts_malloc()
+                                          ? "yes"
+                                          : "no (AddressSanitizer build: operator new only)");
+  for (Harness (*make)() : {codegen_harness::ins_double, codegen_harness::ins_float,
+                            codegen_harness::random1_double, codegen_harness::random1_float,
+                            codegen_harness::random2_double, codegen_harness::random2_float,
                             codegen_harness::random3_double, codegen_harness::random3_float}) {
     const Harness h = make();
     const size_t steps = 1000;
     std::vector<double> y(steps * h.sizes.outputs), dt(steps), out(steps * h.sizes.states);
     for (size_t k = 0; k < y.size(); ++k) y[k] = 1e-3 * std::sin(0.01 * double(k));
-    for (size_t k = 0; k < steps; ++k) dt[k] = k % 100 == 50 ? 0.02 : h.sizes.nominal_dt;  // includes recomputations
+    for (size_t k = 0; k < steps; ++k)
+      dt[k] = k % 100 == 50 ? 0.02 : h.sizes.nominal_dt;  // includes recomputations
     alloc_probe::start();
     h.run(nullptr, y.data(), dt.data(), steps, out.data());
     const long n = alloc_probe::stop();
@@ -45,7 +49,8 @@ TEST(AllocationCounter, SeesOperatorNew) {
 
 // Eigen allocates with malloc, which only the build without AddressSanitizer can count.
 TEST(AllocationCounter, SeesTheRuntimeFiltersAllocations) {
-  if (!alloc_probe::counts_malloc()) GTEST_SKIP() << "malloc belongs to AddressSanitizer in this build";
+  if (!alloc_probe::counts_malloc())
+    GTEST_SKIP() << "malloc belongs to AddressSanitizer in this build";
   const auto fd = filtersynth::io::filter_data_from_result(
       filtersynth::io::read_json_file(std::string(FS_GENERATED_DIR) + "/ins_result.json"));
   filtersynth::filters::AdftFilter f(fd.plant, fd.Lbar, fd.g, fd.h);

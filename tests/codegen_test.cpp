@@ -8,13 +8,13 @@
 #include "strict_harness.hpp"
 
 #include "codegen_command.hpp"
-#include "ins_experiment.hpp"
 #include "filtersynth/io/result_json.hpp"
-#include "synth_command.hpp"
 #include "filtersynth/testing/reference_solvers.hpp"
+#include "ins_experiment.hpp"
+#include "synth_command.hpp"
 
-#include "filtersynth/filters/adft_filter.hpp"
 #include "filtersynth/codegen/codegen.hpp"
+#include "filtersynth/filters/adft_filter.hpp"
 #include "filtersynth/models/earth.hpp"
 #include "filtersynth/models/ins_simulator.hpp"
 
@@ -34,7 +34,9 @@ namespace {
 using codegen_harness::Harness;
 using nlohmann::json;
 
-std::string generated(const std::string& file) { return std::string(FS_GENERATED_DIR) + "/" + file; }
+std::string generated(const std::string& file) {
+  return std::string(FS_GENERATED_DIR) + "/" + file;
+}
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -55,8 +57,8 @@ struct Signals {
 
 // The worst differences between the generated class and the runtime filter, over every step.
 struct Comparison {
-  double max_abs = 0.0;               // over all states and steps
-  std::vector<double> diff, range;    // per state: max |difference|, max |runtime value|
+  double max_abs = 0.0;             // over all states and steps
+  std::vector<double> diff, range;  // per state: max |difference|, max |runtime value|
   size_t rejected = 0;
 };
 
@@ -95,7 +97,8 @@ Signals ins_signals(const std::string& scenario) {
 }
 
 // Smooth random measurements (sums of sinusoids) for the random plants.
-Signals random_signals(size_t outputs, size_t steps, const std::vector<double>& dts, unsigned seed) {
+Signals random_signals(size_t outputs, size_t steps, const std::vector<double>& dts,
+                       unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> amp(outputs * 3), freq(outputs * 3);
@@ -106,7 +109,8 @@ Signals random_signals(size_t outputs, size_t steps, const std::vector<double>& 
   for (size_t k = 0; k < steps; ++k) {
     for (size_t i = 0; i < outputs; ++i) {
       double v = 0.0;
-      for (size_t q = 0; q < 3; ++q) v += amp[i * 3 + q] * std::sin(freq[i * 3 + q] * t + double(q));
+      for (size_t q = 0; q < 3; ++q)
+        v += amp[i * 3 + q] * std::sin(freq[i * 3 + q] * t + double(q));
       s.y.push_back(v);
     }
     s.dt.push_back(dts[k % dts.size()]);
@@ -120,9 +124,10 @@ struct RandomCase {
   Harness (*dbl)();
   Harness (*flt)();
 };
-const RandomCase kRandom[] = {{"random1.json", codegen_harness::random1_double, codegen_harness::random1_float},
-                              {"random2.json", codegen_harness::random2_double, codegen_harness::random2_float},
-                              {"random3.json", codegen_harness::random3_double, codegen_harness::random3_float}};
+const RandomCase kRandom[] = {
+    {"random1.json", codegen_harness::random1_double, codegen_harness::random1_float},
+    {"random2.json", codegen_harness::random2_double, codegen_harness::random2_float},
+    {"random3.json", codegen_harness::random3_double, codegen_harness::random3_float}};
 
 const char* kScenarios[] = {"gyro_z", "accel_x", "accel_y", "accel_z", "fault_free"};
 
@@ -136,14 +141,16 @@ TEST(GeneratedInsFilter, DoubleMatchesRuntimeFilterOnEveryPaperScenario) {
     const Comparison c = compare(h, result, s);
     EXPECT_EQ(c.rejected, 0u);
     EXPECT_LE(c.max_abs, 1e-12) << sc << ": " << s.steps() << " steps of 0.01 s";
-    std::printf("%-10s %zu steps: max |generated - runtime| = %.3e (double)\n", sc, s.steps(), c.max_abs);
+    std::printf("%-10s %zu steps: max |generated - runtime| = %.3e (double)\n", sc, s.steps(),
+                c.max_abs);
   }
 }
 
 // The float bound (docs/codegen.md): each state within 3 % of its range over the run plus 1e-6 of
 // its unit (the problem's units block), and the angles within 2e-6 rad (level) and 2e-4 rad
-// (azimuth, 5 % of the filter's own azimuth error), against estimation errors of 3e-4 and 4e-3 rad. Float is limited by cond(Phi - I)
-// (about 4e5 at 100 Hz for a 3600 s time constant) times 6e-8, not by the arithmetic.
+// (azimuth, 5 % of the filter's own azimuth error), against estimation errors of 3e-4 and 4e-3 rad.
+// Float is limited by cond(Phi - I) (about 4e5 at 100 Hz for a 3600 s time constant) times 6e-8,
+// not by the arithmetic.
 TEST(GeneratedInsFilter, FloatStaysWithinTheDocumentedBound) {
   const json result = io::read_json_file(generated("ins_result.json"));
   const std::vector<double> unit = result.at("units").at("state").get<std::vector<double>>();
@@ -161,8 +168,10 @@ TEST(GeneratedInsFilter, FloatStaysWithinTheDocumentedBound) {
     EXPECT_LE(c.diff[0], 2e-6) << sc;
     EXPECT_LE(c.diff[1], 2e-6) << sc;
     EXPECT_LE(c.diff[2], 2e-4) << sc;
-    std::printf("%-10s float: angles max abs error %.2e %.2e %.2e rad; worst state %zu at %.2e of its range\n", sc, c.diff[0],
-                c.diff[1], c.diff[2], worst_state, worst);
+    std::printf(
+        "%-10s float: angles max abs error %.2e %.2e %.2e rad; worst state %zu at %.2e of its "
+        "range\n",
+        sc, c.diff[0], c.diff[1], c.diff[2], worst_state, worst);
   }
 }
 
@@ -204,7 +213,8 @@ TEST(GeneratedInsFilter, BothFiltersAgreeWithALongDoubleReference) {
     }
     EXPECT_LE(err_runtime, 1e-12) << dt;
     EXPECT_LE(err_generated, 1e-12) << dt;
-    std::printf("dt %.2f s: max |x - long-double reference|: runtime %.2e, generated %.2e\n", dt, err_runtime, err_generated);
+    std::printf("dt %.2f s: max |x - long-double reference|: runtime %.2e, generated %.2e\n", dt,
+                err_runtime, err_generated);
   }
 }
 
@@ -216,7 +226,8 @@ TEST(GeneratedRandomFilters, DoubleMatchesRuntimeFilterAtTheNominalStep) {
     double range = 0.0;
     for (double r : c.range) range = std::max(range, r);
     EXPECT_LE(c.max_abs, 1e-12 * std::max(1.0, range)) << h.name;
-    std::printf("%s: %zu states, max |difference| %.3e (states up to %.3g)\n", h.name, h.sizes.states, c.max_abs, range);
+    std::printf("%s: %zu states, max |difference| %.3e (states up to %.3g)\n", h.name,
+                h.sizes.states, c.max_abs, range);
   }
 }
 
@@ -226,7 +237,8 @@ TEST(GeneratedRandomFilters, DoubleMatchesRuntimeFilterWithVaryingSteps) {
   for (const RandomCase& rc : kRandom) {
     const json result = io::read_json_file(generated(rc.result));
     const Harness h = rc.dbl();
-    const Comparison c = compare(h, result, random_signals(h.sizes.outputs, 3000, {0.01, 0.004, 0.0251, 0.5, 0.0137}, 11));
+    const Comparison c = compare(
+        h, result, random_signals(h.sizes.outputs, 3000, {0.01, 0.004, 0.0251, 0.5, 0.0137}, 11));
     double range = 0.0;
     for (double r : c.range) range = std::max(range, r);
     EXPECT_LE(c.max_abs, 1e-12 * std::max(1.0, range)) << h.name;
@@ -247,8 +259,10 @@ TEST(GeneratedRandomFilters, FloatStaysWithinTheDocumentedBound) {
   for (const RandomCase& rc : kRandom) {
     const json result = io::read_json_file(generated(rc.result));
     const Harness h = rc.flt();
-    const Comparison c = compare(h, result, random_signals(h.sizes.outputs, 5000, {0.01, 0.004}, 7));
-    for (size_t i = 0; i < c.diff.size(); ++i) EXPECT_LE(c.diff[i], 1e-3 * c.range[i] + 1e-6) << h.name << " state " << i;
+    const Comparison c =
+        compare(h, result, random_signals(h.sizes.outputs, 5000, {0.01, 0.004}, 7));
+    for (size_t i = 0; i < c.diff.size(); ++i)
+      EXPECT_LE(c.diff[i], 1e-3 * c.range[i] + 1e-6) << h.name << " state " << i;
   }
 }
 
@@ -278,7 +292,8 @@ TEST(GeneratedFilters, PredictedOutputMatchesRuntimeFilter) {
     std::vector<double> yh(h.sizes.outputs);
     h.predicted_output(x0.data(), yh.data());
     const Eigen::VectorXd ref = f.predicted_output(x0);
-    for (size_t i = 0; i < yh.size(); ++i) EXPECT_NEAR(yh[i], ref[Eigen::Index(i)], 1e-14) << h.name;
+    for (size_t i = 0; i < yh.size(); ++i)
+      EXPECT_NEAR(yh[i], ref[Eigen::Index(i)], 1e-14) << h.name;
   }
 }
 
@@ -291,7 +306,9 @@ TEST(GeneratedFilters, UnusableStepsAreSkippedAndCounted) {
   std::vector<double> out(8 * n);
   EXPECT_EQ(h.run(nullptr, s.y.data(), s.dt.data(), 8, out.data()), 4u);
   for (size_t k = 2; k <= 5; ++k)
-    for (size_t i = 0; i < n; ++i) EXPECT_EQ(out[k * n + i], out[1 * n + i]) << "step " << k << " must leave the state as it was";
+    for (size_t i = 0; i < n; ++i)
+      EXPECT_EQ(out[k * n + i], out[1 * n + i])
+          << "step " << k << " must leave the state as it was";
   for (double v : out) EXPECT_TRUE(std::isfinite(v));
 }
 
@@ -321,10 +338,12 @@ TEST(GeneratedHeader, IsSelfContainedAndCarriesItsProvenance) {
   const json result = io::read_json_file(generated("ins_result.json"));
   std::vector<std::string> includes;
   const std::regex inc("#include\\s*<([^>]+)>");
-  for (std::sregex_iterator it(text.begin(), text.end(), inc), end; it != end; ++it) includes.push_back((*it)[1]);
+  for (std::sregex_iterator it(text.begin(), text.end(), inc), end; it != end; ++it)
+    includes.push_back((*it)[1]);
   EXPECT_EQ(includes, (std::vector<std::string>{"array", "cmath", "cstddef"}));
   EXPECT_EQ(text.find("#include \""), std::string::npos);
-  for (const char* banned : {" new ", "throw", "typeid", "dynamic_cast", "printf", "std::vector", "malloc", "iostream"})
+  for (const char* banned :
+       {" new ", "throw", "typeid", "dynamic_cast", "printf", "std::vector", "malloc", "iostream"})
     EXPECT_EQ(text.find(banned), std::string::npos) << banned;
   // The problem file's hash as CMake's file(SHA256) computed it, independently of filtersynth.
   EXPECT_NE(text.find(FS_PAPER_SHA256), std::string::npos);
@@ -340,7 +359,8 @@ TEST(GeneratedHeader, IsSelfContainedAndCarriesItsProvenance) {
 // ---------- Bad input to the generator.
 
 filters::CodegenInput ins_input() {
-  return cli::codegen_input_from_result(io::read_json_file(generated("ins_result.json")), "ins_result.json");
+  return cli::codegen_input_from_result(io::read_json_file(generated("ins_result.json")),
+                                        "ins_result.json");
 }
 
 std::string error_of(const std::function<void()>& f) {
@@ -363,9 +383,11 @@ TEST(CodegenErrors, ClassAndNamespaceMustBeIdentifiers) {
   }
   filters::CodegenOptions o;
   o.class_name = "Filter", o.name_space = "nav::2d";
-  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("'2d'"), std::string::npos);
+  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("'2d'"),
+            std::string::npos);
   o.name_space = "nav::";
-  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("not a C++ identifier"), std::string::npos);
+  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("not a C++ identifier"),
+            std::string::npos);
   EXPECT_TRUE(filters::is_cpp_identifier("InsAdftFilter"));
 }
 
@@ -373,25 +395,36 @@ TEST(CodegenErrors, ResultMustBeUsableAndComplete) {
   json j = io::read_json_file(generated("ins_result.json"));
   json bad = j;
   bad["usable"] = false, bad["status"] = "infeasible";
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("not usable (status 'infeasible')"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              cli::codegen_input_from_result(bad, "r.json");
+            }).find("not usable (status 'infeasible')"),
+            std::string::npos);
   bad = j;
   bad["matrices"].erase("Cbar");
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("'Cbar' missing"), std::string::npos);
+  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("'Cbar' missing"),
+            std::string::npos);
   bad = j;
   bad.erase("Lbar");
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("Lbar"), std::string::npos);
+  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("Lbar"),
+            std::string::npos);
   bad = j;
   bad.erase("nonlinearity");
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("no 'nonlinearity'"), std::string::npos);
+  EXPECT_NE(
+      error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("no 'nonlinearity'"),
+      std::string::npos);
   bad = j;
   bad["nonlinearity"]["g"] = {"x1"};
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("3 expressions g"), std::string::npos);
+  EXPECT_NE(
+      error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("3 expressions g"),
+      std::string::npos);
   bad = j;
   bad["nonlinearity"]["g"][0] = "x7 + 1";
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("outside x1..x3"), std::string::npos);
+  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("outside x1..x3"),
+            std::string::npos);
   bad = j;
   bad["Lbar"][0][0] = "NaN";
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("non-number"), std::string::npos);
+  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("non-number"),
+            std::string::npos);
 }
 
 TEST(CodegenErrors, LabelsMustBeDistinctIdentifiers) {
@@ -399,13 +432,18 @@ TEST(CodegenErrors, LabelsMustBeDistinctIdentifiers) {
   filters::CodegenOptions o;
   o.class_name = "F";
   in.labels.state = {"phi_N", "phi_N", "phi_D"};
-  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("'phi_N' is used twice"), std::string::npos);
+  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("'phi_N' is used twice"),
+            std::string::npos);
   in.labels.state = {"phi_N", "step", "phi_D"};
-  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("'step'"), std::string::npos);
+  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("'step'"),
+            std::string::npos);
   in.labels.state = {"phi N", "a", "b"};
-  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("not a C++ identifier"), std::string::npos);
+  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("not a C++ identifier"),
+            std::string::npos);
   in.labels.state = {"a", "b"};
-  EXPECT_NE(error_of([&] { filters::generate_filter_header(in, o); }).find("3 names expected, found 2"), std::string::npos);
+  EXPECT_NE(
+      error_of([&] { filters::generate_filter_header(in, o); }).find("3 names expected, found 2"),
+      std::string::npos);
 }
 
 TEST(CodegenCli, BadInputExitsWithStatus2AndWritesNothing) {
@@ -414,7 +452,8 @@ TEST(CodegenCli, BadInputExitsWithStatus2AndWritesNothing) {
   const std::string cli = FS_CLI_PATH, res = generated("ins_result.json");
   auto o = testing::run_command(cli + " codegen " + res + " --class 9lives --out " + dir + " 2>&1");
   EXPECT_EQ(o.exit_code, 2) << o.output;
-  EXPECT_NE(o.output.find("class name '9lives' is not a C++ identifier"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("class name '9lives' is not a C++ identifier"), std::string::npos)
+      << o.output;
   EXPECT_FALSE(std::filesystem::exists(dir));
   // A result that is not solved.
   json j = io::read_json_file(res);
@@ -426,7 +465,8 @@ TEST(CodegenCli, BadInputExitsWithStatus2AndWritesNothing) {
   EXPECT_NE(o.output.find("not usable (status 'iteration-limit')"), std::string::npos) << o.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/F.hpp"));
   // And a good one writes the header.
-  o = testing::run_command(cli + " codegen " + res + " --class F --namespace a::b --out " + dir + " 2>&1");
+  o = testing::run_command(cli + " codegen " + res + " --class F --namespace a::b --out " + dir +
+                           " 2>&1");
   EXPECT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(read_text(dir + "/F.hpp").find("namespace b {"), std::string::npos);
 }
@@ -436,7 +476,8 @@ TEST(CodegenCli, BadInputExitsWithStatus2AndWritesNothing) {
 TEST(DeployExample, ReproducesTheRuntimeFilterFromACsv) {
   const std::string dir = ::testing::TempDir();
   const std::string meas = dir + "/meas.csv", est = dir + "/est.csv";
-  auto o = testing::run_command(std::string(FS_INS_SIMULATE) + " --scenario accel_x --duration 200 --out " + meas + " 2>&1");
+  auto o = testing::run_command(std::string(FS_INS_SIMULATE) +
+                                " --scenario accel_x --duration 200 --out " + meas + " 2>&1");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   o = testing::run_command(std::string(FS_DEPLOY) + " " + meas + " " + est + " 2>&1");
   ASSERT_EQ(o.exit_code, 0) << o.output;

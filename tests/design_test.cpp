@@ -53,7 +53,8 @@ TEST(Design, UnitsDoNotChangeTheOptimum) {
   o.units.output << 0.01, 100.0;
   const Design b = solve_small(o);
   ASSERT_TRUE(a.is_success() && b.is_success()) << a.message << " / " << b.message;
-  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective) << to_string(a.status) << " / " << to_string(b.status);
+  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective)
+      << to_string(a.status) << " / " << to_string(b.status);
 }
 
 // The supply scaling kappa is an exact reformulation (design.hpp): gamma must not change.
@@ -65,7 +66,8 @@ TEST(Design, SupplyScaleDoesNotChangeTheOptimum) {
   o.supply_scale = 16.0;
   const Design b = solve_small(o);
   ASSERT_TRUE(a.is_success() && b.is_success()) << a.message << " / " << b.message;
-  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective) << to_string(a.status) << " / " << to_string(b.status);
+  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective)
+      << to_string(a.status) << " / " << to_string(b.status);
 }
 
 // Decay rate sigma: every closed-loop pole left of -sigma.
@@ -101,7 +103,8 @@ TEST(Design, BadInputsNameTheProblem) {
     augment(p);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("C must be 2x2, found 2x3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("C must be 2x2, found 2x3"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(make_supply_rate("passivity", 0.0, 1, 2), std::invalid_argument);
   EXPECT_THROW(make_supply_rate("dissipative", 1.5, 1, 2), std::invalid_argument);
@@ -113,10 +116,11 @@ TEST(Design, BadInputsNameTheProblem) {
 
 // Warm start (SdpSolver::solve_from): the interior point of the solve at alpha = 0.5 (where its
 // central path started) is strictly feasible at alpha = 0.55, so phase I is skipped. The golden
-// value is the cold solve of the same problem (a solve that converges does not depend on its start).
-// The step count is compared on the barrier path alone: with the primal-dual endgame (default) the
-// count depends on where the endgame stalls on this degenerate LMI (cold 300, warm 337 at stop 9),
-// and the endgame's own test is IpoptLogDet.EndgameReachesTheClosedFormInFewerIterations.
+// value is the cold solve of the same problem (a solve that converges does not depend on its
+// start). The step count is compared on the barrier path alone: with the primal-dual endgame
+// (default) the count depends on where the endgame stalls on this degenerate LMI (cold 300, warm
+// 337 at stop 9), and the endgame's own test is
+// IpoptLogDet.EndgameReachesTheClosedFormInFewerIterations.
 TEST(Design, WarmStartReachesTheColdOptimumInFewerSteps) {
   DesignOptions o;
   o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
@@ -134,14 +138,16 @@ TEST(Design, WarmStartReachesTheColdOptimumInFewerSteps) {
   ASSERT_TRUE(cold.is_success() && warm.is_success()) << cold.message << " / " << warm.message;
   EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * cold.objective);
   EXPECT_LE(warm.iterations, cold.iterations);
-  std::printf("centering steps: cold %d, warm %d; seconds: cold %.3f, warm %.3f\n", cold.iterations, warm.iterations, cold.seconds,
-              warm.seconds);
+  std::printf("centering steps: cold %d, warm %d; seconds: cold %.3f, warm %.3f\n", cold.iterations,
+              warm.iterations, cold.seconds, warm.seconds);
   // A hint of the wrong size is ignored (same answer as cold).
   const Design odd = synthesize(s, o, solver, Vector::Ones(3));
   EXPECT_EQ(odd.iterations, cold.iterations);
   // With the endgame the warm solve still reaches the cold optimum.
   const IpoptLogDetSolver with_endgame;
-  const Design cold_e = synthesize(s, o, with_endgame), warm_e = synthesize(s, o, with_endgame, first.interior_point);
-  ASSERT_TRUE(cold_e.is_success() && warm_e.is_success()) << cold_e.message << " / " << warm_e.message;
+  const Design cold_e = synthesize(s, o, with_endgame),
+               warm_e = synthesize(s, o, with_endgame, first.interior_point);
+  ASSERT_TRUE(cold_e.is_success() && warm_e.is_success())
+      << cold_e.message << " / " << warm_e.message;
   EXPECT_NEAR(warm_e.objective, cold_e.objective, 1e-6 * cold_e.objective);
 }

@@ -16,7 +16,8 @@ TEST(Expression, ProductsSumsTransposeAgainstEigen) {
   auto X = p.full("X", 3, 2);
   auto S = p.symmetric("S", 3);
   auto a = p.parameter("alpha", 0.5);
-  const Matrix L = Matrix::Random(4, 3), R = Matrix::Random(2, 5), K = Matrix::Random(4, 5), M = Matrix::Random(4, 5);
+  const Matrix L = Matrix::Random(4, 3), R = Matrix::Random(2, 5), K = Matrix::Random(4, 5),
+               M = Matrix::Random(4, 5);
   const Expr e = L * X * R + 2.0 * Expr(K) - a * (L * S * L.transpose() * M);
   Valuation v;
   v[X.data()->id] = Matrix::Random(3, 2);
@@ -45,7 +46,8 @@ TEST(Expression, SymAndTraceAndScalarVariable) {
   v[P.data()->id] = Pv;
   v[g.data()->id] = Matrix::Constant(1, 1, 1.5);
   EXPECT_TRUE(MatricesNear(sym(P * A).evaluate(v), Pv * A + A.transpose() * Pv, 1e-12));
-  EXPECT_TRUE(MatricesNear(trace(P * A).evaluate(v), Matrix::Constant(1, 1, (Pv * A).trace()), 1e-12));
+  EXPECT_TRUE(
+      MatricesNear(trace(P * A).evaluate(v), Matrix::Constant(1, 1, (Pv * A).trace()), 1e-12));
   EXPECT_TRUE(MatricesNear((Expr(g) * A).evaluate(v), 1.5 * A, 1e-12));
   EXPECT_TRUE(MatricesNear((A * Expr(g)).evaluate(v), 1.5 * A, 1e-12));
 }
@@ -85,7 +87,8 @@ TEST(Expression, DimensionErrorsNameBothSizes) {
   bad(0, 1) = std::nan("");
   EXPECT_THROW(Expr{bad}, std::invalid_argument);
   // A 1x1 expression holding a matrix variable (u'Xv) cannot scale a matrix.
-  EXPECT_THROW((Matrix::Ones(1, 3) * X * Matrix::Ones(2, 1)) * Matrix::Identity(3, 3), std::invalid_argument);
+  EXPECT_THROW((Matrix::Ones(1, 3) * X * Matrix::Ones(2, 1)) * Matrix::Identity(3, 3),
+               std::invalid_argument);
 }
 
 }  // namespace

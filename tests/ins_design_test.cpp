@@ -16,9 +16,11 @@ TEST(InsDesign, TheoremOneDesignSettlesBeforeTheFaults) {
   const auto sys = synthesis::augment(models::ins_plant(m));
   synthesis::IpoptLogDetSolver::Options so;
   so.time_limit = 100;
-  const auto d = synthesis::synthesize(sys, examples::paper_design_options(), synthesis::IpoptLogDetSolver(so));
+  const auto d = synthesis::synthesize(sys, examples::paper_design_options(),
+                                       synthesis::IpoptLogDetSolver(so));
   ASSERT_TRUE(d.is_usable()) << synthesis::to_string(d.status) << ": " << d.message;
-  const double ts = synthesis::settling_time(sys.Abar - d.Lbar * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);
+  const double ts =
+      synthesis::settling_time(sys.Abar - d.Lbar * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);
   EXPECT_GT(ts, 0.0);
   EXPECT_LT(ts, 150.0);
   EXPECT_LE(d.certificates.j2, d.certificates.cost_bound);

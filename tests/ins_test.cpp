@@ -67,21 +67,25 @@ TEST(InsFilters, ConvergedErrorsMatchTheStaticAlignmentLimits) {
   c.initial_misalignment_deg = {0.5, 0.5, 5.0};
   const double g = models::normal_gravity(c.latitude_deg * models::kDeg);
   const double bias = 100e-6 * g, drift = 0.05 * models::kDegPerHour;
-  c.faults = {{models::SensorFault::Sensor::kAccel, 0, bias, 0, 1e9}, {models::SensorFault::Sensor::kGyro, 1, drift, 0, 1e9}};
+  c.faults = {{models::SensorFault::Sensor::kAccel, 0, bias, 0, 1e9},
+              {models::SensorFault::Sensor::kGyro, 1, drift, 0, 1e9}};
   const auto rec = models::simulate_ins(c);
   models::InsModelConfig m;
   m.fault_channels.clear();  // the classical alignment filter: no fault state
   const auto plant = models::ins_plant(m);
-  filters::AdftFilter adft(plant, examples::kalman_standin_gain(plant, rec.dt, examples::kStandinAngleDensity, 0.0, nullptr),
-                           [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
-                           [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); });
+  filters::AdftFilter adft(
+      plant,
+      examples::kalman_standin_gain(plant, rec.dt, examples::kStandinAngleDensity, 0.0, nullptr),
+      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
+      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); });
   examples::Curve curve;
   examples::run_filter(adft, rec, 0.0, 1, &curve);
   const Eigen::Vector3d e = curve.error.back();
   const double wn = models::kEarthRate * std::cos(c.latitude_deg * models::kDeg);
   // x-accelerometer (north, level attitude) bias: f_N = g phi_E + b, so phi_E^ = phi_E + b/g.
   EXPECT_NEAR(e[1], -bias / g, 0.2 * bias / g);
-  // east gyro drift d: y3 = -(w_E + d); the filter explains it by azimuth: phi_D^ - phi_D = -d / wn.
+  // east gyro drift d: y3 = -(w_E + d); the filter explains it by azimuth: phi_D^ - phi_D = -d /
+  // wn.
   EXPECT_NEAR(e[2], drift / wn, 0.2 * drift / wn);
   EXPECT_LT(std::abs(e[0]), 0.2 * bias / g);
 }
@@ -94,8 +98,9 @@ TEST(InsFilters, FaultsMoveTheEstimatesInThePhysicalDirection) {
   const double g = models::normal_gravity(39.9 * models::kDeg);
   models::InsModelConfig m;
   const auto plant = models::ins_plant(m);
-  const auto gain = examples::kalman_standin_gain(plant, 0.01, examples::kStandinAngleDensity,
-                                                  std::pow(1.0 * models::kDegPerHour, 2) / 30.0, nullptr);
+  const auto gain =
+      examples::kalman_standin_gain(plant, 0.01, examples::kStandinAngleDensity,
+                                    std::pow(1.0 * models::kDegPerHour, 2) / 30.0, nullptr);
   auto gfun = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); };
   auto hfun = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); };
   for (const auto& sc : examples::paper_scenarios(g)) {
@@ -122,4 +127,3 @@ TEST(InsFilters, FaultsMoveTheEstimatesInThePhysicalDirection) {
     }
   }
 }
-

@@ -1,7 +1,7 @@
 // Expressions and the paper's problem file, against values computed by hand from the paper.
 
-#include "filtersynth/models/ins_error_model.hpp"
 #include "filtersynth/io/problem_file.hpp"
+#include "filtersynth/models/ins_error_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@ using namespace filtersynth::synthesis;
 TEST(Expression, ArithmeticUnitsAndConstants) {
   const double pi = 3.14159265358979323846;
   EXPECT_DOUBLE_EQ(evaluate_expression("1 + 2*3 - 4/2"), 5.0);
-  EXPECT_DOUBLE_EQ(evaluate_expression("-2^2"), -4.0);   // unary minus binds looser than ^
+  EXPECT_DOUBLE_EQ(evaluate_expression("-2^2"), -4.0);    // unary minus binds looser than ^
   EXPECT_DOUBLE_EQ(evaluate_expression("2^3^2"), 512.0);  // right-associative
   EXPECT_DOUBLE_EQ(evaluate_expression("0.01*pi/648000"), 0.01 * pi / 648000);
   EXPECT_DOUBLE_EQ(evaluate_expression("0.05*deg/h"), 0.05 * pi / 180 / 3600);
@@ -36,10 +36,13 @@ TEST(Expression, VectorFunctions) {
 // The shipped paper.yaml must describe exactly the plant models::ins_plant builds from the
 // printed numbers (two independent routes to the same matrices).
 TEST(ProblemFile, PaperYamlMatchesTheInsModel) {
-  const ProblemFile pf = read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
+  const ProblemFile pf =
+      read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
   const Plant q = filtersynth::models::ins_plant({});
   const Plant& p = pf.plant;
-  auto near = [](const Matrix& a, const Matrix& b) { return a.rows() == b.rows() && a.cols() == b.cols() && (a - b).norm() <= 1e-12 * (1 + b.norm()); };
+  auto near = [](const Matrix& a, const Matrix& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() && (a - b).norm() <= 1e-12 * (1 + b.norm());
+  };
   EXPECT_TRUE(near(p.A, q.A));
   EXPECT_TRUE(near(p.C, q.C));
   EXPECT_TRUE(near(p.G, q.G));

@@ -28,7 +28,8 @@ TEST(BlockMatrix, InfersZeroBlocksAndFillsBySymmetry) {
   const VariableLayout lay = p.layout();
   const Matrix Pv = lay.value(P, x), Rv = lay.value(R, x);
   Matrix expected = Matrix::Zero(9, 9);
-  expected.topLeftCorner(3, 3) = Pv * A + A.transpose() * Pv - Rv * C - C.transpose() * Rv.transpose();
+  expected.topLeftCorner(3, 3) =
+      Pv * A + A.transpose() * Pv - Rv * C - C.transpose() * Rv.transpose();
   expected.block(0, 3, 3, 2) = Rv;
   expected.block(3, 0, 2, 3) = Rv.transpose();
   expected.bottomRightCorner(4, 4) = -Matrix::Identity(4, 4);
@@ -94,16 +95,17 @@ TEST(Program, SensesMarginsParametersAndObjective) {
   const Matrix Pv = lay.value(P, x);
   const double gv = lay.value(g, x)(0, 0);
   // P - I > 0 with margin 0.25 becomes -(P - I) + 0.25 I <= 0.
-  EXPECT_TRUE(MatricesNear(s.blocks[0].value(x), -(Pv - Matrix::Identity(2, 2)) + 0.25 * Matrix::Identity(2, 2), 1e-12));
+  EXPECT_TRUE(MatricesNear(s.blocks[0].value(x),
+                           -(Pv - Matrix::Identity(2, 2)) + 0.25 * Matrix::Identity(2, 2), 1e-12));
   EXPECT_TRUE(MatricesNear(s.blocks[1].value(x), 2.0 * Pv - gv * Matrix::Identity(2, 2), 1e-12));
   EXPECT_NEAR(s.c.dot(x) + s.c0, gv + Pv.trace(), 1e-12);
   a.set(3.0);  // re-canonicalise after a parameter change, without rebuilding
   s = p.canonicalize();
   EXPECT_TRUE(MatricesNear(s.blocks[1].value(x), 3.0 * Pv - gv * Matrix::Identity(2, 2), 1e-12));
-  EXPECT_THROW(p.add("P>I", Expr(P) > 0), std::invalid_argument);           // duplicate name
-  EXPECT_THROW(p.add("m", Expr(P) >= 0, 0.1), std::invalid_argument);       // margin on non-strict
-  EXPECT_THROW(p.minimize(Expr(P)), std::invalid_argument);                 // not 1x1
-  EXPECT_THROW(p.symmetric("P", 2), std::invalid_argument);                 // duplicate variable
+  EXPECT_THROW(p.add("P>I", Expr(P) > 0), std::invalid_argument);      // duplicate name
+  EXPECT_THROW(p.add("m", Expr(P) >= 0, 0.1), std::invalid_argument);  // margin on non-strict
+  EXPECT_THROW(p.minimize(Expr(P)), std::invalid_argument);            // not 1x1
+  EXPECT_THROW(p.symmetric("P", 2), std::invalid_argument);            // duplicate variable
   Program empty;
   EXPECT_THROW((void)empty.canonicalize(), std::invalid_argument);
 }

@@ -1,8 +1,8 @@
 // SDPA sparse format: round trip through the writer and reader, SDPA's own example 1 (optimum
 // 41.9 for the maximisation form, i.e. c'x = -41.9, as printed in the SDPA manual and by CSDP),
 // and malformed files.
-#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/lmi/sdpa.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
 #include "filtersynth/testing/sdp_examples.hpp"
 
@@ -57,7 +57,8 @@ TEST(Sdpa, RoundTripIsExact) {
     EXPECT_TRUE(MatricesNear(q.c, p.c, 0)) << ex.name;
     for (size_t b = 0; b < p.blocks.size(); ++b) {
       for (int i = 0; i <= p.num_variables(); ++i) {
-        EXPECT_TRUE(MatricesNear(q.blocks[b].coefficient(i), p.blocks[b].coefficient(i), 0)) << ex.name;
+        EXPECT_TRUE(MatricesNear(q.blocks[b].coefficient(i), p.blocks[b].coefficient(i), 0))
+            << ex.name;
       }
     }
   }

@@ -1,8 +1,8 @@
 // The NLopt search against a dense grid on the same box (issue #3: within 1 % of the grid's best
 // value, with fewer solves). Label slow: about a hundred small solves.
 
-#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/search/search.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/testing/small_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -38,7 +38,8 @@ TEST(Search, ReachesTheDenseGridBestWithFewerSolves) {
   ASSERT_TRUE(std::isfinite(grid_best) && grid_best > 0);
   const SearchResult r = search_design(sys, base, so, solver);
   ASSERT_TRUE(r.found) << r.stop_reason;
-  EXPECT_LE(r.best.objective, grid_best * 1.01) << "search " << r.best.objective << " vs grid " << grid_best;
+  EXPECT_LE(r.best.objective, grid_best * 1.01)
+      << "search " << r.best.objective << " vs grid " << grid_best;
   EXPECT_LT(int(r.log.size()), n);
   EXPECT_FALSE(r.stop_reason.empty());
 }

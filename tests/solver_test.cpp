@@ -30,7 +30,8 @@ TEST_P(SharedExamples, IpoptLogDetSolvesOrClassifies) {
       for (size_t k = 0; k < ex.program->lmis().size(); ++k) {
         const Lmi& l = ex.program->lmis()[k];
         Matrix E = ex.program->evaluate_lmi(int(k), r.sdp.x);
-        const bool negative = l.sense == Sense::kNegativeDefinite || l.sense == Sense::kNegativeSemidefinite;
+        const bool negative =
+            l.sense == Sense::kNegativeDefinite || l.sense == Sense::kNegativeSemidefinite;
         EXPECT_LT(MaxEigenvalue(negative ? E : Matrix(-E)), 0.0) << l.name;
       }
       if (ex.optimum) {
@@ -52,8 +53,11 @@ TEST_P(SharedExamples, IpoptLogDetSolvesOrClassifies) {
   EXPECT_GT(r.sdp.seconds, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, SharedExamples, ::testing::Range(0, int(filtersynth::testing::all_examples().size())),
-                         [](const auto& param_info) { return filtersynth::testing::all_examples()[param_info.param].name; });
+INSTANTIATE_TEST_SUITE_P(All, SharedExamples,
+                         ::testing::Range(0, int(filtersynth::testing::all_examples().size())),
+                         [](const auto& param_info) {
+                           return filtersynth::testing::all_examples()[param_info.param].name;
+                         });
 
 TEST(IpoptLogDet, BadInputIsInvalidInputNotACrash) {
   SdpProblem p;
@@ -106,14 +110,16 @@ TEST(IpoptLogDet, IterationLimitIsReportedAsSuch) {
 TEST(IpoptLogDet, EndgameReachesTheClosedFormInFewerIterations) {
   std::vector<filtersynth::testing::SdpExample> examples;
   examples.push_back(filtersynth::testing::second_order_hinf(0.1, 2.0));
-  examples.push_back(filtersynth::testing::max_eigenvalue(Matrix{{2, -1, 0.5}, {-1, 3, 0.25}, {0.5, 0.25, -1}}));
+  examples.push_back(
+      filtersynth::testing::max_eigenvalue(Matrix{{2, -1, 0.5}, {-1, 3, 0.25}, {0.5, 0.25, -1}}));
   for (const auto& ex : examples) {
     SCOPED_TRACE(ex.name);
     ASSERT_TRUE(ex.optimum.has_value());
     const SdpProblem p = ex.program->canonicalize();
     IpoptLogDetSolver::Options barrier_only;
     barrier_only.primal_dual_endgame = false;
-    const SdpResult with = IpoptLogDetSolver().solve(p), without = IpoptLogDetSolver(barrier_only).solve(p);
+    const SdpResult with = IpoptLogDetSolver().solve(p),
+                    without = IpoptLogDetSolver(barrier_only).solve(p);
     ASSERT_EQ(with.status, SolutionStatus::kSolved) << with.message;
     ASSERT_EQ(without.status, SolutionStatus::kSolved) << without.message;
     for (const SdpResult* r : {&with, &without}) {
@@ -121,7 +127,8 @@ TEST(IpoptLogDet, EndgameReachesTheClosedFormInFewerIterations) {
       EXPECT_LE(r->dual_bound, *ex.optimum + 1e-10 * std::abs(*ex.optimum));
     }
     bool ran = false;
-    for (const auto& rec : with.history) ran = ran || (rec.phase == 2 && rec.t == 0.0 && rec.inner_iterations > 0);
+    for (const auto& rec : with.history)
+      ran = ran || (rec.phase == 2 && rec.t == 0.0 && rec.inner_iterations > 0);
     EXPECT_TRUE(ran) << "no endgame record in the history";
     EXPECT_LT(with.iterations, without.iterations);
   }

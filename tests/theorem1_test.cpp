@@ -1,7 +1,7 @@
 // LMI (29) as built by build_theorem1, against the blocks written out by hand here from the
 // derivation in docs/theorem1.md (P2 in the (1,1) block), at random values of the variables.
-#include "filtersynth/theorem1/lmi29.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
+#include "filtersynth/theorem1/lmi29.hpp"
 
 #include <gmock/gmock.h>
 
@@ -41,12 +41,14 @@ TEST(Theorem1, Lmi29MatchesTheBlocksWrittenOut) {
   const double g = lay.value(t->gamma, x)(0, 0);
   const int n = 4, ng = 3, nh = 2, nd = 2;
   const Matrix PA = P2 * m.Abar - R1 * m.Cbar, PB = P2 * m.Bbar1 - R1 * m.Dbar1;
-  // Q = -1 gives Q_- = +-1; the sign does not matter in (29) (it enters through a Schur complement).
+  // Q = -1 gives Q_- = +-1; the sign does not matter in (29) (it enters through a Schur
+  // complement).
   const double qm = t->Qminus(0, 0);
   EXPECT_NEAR(std::abs(qm), 1.0, 1e-15);
   const int N = 2 * n + ng + nh + nd + 1 + 1;
   Matrix E = Matrix::Zero(N, N);
-  int o[8] = {0, n, 2 * n, 2 * n + ng, 2 * n + ng + nh, 2 * n + ng + nh + nd, 2 * n + ng + nh + nd + 1, N};
+  int o[8] = {
+      0, n, 2 * n, 2 * n + ng, 2 * n + ng + nh, 2 * n + ng + nh + nd, 2 * n + ng + nh + nd + 1, N};
   auto put = [&](int i, int j, const Matrix& B) {
     E.block(o[i], o[j], B.rows(), B.cols()) = B;
     if (i != j) E.block(o[j], o[i], B.cols(), B.rows()) = B.transpose();

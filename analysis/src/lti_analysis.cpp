@@ -17,10 +17,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void check_system(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D) {
   const auto n = A.rows();
-  if (A.cols() != n || B.rows() != n || C.cols() != n || D.rows() != C.rows() || D.cols() != B.cols()) {
-    throw std::invalid_argument("system (A, B, C, D): inconsistent sizes A " + std::to_string(A.rows()) + "x" +
-                                std::to_string(A.cols()) + ", B " + std::to_string(B.rows()) + "x" + std::to_string(B.cols()) +
-                                ", C " + std::to_string(C.rows()) + "x" + std::to_string(C.cols()) + ", D " +
+  if (A.cols() != n || B.rows() != n || C.cols() != n || D.rows() != C.rows() ||
+      D.cols() != B.cols()) {
+    throw std::invalid_argument("system (A, B, C, D): inconsistent sizes A " +
+                                std::to_string(A.rows()) + "x" + std::to_string(A.cols()) + ", B " +
+                                std::to_string(B.rows()) + "x" + std::to_string(B.cols()) + ", C " +
+                                std::to_string(C.rows()) + "x" + std::to_string(C.cols()) + ", D " +
                                 std::to_string(D.rows()) + "x" + std::to_string(D.cols()));
   }
   if (!A.allFinite() || !B.allFinite() || !C.allFinite() || !D.allFinite())
@@ -32,7 +34,9 @@ double sigma_max(const Eigen::MatrixXcd& G) {
   return Eigen::JacobiSVD<Eigen::MatrixXcd>(G).singularValues()(0);
 }
 
-Eigen::VectorXcd poles(const Matrix& A) { return Eigen::EigenSolver<Matrix>(A, false).eigenvalues(); }
+Eigen::VectorXcd poles(const Matrix& A) {
+  return Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
+}
 
 // Grid used as a guard: pole magnitudes and a log grid spanning them.
 std::vector<double> guard_frequencies(const Eigen::VectorXcd& lam, int per_decade) {
@@ -53,7 +57,8 @@ std::vector<double> guard_frequencies(const Eigen::VectorXcd& lam, int per_decad
 
 }  // namespace
 
-Eigen::MatrixXcd frequency_response(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D, double w) {
+Eigen::MatrixXcd frequency_response(const Matrix& A, const Matrix& B, const Matrix& C,
+                                    const Matrix& D, double w) {
   const auto n = A.rows();
   Eigen::MatrixXcd M = -A.cast<std::complex<double>>();
   M.diagonal().array() += std::complex<double>(0.0, w);
@@ -149,11 +154,12 @@ HinfNorm hinf_norm(const Matrix& A, const Matrix& B, const Matrix& C, const Matr
   return out;
 }
 
-DissipativityCheck check_dissipativity(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& Q,
-                                       const Matrix& S, const Matrix& Rm, const std::vector<double>& extra) {
+DissipativityCheck check_dissipativity(const Matrix& A, const Matrix& B, const Matrix& C,
+                                       const Matrix& Q, const Matrix& S, const Matrix& Rm,
+                                       const std::vector<double>& extra) {
   check_system(A, B, C, Matrix::Zero(C.rows(), B.cols()));
-  if (Q.rows() != C.rows() || Q.cols() != C.rows() || S.rows() != C.rows() || S.cols() != B.cols() ||
-      Rm.rows() != B.cols() || Rm.cols() != B.cols())
+  if (Q.rows() != C.rows() || Q.cols() != C.rows() || S.rows() != C.rows() ||
+      S.cols() != B.cols() || Rm.rows() != B.cols() || Rm.cols() != B.cols())
     throw std::invalid_argument("check_dissipativity: Q must be nz x nz, S nz x nd and R nd x nd");
   DissipativityCheck out;
   std::vector<double> ws = guard_frequencies(poles(A), 20);
@@ -165,7 +171,8 @@ DissipativityCheck check_dissipativity(const Matrix& A, const Matrix& B, const M
     const Eigen::MatrixXcd G = frequency_response(A, B, C, Matrix::Zero(C.rows(), B.cols()), w);
     Eigen::MatrixXcd Pi = G.adjoint() * Qc * G + G.adjoint() * Sc + Sc.adjoint() * G + Rc;
     Pi = 0.5 * (Pi + Pi.adjoint()).eval();
-    const double mn = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>(Pi, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    const double mn = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>(Pi, Eigen::EigenvaluesOnly)
+                          .eigenvalues()(0);
     if (mn < out.min_eigenvalue) out.min_eigenvalue = mn, out.at_frequency = w;
   }
   out.frequencies = int(ws.size());
@@ -183,17 +190,19 @@ double guaranteed_cost(const Matrix& A, const Matrix& C2, const Vector& x0) {
   const Matrix I = Matrix::Identity(n, n);
   Matrix K(n * n, n * n);
   for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) K.block(i * n, j * n, n, n) = I(i, j) * A.transpose() + A(j, i) * I;
+    for (Eigen::Index j = 0; j < n; ++j)
+      K.block(i * n, j * n, n, n) = I(i, j) * A.transpose() + A(j, i) * I;
   const Matrix Q = C2.transpose() * C2;
   const Vector w = K.partialPivLu().solve(-Eigen::Map<const Vector>(Q.data(), n * n));
   const Eigen::Map<const Matrix> W(w.data(), n, n);
   return x0.dot(W * x0);
 }
 
-double lipschitz_ratio(const std::function<Vector(const Vector&)>& f, const Matrix& U, const Vector& lower,
-                       const Vector& upper, int samples, unsigned seed) {
+double lipschitz_ratio(const std::function<Vector(const Vector&)>& f, const Matrix& U,
+                       const Vector& lower, const Vector& upper, int samples, unsigned seed) {
   if (lower.size() != upper.size() || U.cols() != lower.size())
-    throw std::invalid_argument("lipschitz_ratio: the box and U must have as many entries/columns as x");
+    throw std::invalid_argument(
+        "lipschitz_ratio: the box and U must have as many entries/columns as x");
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   auto draw = [&] {

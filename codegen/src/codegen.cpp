@@ -2,9 +2,9 @@
 
 #include "filtersynth/filters/adft_filter.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cctype>
 #include <initializer_list>
 #include <set>
 #include <sstream>
@@ -16,23 +16,46 @@ namespace {
 using Eigen::MatrixXd;
 
 const std::set<std::string>& cpp_keywords() {
-  static const std::set<std::string> k = {
-      "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case", "catch", "char",
-      "char8_t", "char16_t", "char32_t", "class", "compl", "concept", "const", "consteval", "constexpr", "constinit",
-      "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype", "default", "delete", "do", "double",
-      "dynamic_cast", "else", "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if",
-      "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or",
-      "or_eq", "private", "protected", "public", "register", "reinterpret_cast", "requires", "return", "short", "signed",
-      "sizeof", "static", "static_assert", "static_cast", "struct", "switch", "template", "this", "thread_local", "throw",
-      "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using", "virtual", "void", "volatile",
-      "wchar_t", "while", "xor", "xor_eq", "std", "Scalar"};
+  static const std::set<std::string> k = {"alignas",       "alignof",     "and",
+                                          "and_eq",        "asm",         "auto",
+                                          "bitand",        "bitor",       "bool",
+                                          "break",         "case",        "catch",
+                                          "char",          "char8_t",     "char16_t",
+                                          "char32_t",      "class",       "compl",
+                                          "concept",       "const",       "consteval",
+                                          "constexpr",     "constinit",   "const_cast",
+                                          "continue",      "co_await",    "co_return",
+                                          "co_yield",      "decltype",    "default",
+                                          "delete",        "do",          "double",
+                                          "dynamic_cast",  "else",        "enum",
+                                          "explicit",      "export",      "extern",
+                                          "false",         "float",       "for",
+                                          "friend",        "goto",        "if",
+                                          "inline",        "int",         "long",
+                                          "mutable",       "namespace",   "new",
+                                          "noexcept",      "not",         "not_eq",
+                                          "nullptr",       "operator",    "or",
+                                          "or_eq",         "private",     "protected",
+                                          "public",        "register",    "reinterpret_cast",
+                                          "requires",      "return",      "short",
+                                          "signed",        "sizeof",      "static",
+                                          "static_assert", "static_cast", "struct",
+                                          "switch",        "template",    "this",
+                                          "thread_local",  "throw",       "true",
+                                          "try",           "typedef",     "typeid",
+                                          "typename",      "union",       "unsigned",
+                                          "using",         "virtual",     "void",
+                                          "volatile",      "wchar_t",     "while",
+                                          "xor",           "xor_eq",      "std",
+                                          "Scalar"};
   return k;
 }
 
 using synthesis::cpp_scalar_literal;
 
 // A row-major constant array, one matrix row per line.
-void emit_array(std::ostream& o, const std::string& doc, const std::string& name, const MatrixXd& M, const std::string& size) {
+void emit_array(std::ostream& o, const std::string& doc, const std::string& name, const MatrixXd& M,
+                const std::string& size) {
   o << "  /// " << doc << "\n";
   o << "  static constexpr std::array<Scalar, " << size << "> " << name << "{{";
   if (M.size() == 0) {
@@ -52,7 +75,7 @@ void emit_array(std::ostream& o, const std::string& doc, const std::string& name
 // One nonlinear term of u = [y; g(x^); h(x^)] that can change the state: its column of G (or H)
 // is not zero and its expression is not identically 0.
 struct Term {
-  std::string name;  // "g3", "h1"
+  std::string name;     // "g3", "h1"
   Eigen::Index column;  // in the full Gc = [Lbar, Gbar, -Lbar H]
   std::string code;
 };
@@ -61,10 +84,12 @@ std::vector<Term> active_terms(const CodegenInput& in) {
   const synthesis::Plant& p = in.plant;
   const int nx = p.nx();
   std::vector<Term> terms;
-  auto scan = [&](const std::vector<std::string>& texts, const MatrixXd& Map, char which, Eigen::Index offset) {
+  auto scan = [&](const std::vector<std::string>& texts, const MatrixXd& Map, char which,
+                  Eigen::Index offset) {
     if (Eigen::Index(texts.size()) != Map.cols())
-      throw std::invalid_argument(std::string("codegen: nonlinearity '") + which + "' has " + std::to_string(texts.size()) +
-                                  " expressions, " + std::to_string(Map.cols()) + " expected (the columns of " +
+      throw std::invalid_argument(std::string("codegen: nonlinearity '") + which + "' has " +
+                                  std::to_string(texts.size()) + " expressions, " +
+                                  std::to_string(Map.cols()) + " expected (the columns of " +
                                   (which == 'g' ? "G" : "H") + ")");
     for (size_t j = 0; j < texts.size(); ++j) {
       const std::string name = std::string(1, which) + std::to_string(j + 1);
@@ -74,7 +99,8 @@ std::vector<Term> active_terms(const CodegenInput& in) {
       } catch (const std::invalid_argument& err) {
         throw std::invalid_argument("codegen: nonlinearity " + name + ": " + err.what());
       }
-      if (e.constant && !std::isfinite(e.value)) throw std::invalid_argument("codegen: nonlinearity " + name + " is not finite");
+      if (e.constant && !std::isfinite(e.value))
+        throw std::invalid_argument("codegen: nonlinearity " + name + " is not finite");
       const bool column_zero = Map.col(Eigen::Index(j)).cwiseAbs().maxCoeff() == 0.0;
       if (column_zero || (e.constant && e.value == 0.0)) continue;
       terms.push_back({name, offset + Eigen::Index(j), e.code});
@@ -85,17 +111,21 @@ std::vector<Term> active_terms(const CodegenInput& in) {
   return terms;
 }
 
-// The columns of a matrix over u = [y; g; h] that the generated class keeps: y, then the active terms.
+// The columns of a matrix over u = [y; g; h] that the generated class keeps: y, then the active
+// terms.
 MatrixXd keep_columns(const MatrixXd& full, int p, const std::vector<Term>& terms) {
   MatrixXd out(full.rows(), p + Eigen::Index(terms.size()));
   out.leftCols(p) = full.leftCols(p);
-  for (size_t k = 0; k < terms.size(); ++k) out.col(p + Eigen::Index(k)) = full.col(terms[k].column);
+  for (size_t k = 0; k < terms.size(); ++k)
+    out.col(p + Eigen::Index(k)) = full.col(terms[k].column);
   return out;
 }
 
 void check_name(const std::string& name, const std::string& what) {
   if (!is_cpp_identifier(name))
-    throw std::invalid_argument("codegen: " + what + " '" + name + "' is not a C++ identifier (letters, digits, '_', not starting with a digit, not a keyword or reserved)");
+    throw std::invalid_argument("codegen: " + what + " '" + name +
+                                "' is not a C++ identifier (letters, digits, '_', not starting "
+                                "with a digit, not a keyword or reserved)");
 }
 
 std::vector<std::string> split_namespace(const std::string& ns) {
@@ -295,7 +325,8 @@ const char* kPrivate = R"(
 )";
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (size_t i = s.find(from); i != std::string::npos; i = s.find(from, i + to.size())) s.replace(i, from.size(), to);
+  for (size_t i = s.find(from); i != std::string::npos; i = s.find(from, i + to.size()))
+    s.replace(i, from.size(), to);
   return s;
 }
 
@@ -307,7 +338,8 @@ bool is_cpp_identifier(const std::string& name) {
   for (char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
   if (name.find("__") != std::string::npos) return false;
-  if (name[0] == '_' && name.size() > 1 && std::isupper(static_cast<unsigned char>(name[1]))) return false;
+  if (name[0] == '_' && name.size() > 1 && std::isupper(static_cast<unsigned char>(name[1])))
+    return false;
   return cpp_keywords().count(name) == 0;
 }
 
@@ -315,7 +347,8 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   check_name(opt.class_name, "class name");
   const std::vector<std::string> ns = split_namespace(opt.name_space);
   if (!(opt.nominal_dt > 0.0) || !std::isfinite(opt.nominal_dt))
-    throw std::invalid_argument("codegen: the nominal step must be a finite number > 0 s, found " + std::to_string(opt.nominal_dt));
+    throw std::invalid_argument("codegen: the nominal step must be a finite number > 0 s, found " +
+                                std::to_string(opt.nominal_dt));
   const synthesis::Plant& p = in.plant;
   try {
     p.validate();
@@ -324,9 +357,10 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   }
   const int nx = p.nx(), nw = p.nw(), nf = p.nf(), N = p.n_aug(), ny = p.p();
   if (in.state_scale.size() && in.state_scale.size() != N)
-    throw std::invalid_argument("codegen: units must have " + std::to_string(N) + " state entries, found " +
-                                std::to_string(in.state_scale.size()));
-  if (in.state_scale.size() && (!(in.state_scale.array() > 0.0).all() || !in.state_scale.allFinite()))
+    throw std::invalid_argument("codegen: units must have " + std::to_string(N) +
+                                " state entries, found " + std::to_string(in.state_scale.size()));
+  if (in.state_scale.size() &&
+      (!(in.state_scale.array() > 0.0).all() || !in.state_scale.allFinite()))
     throw std::invalid_argument("codegen: units must be finite and > 0");
   AdftContinuous cont;
   try {
@@ -340,7 +374,8 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   const synthesis::AugmentedSystem sys = synthesis::augment(p);
   MatrixXd Hu = MatrixXd::Zero(ny, m);  // y^ = Cbar s + Hu u: the active h terms through H
   for (size_t k = 0; k < terms.size(); ++k)
-    if (terms[k].name[0] == 'h') Hu.col(ny + Eigen::Index(k)) = p.H.col(terms[k].column - ny - p.G.cols());
+    if (terms[k].name[0] == 'h')
+      Hu.col(ny + Eigen::Index(k)) = p.H.col(terms[k].column - ny - p.G.cols());
 
   // Accessor names: the blocks always under their generic names, plus the problem's labels.
   const synthesis::StateLabels& lb = in.labels;
@@ -350,38 +385,88 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
     const std::vector<std::string>* entries;
     const char* what;
   };
-  std::vector<Block> blocks = {{lb.state_block, 0, nx, &lb.state, "plant state x^"},
-                               {lb.disturbance_block, nx, nw, &lb.disturbance, "disturbance (sensor error) estimate w^"},
-                               {lb.fault_block, nx + nw, nf, &lb.fault, "fault estimate wf^"}};
+  std::vector<Block> blocks = {
+      {lb.state_block, 0, nx, &lb.state, "plant state x^"},
+      {lb.disturbance_block, nx, nw, &lb.disturbance, "disturbance (sensor error) estimate w^"},
+      {lb.fault_block, nx + nw, nf, &lb.fault, "fault estimate wf^"}};
   const synthesis::StateLabels defaults;
-  const std::vector<std::string> generic = {defaults.state_block, defaults.disturbance_block, defaults.fault_block};
-  std::set<std::string> used = {"reset", "step", "state", "predicted_output", "residual", "rejected_steps", "discretisation_dt",
-                                "power", "multiply", "discretise", "nonlinear_terms", "internal_delta", "internal_gamma", "flush", "work_type", "Work", "kSinglePrecision", "kTiny", "x_", "z_", "carry_", "dz", "sum", "delta_z_", "gamma_z_", "dt_",
-                                "rejected_steps_", "x_stale_", "x", "s", "u", "v", "z", "y", "dt", "out", "r", opt.class_name};
+  const std::vector<std::string> generic = {defaults.state_block, defaults.disturbance_block,
+                                            defaults.fault_block};
+  std::set<std::string> used = {"reset",
+                                "step",
+                                "state",
+                                "predicted_output",
+                                "residual",
+                                "rejected_steps",
+                                "discretisation_dt",
+                                "power",
+                                "multiply",
+                                "discretise",
+                                "nonlinear_terms",
+                                "internal_delta",
+                                "internal_gamma",
+                                "flush",
+                                "work_type",
+                                "Work",
+                                "kSinglePrecision",
+                                "kTiny",
+                                "x_",
+                                "z_",
+                                "carry_",
+                                "dz",
+                                "sum",
+                                "delta_z_",
+                                "gamma_z_",
+                                "dt_",
+                                "rejected_steps_",
+                                "x_stale_",
+                                "x",
+                                "s",
+                                "u",
+                                "v",
+                                "z",
+                                "y",
+                                "dt",
+                                "out",
+                                "r",
+                                opt.class_name};
   for (const auto& g : generic) used.insert(g);
   auto claim = [&](const std::string& name, const std::string& what) {
     check_name(name, what);
-    if (name.rfind('k', 0) == 0 && name.size() > 1 && std::isupper(static_cast<unsigned char>(name[1])))
-      throw std::invalid_argument("codegen: " + what + " '" + name + "' looks like a class constant (kName); choose another");
-    if (!used.insert(name).second) throw std::invalid_argument("codegen: " + what + " '" + name + "' is used twice or clashes with the class API");
+    if (name.rfind('k', 0) == 0 && name.size() > 1 &&
+        std::isupper(static_cast<unsigned char>(name[1])))
+      throw std::invalid_argument("codegen: " + what + " '" + name +
+                                  "' looks like a class constant (kName); choose another");
+    if (!used.insert(name).second)
+      throw std::invalid_argument("codegen: " + what + " '" + name +
+                                  "' is used twice or clashes with the class API");
   };
   for (size_t b = 0; b < blocks.size(); ++b) {
-    if (blocks[b].name != generic[b]) claim(blocks[b].name, std::string("label of the ") + blocks[b].what);
+    if (blocks[b].name != generic[b])
+      claim(blocks[b].name, std::string("label of the ") + blocks[b].what);
     if (!blocks[b].entries->empty() && int(blocks[b].entries->size()) != blocks[b].size)
-      throw std::invalid_argument("codegen: labels of the " + std::string(blocks[b].what) + ": " + std::to_string(blocks[b].size) +
-                                  " names expected, found " + std::to_string(blocks[b].entries->size()));
-    for (const auto& e : *blocks[b].entries) claim(e, std::string("label in the ") + blocks[b].what);
+      throw std::invalid_argument("codegen: labels of the " + std::string(blocks[b].what) + ": " +
+                                  std::to_string(blocks[b].size) + " names expected, found " +
+                                  std::to_string(blocks[b].entries->size()));
+    for (const auto& e : *blocks[b].entries)
+      claim(e, std::string("label in the ") + blocks[b].what);
   }
 
   double largest = 0.0;
-  for (const MatrixXd* M : std::initializer_list<const MatrixXd*>{&in.Lbar, &cont.M, &cont.Gc, &disc.Phi, &disc.Gamma}) largest = std::max(largest, M->cwiseAbs().maxCoeff());
+  for (const MatrixXd* M :
+       std::initializer_list<const MatrixXd*>{&in.Lbar, &cont.M, &cont.Gc, &disc.Phi, &disc.Gamma})
+    largest = std::max(largest, M->cwiseAbs().maxCoeff());
 
   std::ostringstream o;
-  o << "// " << opt.class_name << ".hpp: an anti-disturbance fault-tolerant filter (eq. (21) of Cao, Guo & Chen) generated by\n"
-    << "// filtersynth " << opt.generator_version << " (`filtersynth codegen`). Do not edit: regenerate from the result JSON.\n//\n";
+  o << "// " << opt.class_name
+    << ".hpp: an anti-disturbance fault-tolerant filter (eq. (21) of Cao, Guo & Chen) generated "
+       "by\n"
+    << "// filtersynth " << opt.generator_version
+    << " (`filtersynth codegen`). Do not edit: regenerate from the result JSON.\n//\n";
   for (const auto& line : in.provenance) o << "// " << line << "\n";
-  o << "//\n// Dimensions: " << nx << " plant states, " << nw << " disturbance states, " << nf << " fault state" << (nf == 1 ? "" : "s") << ", " << ny
-    << " outputs; " << terms.size() << " nonlinear terms";
+  o << "//\n// Dimensions: " << nx << " plant states, " << nw << " disturbance states, " << nf
+    << " fault state" << (nf == 1 ? "" : "s") << ", " << ny << " outputs; " << terms.size()
+    << " nonlinear terms";
   if (!terms.empty()) {
     o << " (";
     for (size_t k = 0; k < terms.size(); ++k) o << (k ? ", " : "") << terms[k].name;
@@ -389,47 +474,68 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   }
   char dt_text[40];
   std::snprintf(dt_text, sizeof dt_text, "%.17g", opt.nominal_dt);
-  o << ".\n// Nominal step " << dt_text << " s (Phi, Gamma precomputed; another dt recomputes them).\n";
+  o << ".\n// Nominal step " << dt_text
+    << " s (Phi, Gamma precomputed; another dt recomputes them).\n";
   o << "// Self-contained: no heap allocation, no exceptions, no RTTI, no I/O; C++17.\n";
   o << "#pragma once\n\n#include <array>\n#include <cmath>\n#include <cstddef>\n\n";
   for (const auto& part : ns) o << "namespace " << part << " {\n";
   if (!ns.empty()) o << "\n";
   o << "/// The filter (21): with s = [x^; w^; wf^] and u = [y; g(x^); h(x^)],\n"
-    << "///   s' = M s + Gc u,   M = Abar - Lbar Cbar,   Gc = [Lbar, Gbar, -Lbar H],   Lbar = P2^-1 R1 (Theorem 1).\n"
-    << "/// Integration rule (the runtime filtersynth::filters::AdftFilter's): over each step y and the\n"
-    << "/// nonlinear terms are held and the linear part is exact, s_{k+1} = Phi s_k + Gamma u_k with\n"
-    << "/// [Phi Gamma; 0 I] = exp([M Gc; 0 0] dt) (exponential Euler), run as s + (Phi - I) s + Gamma u so\n"
+    << "///   s' = M s + Gc u,   M = Abar - Lbar Cbar,   Gc = [Lbar, Gbar, -Lbar H],   Lbar = "
+       "P2^-1 R1 (Theorem 1).\n"
+    << "/// Integration rule (the runtime filtersynth::filters::AdftFilter's): over each step y "
+       "and the\n"
+    << "/// nonlinear terms are held and the linear part is exact, s_{k+1} = Phi s_k + Gamma u_k "
+       "with\n"
+    << "/// [Phi Gamma; 0 I] = exp([M Gc; 0 0] dt) (exponential Euler), run as s + (Phi - I) s + "
+       "Gamma u so\n"
     << "/// that slow poles survive single precision. u keeps only the terms that can\n"
     << "/// change s (a nonzero column of G or H and an expression not identically zero).\n"
-    << "/// Scalar = float runs the same rule in single precision (docs/codegen.md gives the measured error).\n"
-    << "/// Internally it runs in z = s / kStateScale (powers of two: exact in double, and no subnormal\n"
+    << "/// Scalar = float runs the same rule in single precision (docs/codegen.md gives the "
+       "measured error).\n"
+    << "/// Internally it runs in z = s / kStateScale (powers of two: exact in double, and no "
+       "subnormal\n"
     << "/// float arithmetic on small states). An instance is not thread-safe; it holds\n"
-    << "/// kStates * (kStates + kInputs + 2) + 1 Scalars and uses about 7 kStates^2 on the stack when dt changes.\n"
+    << "/// kStates * (kStates + kInputs + 2) + 1 Scalars and uses about 7 kStates^2 on the stack "
+       "when dt changes.\n"
     << "template <typename Scalar = double>\n"
     << "class " << opt.class_name << " {\n public:\n";
   if (largest > 3.0e38)
-    o << "  static_assert(sizeof(Scalar) >= sizeof(double), \"a constant of this filter exceeds the float range\");\n";
-  o << "  /// Size of the filter state [x^; w^; wf^].\n  static constexpr std::size_t kStates = " << N << ";\n"
+    o << "  static_assert(sizeof(Scalar) >= sizeof(double), \"a constant of this filter exceeds "
+         "the float range\");\n";
+  o << "  /// Size of the filter state [x^; w^; wf^].\n  static constexpr std::size_t kStates = "
+    << N << ";\n"
     << "  /// Size of the measurement y.\n  static constexpr std::size_t kOutputs = " << ny << ";\n"
-    << "  /// Sizes of the blocks x^, w^, wf^.\n  static constexpr std::size_t kPlantStates = " << nx
-    << ", kDisturbances = " << nw << ", kFaults = " << nf << ";\n"
-    << "  /// Size of u = [y; active nonlinear terms].\n  static constexpr std::size_t kInputs = " << m << ";\n"
-    << "  /// The step Phi and Gamma below belong to, s.\n  static constexpr Scalar kNominalDt = " << cpp_scalar_literal(opt.nominal_dt) << ";\n";
-  emit_array(o, "Lbar = [L; K1; K2] = P2^-1 R1 (Theorem 1), kStates x kOutputs, row-major.", "kLbar", in.Lbar, "kStates * kOutputs");
-  emit_array(o, "M = Abar - Lbar Cbar (1/s), kStates x kStates.", "kM", cont.M, "kStates * kStates");
-  emit_array(o, "Gc: the columns of [Lbar, Gbar, -Lbar H] for u, kStates x kInputs.", "kGc", keep_columns(cont.Gc, ny, terms),
-             "kStates * kInputs");
+    << "  /// Sizes of the blocks x^, w^, wf^.\n  static constexpr std::size_t kPlantStates = "
+    << nx << ", kDisturbances = " << nw << ", kFaults = " << nf << ";\n"
+    << "  /// Size of u = [y; active nonlinear terms].\n  static constexpr std::size_t kInputs = "
+    << m << ";\n"
+    << "  /// The step Phi and Gamma below belong to, s.\n  static constexpr Scalar kNominalDt = "
+    << cpp_scalar_literal(opt.nominal_dt) << ";\n";
+  emit_array(o, "Lbar = [L; K1; K2] = P2^-1 R1 (Theorem 1), kStates x kOutputs, row-major.",
+             "kLbar", in.Lbar, "kStates * kOutputs");
+  emit_array(o, "M = Abar - Lbar Cbar (1/s), kStates x kStates.", "kM", cont.M,
+             "kStates * kStates");
+  emit_array(o, "Gc: the columns of [Lbar, Gbar, -Lbar H] for u, kStates x kInputs.", "kGc",
+             keep_columns(cont.Gc, ny, terms), "kStates * kInputs");
   emit_array(o, "Cbar = [C, D, Df], kOutputs x kStates.", "kCbar", sys.Cbar, "kOutputs * kStates");
-  emit_array(o, "y^ = Cbar s + Hu u: the columns of H for u, kOutputs x kInputs.", "kHu", Hu, "kOutputs * kInputs");
-  emit_array(o, "Phi - I with Phi = exp(M kNominalDt), kStates x kStates (the delta form: see discretise()).",
-             "kPhiMinusIdentity", disc.Phi - MatrixXd::Identity(N, N), "kStates * kStates");
-  emit_array(o, "Gamma = (int_0^kNominalDt exp(M t) dt) Gc, kStates x kInputs.", "kGamma", keep_columns(disc.Gamma, ny, terms),
-             "kStates * kInputs");
-  auto power_of_two = [](double scale) { return std::ldexp(1.0, std::max(-60, std::min(60, int(std::lround(std::log2(scale)))))); };
+  emit_array(o, "y^ = Cbar s + Hu u: the columns of H for u, kOutputs x kInputs.", "kHu", Hu,
+             "kOutputs * kInputs");
+  emit_array(
+      o,
+      "Phi - I with Phi = exp(M kNominalDt), kStates x kStates (the delta form: see discretise()).",
+      "kPhiMinusIdentity", disc.Phi - MatrixXd::Identity(N, N), "kStates * kStates");
+  emit_array(o, "Gamma = (int_0^kNominalDt exp(M t) dt) Gc, kStates x kInputs.", "kGamma",
+             keep_columns(disc.Gamma, ny, terms), "kStates * kInputs");
+  auto power_of_two = [](double scale) {
+    return std::ldexp(1.0, std::max(-60, std::min(60, int(std::lround(std::log2(scale))))));
+  };
   MatrixXd Ss(N, 1);
-  for (int i = 0; i < N; ++i) Ss(i, 0) = in.state_scale.size() ? power_of_two(in.state_scale[i]) : 1.0;
-  emit_array(o, "Powers of two nearest the problem's state units: the class runs in z = s / kStateScale.", "kStateScale",
-             Ss.transpose(), "kStates");
+  for (int i = 0; i < N; ++i)
+    Ss(i, 0) = in.state_scale.size() ? power_of_two(in.state_scale[i]) : 1.0;
+  emit_array(
+      o, "Powers of two nearest the problem's state units: the class runs in z = s / kStateScale.",
+      "kStateScale", Ss.transpose(), "kStates");
   emit_array(o, "1 / kStateScale.", "kInverseStateScale", Ss.cwiseInverse().transpose(), "kStates");
   // dz = (Phi_z - I) z + Gamma_z v, then z <- z + dz with the rounding error of that addition
   // carried into the next step (compensated summation: the per-step change of a slow state is far
@@ -438,29 +544,35 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   // in the same order either way.
   std::ostringstream update;
   if (N * (N + m) <= 2048) {
-    update << "    // dz = carry + (Phi_z - I) z + Gamma_z v, unrolled.\n    std::array<Scalar, kStates> dz;\n";
+    update << "    // dz = carry + (Phi_z - I) z + Gamma_z v, unrolled.\n    std::array<Scalar, "
+              "kStates> dz;\n";
     for (int i = 0; i < N; ++i) {
       update << "    dz[" << i << "] = carry_[" << i << "]";
       int count = 1;
       auto term = [&](const char* coefficient, int index, const char* vector, int k) {
-        update << (count++ % 4 == 0 ? "\n            + " : " + ") << coefficient << "[" << index << "] * " << vector << "[" << k << "]";
+        update << (count++ % 4 == 0 ? "\n            + " : " + ") << coefficient << "[" << index
+               << "] * " << vector << "[" << k << "]";
       };
       for (int j = 0; j < N; ++j) term("delta_z_", j * N + i, "z_", j);
       for (int j = 0; j < m; ++j) term("gamma_z_", j * N + i, "v", j);
       update << ";\n";
     }
   } else {
-    update << "    // dz = carry + (Phi_z - I) z + Gamma_z v, column by column (contiguous inner loops).\n"
+    update << "    // dz = carry + (Phi_z - I) z + Gamma_z v, column by column (contiguous inner "
+              "loops).\n"
            << "    std::array<Scalar, kStates> dz = carry_;\n"
            << "    for (std::size_t j = 0; j < kStates; ++j)\n"
-           << "      for (std::size_t i = 0; i < kStates; ++i) dz[i] += delta_z_[j * kStates + i] * z_[j];\n"
+           << "      for (std::size_t i = 0; i < kStates; ++i) dz[i] += delta_z_[j * kStates + i] "
+              "* z_[j];\n"
            << "    for (std::size_t j = 0; j < kInputs; ++j)\n"
-           << "      for (std::size_t i = 0; i < kStates; ++i) dz[i] += gamma_z_[j * kStates + i] * v[j];\n";
+           << "      for (std::size_t i = 0; i < kStates; ++i) dz[i] += gamma_z_[j * kStates + i] "
+              "* v[j];\n";
   }
   update << "    for (std::size_t i = 0; i < kStates; ++i) {  // z += dz, compensated (Kahan)\n"
          << "      Scalar sum = z_[i] + dz[i];\n"
          << "      carry_[i] = dz[i] - (sum - z_[i]);\n"
-         << "      if (kSinglePrecision && (sum < Scalar(0) ? -sum : sum) < kTiny) sum = carry_[i] = Scalar(0);\n"
+         << "      if (kSinglePrecision && (sum < Scalar(0) ? -sum : sum) < kTiny) sum = carry_[i] "
+            "= Scalar(0);\n"
          << "      z_[i] = sum;\n"
          << "    }\n";
   o << replace_all(replace_all(kBody, "@CLASS@", opt.class_name), "@UPDATE@", update.str());
@@ -471,27 +583,33 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
     for (const auto& name : names) {
       if (name != generic[b]) {
         o << "  /// Same as " << generic[b] << "(), under the problem file's label.\n"
-          << "  std::array<Scalar, " << bl.size << "> " << name << "() const noexcept { return " << generic[b] << "(); }\n";
+          << "  std::array<Scalar, " << bl.size << "> " << name << "() const noexcept { return "
+          << generic[b] << "(); }\n";
         continue;
       }
       o << "\n  /// The " << bl.what;
       if (bl.size == 0) {
-        o << " (empty: this plant has none).\n  std::array<Scalar, 0> " << name << "() const noexcept { return {}; }\n";
+        o << " (empty: this plant has none).\n  std::array<Scalar, 0> " << name
+          << "() const noexcept { return {}; }\n";
         continue;
       }
       o << " (state entries " << bl.offset << ".." << bl.offset + bl.size - 1 << ").\n"
         << "  std::array<Scalar, " << bl.size << "> " << name << "() const noexcept {\n"
         << "    std::array<Scalar, " << bl.size << "> out{};\n"
-        << "    for (std::size_t i = 0; i < out.size(); ++i) out[i] = state()[" << bl.offset << " + i];\n"
+        << "    for (std::size_t i = 0; i < out.size(); ++i) out[i] = state()[" << bl.offset
+        << " + i];\n"
         << "    return out;\n  }\n";
     }
     for (size_t i = 0; i < bl.entries->size(); ++i)
       o << "  /// State entry " << bl.offset + int(i) << " (" << bl.what << ").\n"
-        << "  Scalar " << (*bl.entries)[i] << "() const noexcept { return state()[" << bl.offset + int(i) << "]; }\n";
+        << "  Scalar " << (*bl.entries)[i] << "() const noexcept { return state()["
+        << bl.offset + int(i) << "]; }\n";
   }
   o << kPrivate;
-  o << "\n  // u[kOutputs..] = the active nonlinear terms at x^ = the first kPlantStates entries of z * kStateScale.\n"
-    << "  static void nonlinear_terms(const std::array<Scalar, kStates>& z, std::array<Scalar, kInputs>& u) noexcept {\n";
+  o << "\n  // u[kOutputs..] = the active nonlinear terms at x^ = the first kPlantStates entries "
+       "of z * kStateScale.\n"
+    << "  static void nonlinear_terms(const std::array<Scalar, kStates>& z, std::array<Scalar, "
+       "kInputs>& u) noexcept {\n";
   if (terms.empty()) {
     o << "    static_cast<void>(z);\n    static_cast<void>(u);\n";
   } else {
@@ -503,7 +621,8 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   }
   o << "  }\n\n"
     << "  std::array<Scalar, kStates> z_{};  // s / kStateScale\n"
-    << "  std::array<Scalar, kStates> carry_{};  // rounding error of the last z update (compensated summation)\n"
+    << "  std::array<Scalar, kStates> carry_{};  // rounding error of the last z update "
+       "(compensated summation)\n"
     << "  mutable std::array<Scalar, kStates> x_{};  // s, physical units, valid unless x_stale_\n"
     << "  mutable bool x_stale_ = false;\n"
     << "  std::array<Scalar, kStates * kStates> delta_z_ = internal_delta(kPhiMinusIdentity);\n"

@@ -36,7 +36,9 @@ std::vector<Row> read_measurements(const std::string& path) {
   std::ifstream in(path);
   if (!in) fail(path + ": cannot open");
   std::string line;
-  if (!std::getline(in, line)) fail(path + ": empty file (a header line and rows t, y_1..y_" + std::to_string(Filter::kOutputs) + " expected)");
+  if (!std::getline(in, line))
+    fail(path + ": empty file (a header line and rows t, y_1..y_" +
+         std::to_string(Filter::kOutputs) + " expected)");
   std::vector<Row> rows;
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
@@ -46,12 +48,13 @@ std::vector<Row> read_measurements(const std::string& path) {
     while (std::getline(ss, cell, ',') && v.size() < 1 + Filter::kOutputs) {
       char* end = nullptr;
       const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || *end != '\0') fail(path + ":" + std::to_string(number) + ": '" + cell + "' is not a number");
+      if (end == cell.c_str() || *end != '\0')
+        fail(path + ":" + std::to_string(number) + ": '" + cell + "' is not a number");
       v.push_back(x);
     }
     if (v.size() < 1 + Filter::kOutputs)
-      fail(path + ":" + std::to_string(number) + ": " + std::to_string(1 + Filter::kOutputs) + " columns (t, y) expected, found " +
-           std::to_string(v.size()));
+      fail(path + ":" + std::to_string(number) + ": " + std::to_string(1 + Filter::kOutputs) +
+           " columns (t, y) expected, found " + std::to_string(v.size()));
     Row r{v[0], {}};
     for (std::size_t i = 0; i < Filter::kOutputs; ++i) r.y[i] = v[1 + i];
     if (!rows.empty() && !(r.t > rows.back().t))
@@ -102,10 +105,14 @@ int main(int argc, char** argv) {
     }
   }
   const double deg = 180.0 / 3.14159265358979323846;
-  std::printf("%zu steps, %zu rejected, t = %.3f s\n", rows.size(), filter.rejected_steps(), rows.back().t);
-  std::printf("misalignment (deg): phi_N %.6f  phi_E %.6f  phi_D %.6f\n", filter.phi_N() * deg, filter.phi_E() * deg, filter.phi_D() * deg);
-  std::printf("gyro drift estimates (deg/h): %.4f %.4f %.4f\n", filter.eps_N() * deg * 3600, filter.eps_E() * deg * 3600, filter.eps_D() * deg * 3600);
-  std::printf("accelerometer bias estimates (ug): %.1f %.1f\n", filter.nabla_N() / 9.80665e-6, filter.nabla_E() / 9.80665e-6);
+  std::printf("%zu steps, %zu rejected, t = %.3f s\n", rows.size(), filter.rejected_steps(),
+              rows.back().t);
+  std::printf("misalignment (deg): phi_N %.6f  phi_E %.6f  phi_D %.6f\n", filter.phi_N() * deg,
+              filter.phi_E() * deg, filter.phi_D() * deg);
+  std::printf("gyro drift estimates (deg/h): %.4f %.4f %.4f\n", filter.eps_N() * deg * 3600,
+              filter.eps_E() * deg * 3600, filter.eps_D() * deg * 3600);
+  std::printf("accelerometer bias estimates (ug): %.1f %.1f\n", filter.nabla_N() / 9.80665e-6,
+              filter.nabla_E() / 9.80665e-6);
   std::printf("fault estimate, down gyro (deg/h): %.4f\n", filter.fault_eps_D() * deg * 3600);
   return 0;
 }

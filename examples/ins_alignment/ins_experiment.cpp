@@ -62,16 +62,20 @@ filters::UkfModel paper_ukf_model(const models::InsModelConfig& cfg) {
   };
   const double ug = 1e-6 * c.gravity;
   Eigen::VectorXd p0(8), q(8);
-  p0 << std::pow(1 * kDeg, 2), std::pow(1 * kDeg, 2), std::pow(10 * kDeg, 2), std::pow(0.2 * kDegPerHour, 2),
-      std::pow(0.2 * kDegPerHour, 2), std::pow(0.2 * kDegPerHour, 2), std::pow(200 * ug, 2), std::pow(200 * ug, 2);
-  q << std::pow(0.1 * kDegPerHour, 2), std::pow(0.1 * kDegPerHour, 2), std::pow(0.1 * kDegPerHour, 2), 0, 0, 0, 0, 0;
+  p0 << std::pow(1 * kDeg, 2), std::pow(1 * kDeg, 2), std::pow(10 * kDeg, 2),
+      std::pow(0.2 * kDegPerHour, 2), std::pow(0.2 * kDegPerHour, 2),
+      std::pow(0.2 * kDegPerHour, 2), std::pow(200 * ug, 2), std::pow(200 * ug, 2);
+  q << std::pow(0.1 * kDegPerHour, 2), std::pow(0.1 * kDegPerHour, 2),
+      std::pow(0.1 * kDegPerHour, 2), 0, 0, 0, 0, 0;
   m.P0 = p0.asDiagonal();
   m.Q = q.asDiagonal();
-  m.R = Eigen::Vector3d(std::pow(50 * ug, 2), std::pow(50 * ug, 2), std::pow(0.05 * kDegPerHour, 2)).asDiagonal();
+  m.R = Eigen::Vector3d(std::pow(50 * ug, 2), std::pow(50 * ug, 2), std::pow(0.05 * kDegPerHour, 2))
+            .asDiagonal();
   return m;
 }
 
-ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, double t_from, int every, Curve* curve) {
+ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, double t_from, int every,
+                      Curve* curve) {
   f.reset(Eigen::VectorXd::Zero(f.num_states()));
   Eigen::Vector3d s1 = Eigen::Vector3d::Zero(), s2 = Eigen::Vector3d::Zero();
   long n = 0;
@@ -79,7 +83,8 @@ ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, doubl
     f.step(rec.y[k], rec.dt);
     const Eigen::Vector3d e = rec.phi[k] - f.state().head<3>();
     if (rec.t[k] > t_from) s1 += e, s2 += e.cwiseProduct(e), ++n;
-    if (curve && every > 0 && k % size_t(every) == 0) curve->t.push_back(rec.t[k]), curve->error.push_back(e);
+    if (curve && every > 0 && k % size_t(every) == 0)
+      curve->t.push_back(rec.t[k]), curve->error.push_back(e);
   }
   ErrorStats st;
   for (int i = 0; i < 3; ++i) {
@@ -99,7 +104,8 @@ ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, doubl
 
 namespace filtersynth::examples {
 
-Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density, double fault_density, int* iterations) {
+Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density,
+                                    double fault_density, int* iterations) {
   const synthesis::AugmentedSystem s = synthesis::augment(plant);
   const auto N = s.Abar.rows(), p = s.Cbar.rows();
   const int nx = s.nx, nw = s.nw, nf = s.nf;
@@ -114,8 +120,10 @@ Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, do
   (void)gyro, (void)accel;
   for (int i = 0; i < nf; ++i) q[nx + nw + i] = fault_density;
   const Eigen::MatrixXd Qd = Eigen::MatrixXd(q.asDiagonal()) * dt;
-  const Eigen::MatrixXd R = Eigen::Vector3d(std::pow(50e-6 * 9.8, 2), std::pow(50e-6 * 9.8, 2), std::pow(0.05 * kDegPerHour, 2))
-                                .head(p).asDiagonal();
+  const Eigen::MatrixXd R = Eigen::Vector3d(std::pow(50e-6 * 9.8, 2), std::pow(50e-6 * 9.8, 2),
+                                            std::pow(0.05 * kDegPerHour, 2))
+                                .head(p)
+                                .asDiagonal();
   // Sensor-error states start with zero variance: without process noise they stay exactly
   // known, so K1 = 0 exactly (an iteration-count-independent gain).
   Eigen::MatrixXd P = Eigen::MatrixXd::Identity(N, N) * 1e-6, K = Eigen::MatrixXd::Zero(N, p);
@@ -123,7 +131,8 @@ Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, do
   int it = 0;
   for (; it < 400000; ++it) {
     const Eigen::MatrixXd Pm = Phi * P * Phi.transpose() + Qd;
-    const Eigen::MatrixXd Kn = Pm * s.Cbar.transpose() * (s.Cbar * Pm * s.Cbar.transpose() + R).inverse();
+    const Eigen::MatrixXd Kn =
+        Pm * s.Cbar.transpose() * (s.Cbar * Pm * s.Cbar.transpose() + R).inverse();
     P = (Eigen::MatrixXd::Identity(N, N) - Kn * s.Cbar) * Pm;
     P = 0.5 * (P + P.transpose()).eval();
     const double change = (Kn - K).norm() / std::max(1e-300, Kn.norm());

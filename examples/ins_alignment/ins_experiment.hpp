@@ -36,8 +36,8 @@ Eigen::MatrixXd paper_gain();
 /// The UKF of Section 4 on the 8-state model [phi; eps (3); nabla (2)] (notes, section 5).
 filters::UkfModel paper_ukf_model(const models::InsModelConfig& cfg);
 
-/// Estimation-error statistics of the three angles over t > t_from (rad): [level x, level y, azimuth]
-/// = [phi_N, phi_E, phi_D].
+/// Estimation-error statistics of the three angles over t > t_from (rad): [level x, level y,
+/// azimuth] = [phi_N, phi_E, phi_D].
 struct ErrorStats {
   std::array<double, 3> std{}, mean{}, rms{};
 };
@@ -50,8 +50,8 @@ struct Curve {
 
 /// Runs `filter` (ADFT or UKF; angle estimate = first three states) on the record.
 /// @param t_from statistics window start (30 s in the paper); curve_every decimation of the curve.
-ErrorStats run_filter(filters::Estimator& filter, const models::InsRecord& rec, double t_from, int curve_every,
-                      Curve* curve);
+ErrorStats run_filter(filters::Estimator& filter, const models::InsRecord& rec, double t_from,
+                      int curve_every, Curve* curve);
 
 }  // namespace filtersynth::examples
 
@@ -59,11 +59,12 @@ namespace filtersynth::examples {
 
 /// A stand-in gain for the filter (21) when no Theorem 1 design is available: the steady-state
 /// Kalman gain of the linear augmented model (23) sampled at dt (Phi = expm(Abar dt), process
-/// noise angle_density ((rad/s)^2 s) on the angles, fault_density on the fault states and none on the
-/// Gauss-Markov sensor errors (see the .cpp), measurement covariance R per sample), iterated to
-/// convergence, then Lbar = K / dt (the continuous gain whose exponential-Euler step matches K to O(dt)).
-/// It is a classical design, not Theorem 1: ins_alignment labels it as such.
-Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density, double fault_density, int* iterations);
+/// noise angle_density ((rad/s)^2 s) on the angles, fault_density on the fault states and none on
+/// the Gauss-Markov sensor errors (see the .cpp), measurement covariance R per sample), iterated to
+/// convergence, then Lbar = K / dt (the continuous gain whose exponential-Euler step matches K to
+/// O(dt)). It is a classical design, not Theorem 1: ins_alignment labels it as such.
+Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density,
+                                    double fault_density, int* iterations);
 
 }  // namespace filtersynth::examples
 
@@ -71,5 +72,6 @@ namespace filtersynth::examples {
 /// Angle process-noise density of the stand-in design, (rad/s)^2 s: (1 deg/h)^2, ten times the
 /// UKF's angle noise in amplitude, chosen so that the angle error settles within the 150 s
 /// before the faults (measured by ins_alignment's settling report).
-inline constexpr double kStandinAngleDensity = (1.0 * models::kDegPerHour) * (1.0 * models::kDegPerHour);
+inline constexpr double kStandinAngleDensity =
+    (1.0 * models::kDegPerHour) * (1.0 * models::kDegPerHour);
 }  // namespace filtersynth::examples

@@ -5,12 +5,11 @@
 #include "ins_experiment.hpp"
 
 #include "atomic_file.hpp"
-#include "gnuplot.hpp"
-#include "filtersynth/theorem1/design.hpp"
-#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/models/earth.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/theorem1/design.hpp"
+#include "gnuplot.hpp"
 
-#include "filtersynth/io/result_json.hpp"
 #include "filtersynth/io/result_json.hpp"
 
 #include <CLI/CLI.hpp>
@@ -37,7 +36,9 @@ const std::map<std::string, std::array<double, 6>> kPaper = {
     {"accel_z", {2.04612, 2.11129, 5.77145, 6.06999, 2.64613, 28.7699}},
 };
 
-json arr(const std::array<double, 3>& a) { return json::array({a[0], a[1], a[2]}); }
+json arr(const std::array<double, 3>& a) {
+  return json::array({a[0], a[1], a[2]});
+}
 
 struct Accum {
   std::vector<examples::ErrorStats> runs;
@@ -53,7 +54,8 @@ struct Accum {
     std::array<double, 3> s{};
     if (runs.size() < 2) return s;
     for (const auto& r : runs)
-      for (int i = 0; i < 3; ++i) s[size_t(i)] += std::pow((r.*f)[size_t(i)] - m[size_t(i)], 2) / double(runs.size() - 1);
+      for (int i = 0; i < 3; ++i)
+        s[size_t(i)] += std::pow((r.*f)[size_t(i)] - m[size_t(i)], 2) / double(runs.size() - 1);
     for (auto& v : s) v = std::sqrt(v);
     return s;
   }
@@ -64,15 +66,18 @@ struct Accum {
 void plot_scenario(const std::string& csv, const std::string& png, const std::string& title) {
   const std::string tmp = png + ".tmp";
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 900,900 noenhanced\nset output '" << tmp << "'\nset datafile separator ','\n"
-     << "set multiplot layout 3,1 title 'estimation error, " << title << " (1e-5 rad; fault 150-300 s)'\nset grid\n"
+  gp << "set terminal pngcairo size 900,900 noenhanced\nset output '" << tmp
+     << "'\nset datafile separator ','\n"
+     << "set multiplot layout 3,1 title 'estimation error, " << title
+     << " (1e-5 rad; fault 150-300 s)'\nset grid\n"
      << "set key top right\nset xlabel 't (s)'\n";
   const char* names[] = {"level x (phi_N)", "level y (phi_E)", "azimuth (phi_D)"};
   for (int i = 0; i < 3; ++i) {
     gp << "set ylabel '" << names[i] << "'\n";
     if (i == 2) gp << "set yrange [-3000:3000]\n";
-    gp << "plot '" << csv << "' every ::1 using 1:($" << (i + 2) << "*1e5) with lines lw 2 title 'ADFT', '' every ::1 using 1:($"
-       << (i + 5) << "*1e5) with lines dt 4 lw 2 title 'UKF'\n";
+    gp << "plot '" << csv << "' every ::1 using 1:($" << (i + 2)
+       << "*1e5) with lines lw 2 title 'ADFT', '' every ::1 using 1:($" << (i + 5)
+       << "*1e5) with lines dt 4 lw 2 title 'UKF'\n";
   }
   gp << "unset multiplot\n";
   cli::plot_with_gnuplot(gp.str(), tmp, png);
@@ -105,45 +110,66 @@ int main(int argc, char** argv) {
     const synthesis::AugmentedSystem sys = synthesis::augment(plant);
     json design;
     auto poles_json = [&](const Eigen::MatrixXd& L) {
-      const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(sys.Abar - L * sys.Cbar, false).eigenvalues();
+      const Eigen::VectorXcd ev =
+          Eigen::EigenSolver<Eigen::MatrixXd>(sys.Abar - L * sys.Cbar, false).eigenvalues();
       json a = json::array();
       for (auto e : ev) a.push_back({e.real(), e.imag()});
       return a;
     };
-    design["paper_gain"] = {{"Lbar", io::to_json(examples::paper_gain())}, {"poles", poles_json(examples::paper_gain())}};
+    design["paper_gain"] = {{"Lbar", io::to_json(examples::paper_gain())},
+                            {"poles", poles_json(examples::paper_gain())}};
     const synthesis::DesignOptions dopt = examples::paper_design_options();
     synthesis::IpoptLogDetSolver::Options sopt;
     sopt.time_limit = 100;
-    const synthesis::Design thm1 = synthesis::synthesize(sys, dopt, synthesis::IpoptLogDetSolver(sopt));
-    design["theorem1"] = {{"status", synthesis::to_string(thm1.status)}, {"message", thm1.message}, {"seconds", thm1.seconds},
-                          {"feasible_point", thm1.feasible}, {"certificates_passed", thm1.certificates.passed},
-                          {"gamma", thm1.gamma}, {"cost_bound", thm1.certificates.cost_bound}, {"j2", thm1.certificates.j2},
-                          {"hinf_squared", thm1.certificates.hinf_squared}, {"slowest_pole", thm1.certificates.slowest_pole},
-                          {"settling_time_5pct", thm1.certificates.settling_time},
-                          {"lmi_max_eigenvalue_jacobi_scaled", thm1.certificates.lmi_max_eigenvalue}};
+    const synthesis::Design thm1 =
+        synthesis::synthesize(sys, dopt, synthesis::IpoptLogDetSolver(sopt));
+    design["theorem1"] = {
+        {"status", synthesis::to_string(thm1.status)},
+        {"message", thm1.message},
+        {"seconds", thm1.seconds},
+        {"feasible_point", thm1.feasible},
+        {"certificates_passed", thm1.certificates.passed},
+        {"gamma", thm1.gamma},
+        {"cost_bound", thm1.certificates.cost_bound},
+        {"j2", thm1.certificates.j2},
+        {"hinf_squared", thm1.certificates.hinf_squared},
+        {"slowest_pole", thm1.certificates.slowest_pole},
+        {"settling_time_5pct", thm1.certificates.settling_time},
+        {"lmi_max_eigenvalue_jacobi_scaled", thm1.certificates.lmi_max_eigenvalue}};
     Eigen::MatrixXd gain;
     std::string gain_source;
     int standin_iterations = 0;
-    const Eigen::MatrixXd standin = examples::kalman_standin_gain(plant, 1.0 / rate, examples::kStandinAngleDensity,
-                                                                  std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &standin_iterations);
-    design["kalman_standin"] = {{"iterations", standin_iterations}, {"Lbar", io::to_json(standin)}, {"poles", poles_json(standin)}};
+    const Eigen::MatrixXd standin = examples::kalman_standin_gain(
+        plant, 1.0 / rate, examples::kStandinAngleDensity,
+        std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &standin_iterations);
+    design["kalman_standin"] = {{"iterations", standin_iterations},
+                                {"Lbar", io::to_json(standin)},
+                                {"poles", poles_json(standin)}};
     synthesis::Plant adft_plant = plant;
     if (thm1.is_usable()) {
       // The runtime filter is built from the result JSON, as a deployment would be.
-      const nlohmann::json result = io::design_to_json(thm1, sys, dopt, "examples::paper_design_options()", "");
+      const nlohmann::json result =
+          io::design_to_json(thm1, sys, dopt, "examples::paper_design_options()", "");
       cli::write_file_atomically(out + "/design.json", result.dump(2) + "\n");
       const io::FilterData fd = io::filter_data_from_result(nlohmann::json::parse(result.dump()));
       adft_plant = fd.plant, gain = fd.Lbar, gain_source = "theorem1";
     } else {
       gain = standin, gain_source = "kalman-standin";
     }
-    design["used"] = {{"source", gain_source}, {"Lbar", io::to_json(gain)}, {"poles", poles_json(gain)},
+    design["used"] = {{"source", gain_source},
+                      {"Lbar", io::to_json(gain)},
+                      {"poles", poles_json(gain)},
                       {"fault_channel", "eps_D (gyro down)"}};
     if (sys.X0)
-      design["used"]["settling_time_5pct"] = synthesis::settling_time(sys.Abar - gain * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);
+      design["used"]["settling_time_5pct"] =
+          synthesis::settling_time(sys.Abar - gain * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);
     const auto ukf_model = examples::paper_ukf_model(mcfg);
-    const auto gfun = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); };
-    const auto hfun = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); };
+    const auto gfun = [](const Eigen::VectorXd& x) {
+      return Eigen::VectorXd(models::ins_g(x.head<3>()));
+    };
+    const auto hfun = [](const Eigen::VectorXd& x) {
+      return Eigen::VectorXd(models::ins_h(x.head<3>()));
+    };
 
     models::InsSimConfig scfg;
     scfg.duration = duration, scfg.rate = rate;
@@ -152,61 +178,89 @@ int main(int argc, char** argv) {
     tables["design"] = design;
     std::ostringstream md;
     md << "# INS fine alignment: ADFT filter vs UKF\n\n";
-    md << "ADFT gain used: **" << gain_source << "**. Theorem 1 (alpha 20, lambda 0.013211, hinf preset, objective min X(0)'P1 X(0), "
+    md << "ADFT gain used: **" << gain_source
+       << "**. Theorem 1 (alpha 20, lambda 0.013211, hinf preset, objective min X(0)'P1 X(0), "
        << "units rad / 0.05 deg/h / 50 ug / 1 deg/h): status " << synthesis::to_string(thm1.status)
        << (thm1.feasible ? ", strictly feasible point of LMI (29) (independently re-checked)" : "")
-       << (thm1.certificates.passed ? ", all certificates passed" : "") << ". gamma = " << thm1.gamma
-       << ", J2 = " << thm1.certificates.j2 << " <= X(0)'P1X(0) = " << thm1.certificates.cost_bound << ".\n";
+       << (thm1.certificates.passed ? ", all certificates passed" : "")
+       << ". gamma = " << thm1.gamma << ", J2 = " << thm1.certificates.j2
+       << " <= X(0)'P1X(0) = " << thm1.certificates.cost_bound << ".\n";
     {
       double mx = -1e300;
       for (const auto& e : design["paper_gain"]["poles"]) mx = std::max(mx, e[0].get<double>());
-      md << "The gain printed in Section 4 gives a closed-loop error pole at Re = " << mx << " 1/s in this model (unstable), so it cannot stand in.\n";
-      md << "Settling of the angle part of the linear error system to 5 % from X(0): " << design["used"]["settling_time_5pct"].dump() << " s (-1: not within 1800 s).\n\n";
+      md << "The gain printed in Section 4 gives a closed-loop error pole at Re = " << mx
+         << " 1/s in this model (unstable), so it cannot stand in.\n";
+      md << "Settling of the angle part of the linear error system to 5 % from X(0): "
+         << design["used"]["settling_time_5pct"].dump() << " s (-1: not within 1800 s).\n\n";
     }
-    md << "STD / mean / RMS of the estimation error after the 30th second, in 1e-5 rad, Monte Carlo mean over " << seeds
-       << " seeds (+- the spread over seeds). Paper: Tables 2-5.\n\n";
+    md << "STD / mean / RMS of the estimation error after the 30th second, in 1e-5 rad, Monte "
+          "Carlo mean over "
+       << seeds << " seeds (+- the spread over seeds). Paper: Tables 2-5.\n\n";
     for (const auto& sc : examples::paper_scenarios(g)) {
       Accum acc_adft, acc_ukf, acc_std;
       examples::Curve c_adft, c_ukf;
-      json per_seed_adft = json::array(), per_seed_ukf = json::array(), per_seed_std = json::array();
+      json per_seed_adft = json::array(), per_seed_ukf = json::array(),
+           per_seed_std = json::array();
       for (int s = 0; s < seeds; ++s) {
         scfg.faults = sc.faults;
         scfg.seed = std::uint64_t(1000 + s);
         const models::InsRecord rec = models::simulate_ins(scfg);
-        filters::AdftFilter adft(adft_plant, gain, gfun, hfun), adft_std(plant, standin, gfun, hfun);
+        filters::AdftFilter adft(adft_plant, gain, gfun, hfun),
+            adft_std(plant, standin, gfun, hfun);
         filters::Ukf ukf(ukf_model);
         const int every = std::max(1, int(rate / 10));
         const auto ea = examples::run_filter(adft, rec, 30.0, every, s == 0 ? &c_adft : nullptr);
         const auto eu = examples::run_filter(ukf, rec, 30.0, every, s == 0 ? &c_ukf : nullptr);
         const auto es = examples::run_filter(adft_std, rec, 30.0, every, nullptr);
         acc_adft.runs.push_back(ea), acc_ukf.runs.push_back(eu), acc_std.runs.push_back(es);
-        per_seed_std.push_back({{"seed", scfg.seed}, {"std", arr(es.std)}, {"mean", arr(es.mean)}, {"rms", arr(es.rms)}});
-        per_seed_adft.push_back({{"seed", scfg.seed}, {"std", arr(ea.std)}, {"mean", arr(ea.mean)}, {"rms", arr(ea.rms)}});
-        per_seed_ukf.push_back({{"seed", scfg.seed}, {"std", arr(eu.std)}, {"mean", arr(eu.mean)}, {"rms", arr(eu.rms)},
-                                {"healthy", ukf.healthy()}, {"cholesky_repairs", ukf.cholesky_repairs()}});
+        per_seed_std.push_back({{"seed", scfg.seed},
+                                {"std", arr(es.std)},
+                                {"mean", arr(es.mean)},
+                                {"rms", arr(es.rms)}});
+        per_seed_adft.push_back({{"seed", scfg.seed},
+                                 {"std", arr(ea.std)},
+                                 {"mean", arr(ea.mean)},
+                                 {"rms", arr(ea.rms)}});
+        per_seed_ukf.push_back({{"seed", scfg.seed},
+                                {"std", arr(eu.std)},
+                                {"mean", arr(eu.mean)},
+                                {"rms", arr(eu.rms)},
+                                {"healthy", ukf.healthy()},
+                                {"cholesky_repairs", ukf.cholesky_repairs()}});
       }
       using ES = examples::ErrorStats;
       auto obj = [&](const Accum& a, const json& ps) {
-        return json{{"std", arr(a.mean_of(&ES::std))}, {"mean", arr(a.mean_of(&ES::mean))}, {"rms", arr(a.mean_of(&ES::rms))},
-                    {"std_spread", arr(a.spread_of(&ES::std))}, {"mean_spread", arr(a.spread_of(&ES::mean))},
-                    {"rms_spread", arr(a.spread_of(&ES::rms))}, {"per_seed", ps}};
+        return json{{"std", arr(a.mean_of(&ES::std))},
+                    {"mean", arr(a.mean_of(&ES::mean))},
+                    {"rms", arr(a.mean_of(&ES::rms))},
+                    {"std_spread", arr(a.spread_of(&ES::std))},
+                    {"mean_spread", arr(a.spread_of(&ES::mean))},
+                    {"rms_spread", arr(a.spread_of(&ES::rms))},
+                    {"per_seed", ps}};
       };
-      tables[sc.name] = {{"adft", obj(acc_adft, per_seed_adft)}, {"ukf", obj(acc_ukf, per_seed_ukf)},
+      tables[sc.name] = {{"adft", obj(acc_adft, per_seed_adft)},
+                         {"ukf", obj(acc_ukf, per_seed_ukf)},
                          {"adft_kalman_standin", obj(acc_std, per_seed_std)}};
       tables[sc.name]["adft"]["gain"] = gain_source;
-      md << "## " << sc.name << "\n\n| filter | metric | level x | level y | azimuth |\n|---|---|---|---|---|\n";
+      md << "## " << sc.name
+         << "\n\n| filter | metric | level x | level y | azimuth |\n|---|---|---|---|---|\n";
       char buf[256];
-      for (auto [fname, acc] : {std::pair{"ADFT", &acc_adft}, std::pair{"UKF", &acc_ukf}, std::pair{"ADFT (Kalman stand-in gain)", &acc_std}}) {
-        for (auto [mname, f] : {std::pair{"std", &ES::std}, std::pair{"mean", &ES::mean}, std::pair{"rms", &ES::rms}}) {
+      for (auto [fname, acc] : {std::pair{"ADFT", &acc_adft}, std::pair{"UKF", &acc_ukf},
+                                std::pair{"ADFT (Kalman stand-in gain)", &acc_std}}) {
+        for (auto [mname, f] : {std::pair{"std", &ES::std}, std::pair{"mean", &ES::mean},
+                                std::pair{"rms", &ES::rms}}) {
           const auto m = acc->mean_of(f), sp = acc->spread_of(f);
-          std::snprintf(buf, sizeof buf, "| %s | %s | %.3f +- %.3f | %.3f +- %.3f | %.3f +- %.3f |\n", fname, mname, m[0] * 1e5,
-                        sp[0] * 1e5, m[1] * 1e5, sp[1] * 1e5, m[2] * 1e5, sp[2] * 1e5);
+          std::snprintf(buf, sizeof buf,
+                        "| %s | %s | %.3f +- %.3f | %.3f +- %.3f | %.3f +- %.3f |\n", fname, mname,
+                        m[0] * 1e5, sp[0] * 1e5, m[1] * 1e5, sp[1] * 1e5, m[2] * 1e5, sp[2] * 1e5);
           md << buf;
         }
       }
       if (kPaper.count(sc.name)) {
         const auto& p = kPaper.at(sc.name);
-        std::snprintf(buf, sizeof buf, "| ADFT (paper) | std | %.5g | %.5g | %.5g |\n| UKF (paper) | std | %.5g | %.5g | %.5g |\n",
+        std::snprintf(buf, sizeof buf,
+                      "| ADFT (paper) | std | %.5g | %.5g | %.5g |\n| UKF (paper) | std | %.5g | "
+                      "%.5g | %.5g |\n",
                       p[0], p[1], p[2], p[3], p[4], p[5]);
         md << buf;
       }
@@ -214,8 +268,9 @@ int main(int argc, char** argv) {
       std::ostringstream csv;
       csv << "t,adft_x,adft_y,adft_az,ukf_x,ukf_y,ukf_az\n";
       for (size_t k = 0; k < c_adft.t.size(); ++k)
-        csv << c_adft.t[k] << ',' << c_adft.error[k][0] << ',' << c_adft.error[k][1] << ',' << c_adft.error[k][2] << ','
-            << c_ukf.error[k][0] << ',' << c_ukf.error[k][1] << ',' << c_ukf.error[k][2] << '\n';
+        csv << c_adft.t[k] << ',' << c_adft.error[k][0] << ',' << c_adft.error[k][1] << ','
+            << c_adft.error[k][2] << ',' << c_ukf.error[k][0] << ',' << c_ukf.error[k][1] << ','
+            << c_ukf.error[k][2] << '\n';
       const std::string csv_path = out + "/curves_" + sc.name + ".csv";
       cli::write_file_atomically(csv_path, csv.str());
       plot_scenario(csv_path, out + "/" + sc.name + ".png", sc.name);

@@ -12,8 +12,9 @@ AdftContinuous adft_continuous(const synthesis::Plant& plant, const Eigen::Matri
   const synthesis::AugmentedSystem sys = synthesis::augment(plant);
   const int N = plant.n_aug(), p = plant.p();
   if (Lbar.rows() != N || Lbar.cols() != p)
-    throw std::invalid_argument("ADFT filter: Lbar must be " + std::to_string(N) + "x" + std::to_string(p) + ", found " +
-                                std::to_string(Lbar.rows()) + "x" + std::to_string(Lbar.cols()));
+    throw std::invalid_argument("ADFT filter: Lbar must be " + std::to_string(N) + "x" +
+                                std::to_string(p) + ", found " + std::to_string(Lbar.rows()) + "x" +
+                                std::to_string(Lbar.cols()));
   if (!Lbar.allFinite()) throw std::invalid_argument("ADFT filter: Lbar contains NaN or Inf");
   const Eigen::Index ng = plant.G.cols(), nh = plant.H.cols();
   AdftContinuous c;
@@ -36,7 +37,8 @@ Eigen::VectorXd balancing(const Eigen::MatrixXd& M) {
   for (int sweep = 0; sweep < 100; ++sweep) {
     bool changed = false;
     for (Eigen::Index i = 0; i < n; ++i) {
-      double c = A.col(i).cwiseAbs().sum() - std::abs(A(i, i)), r = A.row(i).cwiseAbs().sum() - std::abs(A(i, i));
+      double c = A.col(i).cwiseAbs().sum() - std::abs(A(i, i)),
+             r = A.row(i).cwiseAbs().sum() - std::abs(A(i, i));
       if (c == 0.0 || r == 0.0) continue;
       const double s = c + r;
       double f = 1.0;
@@ -55,7 +57,9 @@ Eigen::VectorXd balancing(const Eigen::MatrixXd& M) {
 }  // namespace
 
 AdftDiscretisation discretise(const AdftContinuous& c, double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("ADFT filter: step dt must be a finite number > 0 s, found " + std::to_string(dt));
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("ADFT filter: step dt must be a finite number > 0 s, found " +
+                                std::to_string(dt));
   const Eigen::Index N = c.M.rows(), m = c.Gc.cols();
   // In long double (64-bit mantissa on x86-64), then rounded: the INS filter's slow modes turn an
   // error of 1e-15 in Phi into 1e-12 rad along a 300 s run (docs/codegen.md).
@@ -63,22 +67,30 @@ AdftDiscretisation discretise(const AdftContinuous& c, double dt) {
   const Eigen::VectorXd d = balancing(c.M);
   const Eigen::VectorXd di = d.cwiseInverse();
   MatrixL Z = MatrixL::Zero(N + m, N + m);
-  Z.topLeftCorner(N, N) = (di.asDiagonal() * c.M * d.asDiagonal()).cast<long double>() * static_cast<long double>(dt);
-  Z.topRightCorner(N, m) = (di.asDiagonal() * c.Gc).cast<long double>() * static_cast<long double>(dt);
+  Z.topLeftCorner(N, N) =
+      (di.asDiagonal() * c.M * d.asDiagonal()).cast<long double>() * static_cast<long double>(dt);
+  Z.topRightCorner(N, m) =
+      (di.asDiagonal() * c.Gc).cast<long double>() * static_cast<long double>(dt);
   const MatrixL E = Z.exp();
-  const Eigen::MatrixXd Phi = E.topLeftCorner(N, N).cast<double>(), Gamma = E.topRightCorner(N, m).cast<double>();
+  const Eigen::MatrixXd Phi = E.topLeftCorner(N, N).cast<double>(),
+                        Gamma = E.topRightCorner(N, m).cast<double>();
   return {dt, d.asDiagonal() * Phi * di.asDiagonal(), d.asDiagonal() * Gamma};
 }
 
-AdftFilter::AdftFilter(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar, StateFunction g, StateFunction h)
+AdftFilter::AdftFilter(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar, StateFunction g,
+                       StateFunction h)
     : p_(plant), g_(std::move(g)), h_(std::move(h)), cont_(adft_continuous(plant, Lbar)) {
-  if (p_.G.cols() > 0 && !g_) throw std::invalid_argument("ADFT filter: G has columns but no function g was given");
-  if (p_.H.cols() > 0 && !h_) throw std::invalid_argument("ADFT filter: H has columns but no function h was given");
+  if (p_.G.cols() > 0 && !g_)
+    throw std::invalid_argument("ADFT filter: G has columns but no function g was given");
+  if (p_.H.cols() > 0 && !h_)
+    throw std::invalid_argument("ADFT filter: H has columns but no function h was given");
   x_ = Eigen::VectorXd::Zero(p_.n_aug());
 }
 
 void AdftFilter::reset(const Eigen::VectorXd& x0) {
-  if (x0.size() != x_.size()) throw std::invalid_argument("ADFT filter: reset state must have " + std::to_string(x_.size()) + " entries");
+  if (x0.size() != x_.size())
+    throw std::invalid_argument("ADFT filter: reset state must have " + std::to_string(x_.size()) +
+                                " entries");
   x_ = x0;
 }
 
@@ -105,7 +117,9 @@ Eigen::VectorXd AdftFilter::inputs(const Eigen::VectorXd& s, const Eigen::Vector
 }
 
 void AdftFilter::step(const Eigen::VectorXd& y, double dt) {
-  if (y.size() != p_.p()) throw std::invalid_argument("ADFT filter: y must have " + std::to_string(p_.p()) + " entries, found " + std::to_string(y.size()));
+  if (y.size() != p_.p())
+    throw std::invalid_argument("ADFT filter: y must have " + std::to_string(p_.p()) +
+                                " entries, found " + std::to_string(y.size()));
   if (dt != disc_.dt) disc_ = discretise(cont_, dt);
   x_ = disc_.Phi * x_ + disc_.Gamma * inputs(x_, y);
 }

@@ -3,8 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -39,7 +39,8 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c);
 Vector vector_of(const YAML::Node& n, const std::string& key, const Ctx& c) {
   if (!n.IsSequence()) c.fail(key, "a list expected");
   Vector v(Eigen::Index(n.size()));
-  for (size_t i = 0; i < n.size(); ++i) v[Eigen::Index(i)] = scalar(n[i], key + "[" + std::to_string(i) + "]", c);
+  for (size_t i = 0; i < n.size(); ++i)
+    v[Eigen::Index(i)] = scalar(n[i], key + "[" + std::to_string(i) + "]", c);
   return v;
 }
 
@@ -52,7 +53,8 @@ int count(const YAML::Node& n, const std::string& key, const Ctx& c) {
 Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
   if (n.IsScalar()) return Matrix::Constant(1, 1, scalar(n, key, c));
   if (n.IsMap()) {
-    if (n.size() != 1) c.fail(key, "a matrix helper has exactly one key (diag, identity, zeros, blocks, scaled)");
+    if (n.size() != 1)
+      c.fail(key, "a matrix helper has exactly one key (diag, identity, zeros, blocks, scaled)");
     const std::string h = n.begin()->first.as<std::string>();
     const YAML::Node a = n.begin()->second;  // a copy: the iterator yields a temporary
     if (h == "diag") return vector_of(a, key + ".diag", c).asDiagonal();
@@ -69,18 +71,21 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
       return scalar(a[0], key + ".scaled[0]", c) * matrix(a[1], key + ".scaled[1]", c);
     }
     if (h == "blocks") {
-      if (!a.IsSequence() || a.size() == 0) c.fail(key + ".blocks", "a list of block rows expected");
+      if (!a.IsSequence() || a.size() == 0)
+        c.fail(key + ".blocks", "a list of block rows expected");
       std::vector<Matrix> rows;
       for (size_t r = 0; r < a.size(); ++r) {
         const std::string kr = key + ".blocks[" + std::to_string(r) + "]";
         if (!a[r].IsSequence() || a[r].size() == 0) c.fail(kr, "a list of blocks expected");
         std::vector<Matrix> parts;
-        for (size_t q = 0; q < a[r].size(); ++q) parts.push_back(matrix(a[r][q], kr + "[" + std::to_string(q) + "]", c));
+        for (size_t q = 0; q < a[r].size(); ++q)
+          parts.push_back(matrix(a[r][q], kr + "[" + std::to_string(q) + "]", c));
         Eigen::Index cols = 0;
         for (const auto& m : parts) {
           if (m.rows() != parts[0].rows())
-            c.fail(kr, "blocks in one row must have equal heights (" + std::to_string(parts[0].rows()) + " and " +
-                           std::to_string(m.rows()) + " found)");
+            c.fail(kr, "blocks in one row must have equal heights (" +
+                           std::to_string(parts[0].rows()) + " and " + std::to_string(m.rows()) +
+                           " found)");
           cols += m.cols();
         }
         Matrix row(parts[0].rows(), cols);
@@ -91,8 +96,9 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
       Eigen::Index total = 0;
       for (const auto& m : rows) {
         if (m.cols() != rows[0].cols())
-          c.fail(key + ".blocks", "block rows must have equal widths (" + std::to_string(rows[0].cols()) + " and " +
-                                       std::to_string(m.cols()) + " found)");
+          c.fail(key + ".blocks", "block rows must have equal widths (" +
+                                      std::to_string(rows[0].cols()) + " and " +
+                                      std::to_string(m.cols()) + " found)");
         total += m.rows();
       }
       Matrix out(total, rows[0].cols());
@@ -111,8 +117,9 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
   for (size_t r = 0; r < n.size(); ++r) {
     const std::string kr = key + " row " + std::to_string(r + 1);
     if (!n[r].IsSequence() || n[r].size() != cols)
-      c.fail(key, "row " + std::to_string(r + 1) + " has " + std::to_string(n[r].IsSequence() ? n[r].size() : 0) +
-                      " entries, " + std::to_string(cols) + " expected");
+      c.fail(key, "row " + std::to_string(r + 1) + " has " +
+                      std::to_string(n[r].IsSequence() ? n[r].size() : 0) + " entries, " +
+                      std::to_string(cols) + " expected");
     for (size_t q = 0; q < cols; ++q) M(Eigen::Index(r), Eigen::Index(q)) = scalar(n[r][q], kr, c);
   }
   return M;
@@ -134,18 +141,24 @@ ProblemFile read_problem_file(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(path + ": not valid YAML: " + std::string(e.what()));
   }
-  if (!root.IsMap()) throw std::invalid_argument(path + ": a YAML mapping with keys plant, supply, tuning, ... expected");
+  if (!root.IsMap())
+    throw std::invalid_argument(path +
+                                ": a YAML mapping with keys plant, supply, tuning, ... expected");
   ProblemFile pf;
   pf.path = path;
   pf.sha256 = sha256_hex(text);
   Ctx c{path, &pf.constants};
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
-    static const char* known[] = {"constants", "plant", "supply", "tuning", "objective", "decay_rate", "gain_bound", "units",
+    static const char* known[] = {"constants",    "plant",       "supply",     "tuning",
+                                  "objective",    "decay_rate",  "gain_bound", "units",
                                   "nonlinearity", "description", "labels"};
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
-    if (!ok) c.fail(k, "unknown key (known: constants, plant, supply, tuning, objective, decay_rate, gain_bound, units, nonlinearity, labels)");
+    if (!ok)
+      c.fail(k,
+             "unknown key (known: constants, plant, supply, tuning, objective, decay_rate, "
+             "gain_bound, units, nonlinearity, labels)");
   }
   // Constants are evaluated in file order, each may use the earlier ones.
   if (root["constants"]) {
@@ -194,10 +207,13 @@ ProblemFile read_problem_file(const std::string& path) {
   if (pl["X0"]) p.X0 = vector_of(pl["X0"], "plant.X0", c);
   for (const auto& kv : pl) {
     const std::string k = kv.first.as<std::string>();
-    static const char* known[] = {"A", "G", "B", "C", "H", "D", "W", "E", "B1", "D1", "Bf", "Df", "U1", "U2", "Cd", "C2", "X0"};
+    static const char* known[] = {"A",  "G",  "B",  "C",  "H",  "D",  "W",  "E", "B1",
+                                  "D1", "Bf", "Df", "U1", "U2", "Cd", "C2", "X0"};
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
-    if (!ok) c.fail("plant." + k, "unknown matrix (A, G, B, C, H, D, W, E, B1, D1, Bf, Df, U1, U2, Cd, C2, X0)");
+    if (!ok)
+      c.fail("plant." + k,
+             "unknown matrix (A, G, B, C, H, D, W, E, B1, D1, Bf, Df, U1, U2, Cd, C2, X0)");
   }
   try {
     p.validate();
@@ -239,11 +255,13 @@ ProblemFile read_problem_file(const std::string& path) {
   }
   if (const YAML::Node ob = root["objective"]) {
     try {
-      o.objective = parse_objective(ob["type"] ? ob["type"].as<std::string>() : std::string("gamma"));
+      o.objective =
+          parse_objective(ob["type"] ? ob["type"].as<std::string>() : std::string("gamma"));
     } catch (const std::invalid_argument& e) {
       c.fail("objective.type", e.what());
     }
-    if (ob["weight_gamma"]) o.weight_gamma = scalar(ob["weight_gamma"], "objective.weight_gamma", c);
+    if (ob["weight_gamma"])
+      o.weight_gamma = scalar(ob["weight_gamma"], "objective.weight_gamma", c);
     if (ob["weight_cost"]) o.weight_cost = scalar(ob["weight_cost"], "objective.weight_cost", c);
   }
   if (root["decay_rate"]) o.decay_rate = scalar(root["decay_rate"], "decay_rate", c);
@@ -257,7 +275,8 @@ ProblemFile read_problem_file(const std::string& path) {
       c.fail("units", e.what());
     }
     if (u["settle_states"]) {
-      for (size_t i = 0; i < u["settle_states"].size(); ++i) o.settle_states.push_back(u["settle_states"][i].as<int>());
+      for (size_t i = 0; i < u["settle_states"].size(); ++i)
+        o.settle_states.push_back(u["settle_states"][i].as<int>());
     }
   }
   if (const YAML::Node nl = root["nonlinearity"]) {
@@ -268,8 +287,10 @@ ProblemFile read_problem_file(const std::string& path) {
       return v;
     };
     pf.g_text = texts("g"), pf.h_text = texts("h");
-    if (Eigen::Index(pf.g_text.size()) != p.G.cols()) c.fail("nonlinearity.g", std::to_string(p.G.cols()) + " entries expected (columns of G)");
-    if (Eigen::Index(pf.h_text.size()) != p.H.cols()) c.fail("nonlinearity.h", std::to_string(p.H.cols()) + " entries expected (columns of H)");
+    if (Eigen::Index(pf.g_text.size()) != p.G.cols())
+      c.fail("nonlinearity.g", std::to_string(p.G.cols()) + " entries expected (columns of G)");
+    if (Eigen::Index(pf.h_text.size()) != p.H.cols())
+      c.fail("nonlinearity.h", std::to_string(p.H.cols()) + " entries expected (columns of H)");
     try {
       pf.g = compile_vector_function(pf.g_text, int(nx), pf.constants);
       pf.h = compile_vector_function(pf.h_text, int(nx), pf.constants);
@@ -278,13 +299,15 @@ ProblemFile read_problem_file(const std::string& path) {
     }
     if (nl["region"]) {
       const Vector r = vector_of(nl["region"], "nonlinearity.region", c);
-      if (r.size() != nx) c.fail("nonlinearity.region", std::to_string(nx) + " half-widths expected (|x_i| <= r_i)");
+      if (r.size() != nx)
+        c.fail("nonlinearity.region", std::to_string(nx) + " half-widths expected (|x_i| <= r_i)");
       pf.region_lower = -r, pf.region_upper = r;
     }
   }
   if (const YAML::Node lb = root["labels"]) {
     if (!lb.IsMap()) c.fail("labels", "a mapping with state, disturbance, fault expected");
-    auto block = [&](const char* key, int size, std::string* name, std::vector<std::string>* entries) {
+    auto block = [&](const char* key, int size, std::string* name,
+                     std::vector<std::string>* entries) {
       const YAML::Node b = lb[key];
       if (!b) return;
       const std::string k = std::string("labels.") + key;
@@ -292,13 +315,15 @@ ProblemFile read_problem_file(const std::string& path) {
       if (b["block"]) *name = b["block"].as<std::string>();
       if (const YAML::Node e = b["entries"]) {
         if (!e.IsSequence() || int(e.size()) != size)
-          c.fail(k + ".entries", std::to_string(size) + " names expected, found " + std::to_string(e.IsSequence() ? e.size() : 0));
+          c.fail(k + ".entries", std::to_string(size) + " names expected, found " +
+                                     std::to_string(e.IsSequence() ? e.size() : 0));
         for (size_t i = 0; i < e.size(); ++i) entries->push_back(e[i].as<std::string>());
       }
     };
     for (const auto& kv : lb) {
       const std::string k = kv.first.as<std::string>();
-      if (k != "state" && k != "disturbance" && k != "fault") c.fail("labels." + k, "unknown key (state, disturbance, fault)");
+      if (k != "state" && k != "disturbance" && k != "fault")
+        c.fail("labels." + k, "unknown key (state, disturbance, fault)");
     }
     block("state", p.nx(), &pf.labels.state_block, &pf.labels.state);
     block("disturbance", p.nw(), &pf.labels.disturbance_block, &pf.labels.disturbance);
@@ -317,14 +342,18 @@ namespace {
 // SHA-256 (FIPS 180-4), for the provenance of results.
 std::string sha256_hex(const std::string& data) {
   static const uint32_t k[64] = {
-      0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5, 0xd807aa98, 0x12835b01,
-      0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc,
-      0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147,
-      0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-      0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116, 0x1e376c08,
-      0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3, 0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208,
-      0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
-  uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+      0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4,
+      0xab1c5ed5, 0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe,
+      0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f,
+      0x4a7484aa, 0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7,
+      0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc,
+      0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85, 0xa2bfe8a1, 0xa81a664b,
+      0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116,
+      0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
+      0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7,
+      0xc67178f2};
+  uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+                   0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
   std::string m = data;
   const uint64_t bits = uint64_t(data.size()) * 8;
   m.push_back(char(0x80));
@@ -345,7 +374,8 @@ std::string sha256_hex(const std::string& data) {
     for (int i = 0; i < 64; ++i) {
       const uint32_t S1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25), ch = (e & f) ^ (~e & g);
       const uint32_t t1 = hh + S1 + ch + k[i] + w[i];
-      const uint32_t S0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22), maj = (a & b) ^ (a & cc) ^ (b & cc);
+      const uint32_t S0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22),
+                     maj = (a & b) ^ (a & cc) ^ (b & cc);
       const uint32_t t2 = S0 + maj;
       hh = g, g = f, f = e, e = d + t1, d = cc, cc = b, b = a, a = t1 + t2;
     }

@@ -32,7 +32,8 @@ class Parser {
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument("expression '" + s_ + "': " + what + " at position " + std::to_string(i_ + 1));
+    throw std::invalid_argument("expression '" + s_ + "': " + what + " at position " +
+                                std::to_string(i_ + 1));
   }
   void skip() {
     while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
@@ -50,17 +51,23 @@ class Parser {
   std::unique_ptr<Node> expr() {
     auto n = term();
     for (;;) {
-      if (eat('+')) n = bin(Node::kAdd, std::move(n), term());
-      else if (eat('-')) n = bin(Node::kSub, std::move(n), term());
-      else return n;
+      if (eat('+'))
+        n = bin(Node::kAdd, std::move(n), term());
+      else if (eat('-'))
+        n = bin(Node::kSub, std::move(n), term());
+      else
+        return n;
     }
   }
   std::unique_ptr<Node> term() {
     auto n = unary();
     for (;;) {
-      if (eat('*')) n = bin(Node::kMul, std::move(n), unary());
-      else if (eat('/')) n = bin(Node::kDiv, std::move(n), unary());
-      else return n;
+      if (eat('*'))
+        n = bin(Node::kMul, std::move(n), unary());
+      else if (eat('/'))
+        n = bin(Node::kDiv, std::move(n), unary());
+      else
+        return n;
     }
   }
   std::unique_ptr<Node> unary() {
@@ -101,7 +108,8 @@ class Parser {
     }
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       const size_t b = i_;
-      while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_')) ++i_;
+      while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
+        ++i_;
       const std::string name = s_.substr(b, i_ - b);
       if (eat('(')) {
         static const char* fns[] = {"sin", "cos", "tan", "sqrt", "exp", "log", "abs"};
@@ -117,7 +125,8 @@ class Parser {
       if (nvars_ > 0 && name.size() > 1 && name[0] == 'x' &&
           name.find_first_not_of("0123456789", 1) == std::string::npos) {
         const int k = std::stoi(name.substr(1));
-        if (k < 1 || k > nvars_) fail("variable '" + name + "' outside x1..x" + std::to_string(nvars_));
+        if (k < 1 || k > nvars_)
+          fail("variable '" + name + "' outside x1..x" + std::to_string(nvars_));
         n->kind = Node::kVar, n->var = k - 1;
         return n;
       }
@@ -131,8 +140,10 @@ class Parser {
     const double pi = 3.14159265358979323846;
     const double g = sym_.count("g") ? sym_.at("g") : 9.80665;
     const std::map<std::string, double> builtin = {
-        {"pi", pi}, {"e", std::exp(1.0)}, {"rad", 1.0}, {"deg", pi / 180}, {"arcmin", pi / 10800}, {"arcsec", pi / 648000},
-        {"s", 1.0}, {"min", 60.0}, {"h", 3600.0}, {"g0", 9.80665}, {"mg", 1e-3 * g}, {"ug", 1e-6 * g}};
+        {"pi", pi},        {"e", std::exp(1.0)},   {"rad", 1.0},
+        {"deg", pi / 180}, {"arcmin", pi / 10800}, {"arcsec", pi / 648000},
+        {"s", 1.0},        {"min", 60.0},          {"h", 3600.0},
+        {"g0", 9.80665},   {"mg", 1e-3 * g},       {"ug", 1e-6 * g}};
     if (auto it = builtin.find(name); it != builtin.end()) return it->second;
     fail("unknown name '" + name + "'");
   }
@@ -145,14 +156,22 @@ class Parser {
 
 double eval(const Node& n, const Vector* x) {
   switch (n.kind) {
-    case Node::kNum: return n.value;
-    case Node::kVar: return (*x)[n.var];
-    case Node::kNeg: return -eval(*n.a, x);
-    case Node::kAdd: return eval(*n.a, x) + eval(*n.b, x);
-    case Node::kSub: return eval(*n.a, x) - eval(*n.b, x);
-    case Node::kMul: return eval(*n.a, x) * eval(*n.b, x);
-    case Node::kDiv: return eval(*n.a, x) / eval(*n.b, x);
-    case Node::kPow: return std::pow(eval(*n.a, x), eval(*n.b, x));
+    case Node::kNum:
+      return n.value;
+    case Node::kVar:
+      return (*x)[n.var];
+    case Node::kNeg:
+      return -eval(*n.a, x);
+    case Node::kAdd:
+      return eval(*n.a, x) + eval(*n.b, x);
+    case Node::kSub:
+      return eval(*n.a, x) - eval(*n.b, x);
+    case Node::kMul:
+      return eval(*n.a, x) * eval(*n.b, x);
+    case Node::kDiv:
+      return eval(*n.a, x) / eval(*n.b, x);
+    case Node::kPow:
+      return std::pow(eval(*n.a, x), eval(*n.b, x));
     case Node::kCall: {
       const double v = eval(*n.a, x);
       if (n.fn == "sin") return std::sin(v);
@@ -179,21 +198,30 @@ std::string to_cpp(const Node& n) {
     return v < 0 ? "(" + cpp_scalar_literal(v) + ")" : cpp_scalar_literal(v);
   }
   switch (n.kind) {
-    case Node::kVar: return "x[" + std::to_string(n.var) + "]";
-    case Node::kNeg: return "(-" + to_cpp(*n.a) + ")";
-    case Node::kAdd: return "(" + to_cpp(*n.a) + " + " + to_cpp(*n.b) + ")";
-    case Node::kSub: return "(" + to_cpp(*n.a) + " - " + to_cpp(*n.b) + ")";
-    case Node::kMul: return "(" + to_cpp(*n.a) + " * " + to_cpp(*n.b) + ")";
-    case Node::kDiv: return "(" + to_cpp(*n.a) + " / " + to_cpp(*n.b) + ")";
+    case Node::kVar:
+      return "x[" + std::to_string(n.var) + "]";
+    case Node::kNeg:
+      return "(-" + to_cpp(*n.a) + ")";
+    case Node::kAdd:
+      return "(" + to_cpp(*n.a) + " + " + to_cpp(*n.b) + ")";
+    case Node::kSub:
+      return "(" + to_cpp(*n.a) + " - " + to_cpp(*n.b) + ")";
+    case Node::kMul:
+      return "(" + to_cpp(*n.a) + " * " + to_cpp(*n.b) + ")";
+    case Node::kDiv:
+      return "(" + to_cpp(*n.a) + " / " + to_cpp(*n.b) + ")";
     case Node::kPow: {
       if (!has_variable(*n.b)) {
         const double k = eval(*n.b, nullptr);
-        if (k == std::floor(k) && std::abs(k) <= 64) return "power(" + to_cpp(*n.a) + ", " + std::to_string(int(k)) + ")";
+        if (k == std::floor(k) && std::abs(k) <= 64)
+          return "power(" + to_cpp(*n.a) + ", " + std::to_string(int(k)) + ")";
       }
       return "std::pow(" + to_cpp(*n.a) + ", " + to_cpp(*n.b) + ")";
     }
-    case Node::kCall: return "std::" + n.fn + "(" + to_cpp(*n.a) + ")";
-    case Node::kNum: break;
+    case Node::kCall:
+      return "std::" + n.fn + "(" + to_cpp(*n.a) + ")";
+    case Node::kNum:
+      break;
   }
   return cpp_scalar_literal(n.value);
 }
@@ -214,7 +242,8 @@ VectorFunction compile_vector_function(const std::vector<std::string>& entries, 
     asts->push_back(std::shared_ptr<Node>(p.parse().release()));
   }
   return [asts, n](const Vector& x) {
-    if (x.size() != n) throw std::invalid_argument("nonlinearity: x must have " + std::to_string(n) + " entries");
+    if (x.size() != n)
+      throw std::invalid_argument("nonlinearity: x must have " + std::to_string(n) + " entries");
     Vector out(Eigen::Index(asts->size()));
     for (size_t i = 0; i < asts->size(); ++i) out[Eigen::Index(i)] = eval(*(*asts)[i], &x);
     return out;
@@ -222,7 +251,9 @@ VectorFunction compile_vector_function(const std::vector<std::string>& entries, 
 }
 
 std::string cpp_scalar_literal(double v) {
-  if (!std::isfinite(v)) throw std::invalid_argument("a C++ literal for a non-finite value (" + std::to_string(v) + ") was requested");
+  if (!std::isfinite(v))
+    throw std::invalid_argument("a C++ literal for a non-finite value (" + std::to_string(v) +
+                                ") was requested");
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   std::string s = buf;
@@ -230,7 +261,8 @@ std::string cpp_scalar_literal(double v) {
   return "Scalar(" + s + ")";
 }
 
-CppExpression expression_to_cpp(const std::string& text, int n, const std::map<std::string, double>& symbols) {
+CppExpression expression_to_cpp(const std::string& text, int n,
+                                const std::map<std::string, double>& symbols) {
   Parser p(text, symbols, n);
   const auto ast = p.parse();
   CppExpression out;

@@ -7,30 +7,44 @@
 namespace filtersynth::synthesis {
 namespace {
 
-std::string dims(int r, int c) { return std::to_string(r) + "x" + std::to_string(c); }
+std::string dims(int r, int c) {
+  return std::to_string(r) + "x" + std::to_string(c);
+}
 
-[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
+[[noreturn]] void fail(const std::string& what) {
+  throw std::invalid_argument(what);
+}
 
-bool is_scalar_variable(const Term& t) { return t.var && t.var->kind == VariableKind::kScalar; }
+bool is_scalar_variable(const Term& t) {
+  return t.var && t.var->kind == VariableKind::kScalar;
+}
 
 }  // namespace
 
 std::string to_string(VariableKind kind) {
   switch (kind) {
-    case VariableKind::kSymmetric: return "symmetric";
-    case VariableKind::kFull: return "full";
-    case VariableKind::kDiagonal: return "diagonal";
-    case VariableKind::kScalar: return "scalar";
+    case VariableKind::kSymmetric:
+      return "symmetric";
+    case VariableKind::kFull:
+      return "full";
+    case VariableKind::kDiagonal:
+      return "diagonal";
+    case VariableKind::kScalar:
+      return "scalar";
   }
   return "unknown";
 }
 
 int Variable::num_scalars() const {
   switch (kind()) {
-    case VariableKind::kSymmetric: return rows() * (rows() + 1) / 2;
-    case VariableKind::kFull: return rows() * cols();
-    case VariableKind::kDiagonal: return rows();
-    case VariableKind::kScalar: return 1;
+    case VariableKind::kSymmetric:
+      return rows() * (rows() + 1) / 2;
+    case VariableKind::kFull:
+      return rows() * cols();
+    case VariableKind::kDiagonal:
+      return rows();
+    case VariableKind::kScalar:
+      return 1;
   }
   return 0;
 }
@@ -54,7 +68,9 @@ Matrix Variable::from_scalars(const Eigen::Ref<const Vector>& s) const {
     case VariableKind::kDiagonal:
       for (int i = 0; i < rows(); ++i) X(i, i) = s[i];
       break;
-    case VariableKind::kScalar: X(0, 0) = s[0]; break;
+    case VariableKind::kScalar:
+      X(0, 0) = s[0];
+      break;
   }
   return X;
 }
@@ -75,8 +91,12 @@ Vector Variable::to_scalars(const Matrix& X) const {
       for (int j = 0; j < cols(); ++j)
         for (int i = 0; i < rows(); ++i) s[k++] = X(i, j);
       break;
-    case VariableKind::kDiagonal: s = X.diagonal(); break;
-    case VariableKind::kScalar: s[0] = X(0, 0); break;
+    case VariableKind::kDiagonal:
+      s = X.diagonal();
+      break;
+    case VariableKind::kScalar:
+      s[0] = X(0, 0);
+      break;
   }
   return s;
 }
@@ -116,7 +136,9 @@ Expr Expr::zero(int rows, int cols) {
   return Expr(rows, cols);
 }
 
-Expr Expr::identity(int n) { return Expr(Matrix(Matrix::Identity(n, n))); }
+Expr Expr::identity(int n) {
+  return Expr(Matrix(Matrix::Identity(n, n)));
+}
 
 bool Expr::is_constant() const {
   for (const auto& t : terms_)
@@ -150,7 +172,9 @@ Expr& Expr::operator+=(const Expr& other) {
   return *this;
 }
 
-Expr& Expr::operator-=(const Expr& other) { return *this += -other; }
+Expr& Expr::operator-=(const Expr& other) {
+  return *this += -other;
+}
 
 Expr& Expr::operator*=(double s) {
   if (!std::isfinite(s)) fail("scalar factor: finite value expected");
@@ -184,9 +208,15 @@ Matrix Expr::evaluate(const Valuation& values) const {
   return out;
 }
 
-Expr operator+(Expr a, const Expr& b) { return a += b; }
-Expr operator-(Expr a, const Expr& b) { return a -= b; }
-Expr operator-(const Expr& a) { return -1.0 * a; }
+Expr operator+(Expr a, const Expr& b) {
+  return a += b;
+}
+Expr operator-(Expr a, const Expr& b) {
+  return a -= b;
+}
+Expr operator-(const Expr& a) {
+  return -1.0 * a;
+}
 
 Expr Expr::left_multiply(const Matrix& m) const {
   const Expr& e = *this;
@@ -251,7 +281,8 @@ Expr operator*(const Parameter& p, const Expr& e) {
 }
 
 Expr sym(const Expr& e) {
-  if (e.rows() != e.cols()) fail("sym(E): square E expected, " + dims(e.rows(), e.cols()) + " given");
+  if (e.rows() != e.cols())
+    fail("sym(E): square E expected, " + dims(e.rows(), e.cols()) + " given");
   return e + e.T();
 }
 

@@ -36,7 +36,8 @@ bool strictly_negative(double max_eigenvalue, double rounding, double scaled_max
 }
 
 bool strictly_negative(const JacobiScaledSpectrum& s) {
-  const double rounding = kRoundingFactor * std::numeric_limits<double>::epsilon() * s.frobenius_norm;
+  const double rounding =
+      kRoundingFactor * std::numeric_limits<double>::epsilon() * s.frobenius_norm;
   return s.max_eigenvalue < -rounding;
 }
 

@@ -7,8 +7,12 @@
 namespace filtersynth::synthesis {
 namespace {
 
-std::string dims(Eigen::Index r, Eigen::Index c) { return std::to_string(r) + "x" + std::to_string(c); }
-[[noreturn]] void fail(const std::string& what) { throw std::invalid_argument(what); }
+std::string dims(Eigen::Index r, Eigen::Index c) {
+  return std::to_string(r) + "x" + std::to_string(c);
+}
+[[noreturn]] void fail(const std::string& what) {
+  throw std::invalid_argument(what);
+}
 
 std::string block_name(const std::string& lmi, int i, int j, const std::string& label) {
   std::string s = "LMI '" + lmi + "' block (" + std::to_string(i) + "," + std::to_string(j) + ")";
@@ -30,18 +34,28 @@ void basis_positions(const detail::VariableData& v, int k, std::vector<std::pair
       if (i != j) out.emplace_back(j, i);
       break;
     }
-    case VariableKind::kFull: out.emplace_back(k % v.rows, k / v.rows); break;
-    case VariableKind::kDiagonal: out.emplace_back(k, k); break;
-    case VariableKind::kScalar: out.emplace_back(0, 0); break;
+    case VariableKind::kFull:
+      out.emplace_back(k % v.rows, k / v.rows);
+      break;
+    case VariableKind::kDiagonal:
+      out.emplace_back(k, k);
+      break;
+    case VariableKind::kScalar:
+      out.emplace_back(0, 0);
+      break;
   }
 }
 
 int num_scalars(const detail::VariableData& v) {
   switch (v.kind) {
-    case VariableKind::kSymmetric: return v.rows * (v.rows + 1) / 2;
-    case VariableKind::kFull: return v.rows * v.cols;
-    case VariableKind::kDiagonal: return v.rows;
-    case VariableKind::kScalar: return 1;
+    case VariableKind::kSymmetric:
+      return v.rows * (v.rows + 1) / 2;
+    case VariableKind::kFull:
+      return v.rows * v.cols;
+    case VariableKind::kDiagonal:
+      return v.rows;
+    case VariableKind::kScalar:
+      return 1;
   }
   return 0;
 }
@@ -88,9 +102,12 @@ void accumulate(const Expr& e, double sign, int ro, int co, bool mirror, int N,
   }
 }
 
-Relation make(const BlockMatrix& m, Sense s) { return Relation{m, s}; }
+Relation make(const BlockMatrix& m, Sense s) {
+  return Relation{m, s};
+}
 Relation make(const Expr& e, int zero, Sense s) {
-  if (zero != 0) fail("matrix inequality: right-hand side 0 expected, " + std::to_string(zero) + " given");
+  if (zero != 0)
+    fail("matrix inequality: right-hand side 0 expected, " + std::to_string(zero) + " given");
   BlockMatrix m(1);
   m.set(0, 0, e);
   return Relation{m, s};
@@ -143,7 +160,8 @@ std::vector<int> BlockMatrix::block_sizes(const std::string& name) const {
   for (int k = 0; k < n_; ++k) {
     if (size[k] <= 0) {
       fail("LMI '" + name + "': size of block row " + std::to_string(k) +
-           " cannot be inferred (every block in row and column " + std::to_string(k) + " is empty)");
+           " cannot be inferred (every block in row and column " + std::to_string(k) +
+           " is empty)");
     }
   }
   return size;
@@ -165,12 +183,24 @@ Relation operator>=(const BlockMatrix& m, int zero) {
   if (zero != 0) fail("matrix inequality: right-hand side 0 expected");
   return make(m, Sense::kPositiveSemidefinite);
 }
-Relation operator<(const Expr& e, int zero) { return make(e, zero, Sense::kNegativeDefinite); }
-Relation operator<=(const Expr& e, int zero) { return make(e, zero, Sense::kNegativeSemidefinite); }
-Relation operator>(const Expr& e, int zero) { return make(e, zero, Sense::kPositiveDefinite); }
-Relation operator>=(const Expr& e, int zero) { return make(e, zero, Sense::kPositiveSemidefinite); }
-Relation operator<(const Expr& a, const Expr& b) { return make(a - b, 0, Sense::kNegativeDefinite); }
-Relation operator>(const Expr& a, const Expr& b) { return make(a - b, 0, Sense::kPositiveDefinite); }
+Relation operator<(const Expr& e, int zero) {
+  return make(e, zero, Sense::kNegativeDefinite);
+}
+Relation operator<=(const Expr& e, int zero) {
+  return make(e, zero, Sense::kNegativeSemidefinite);
+}
+Relation operator>(const Expr& e, int zero) {
+  return make(e, zero, Sense::kPositiveDefinite);
+}
+Relation operator>=(const Expr& e, int zero) {
+  return make(e, zero, Sense::kPositiveSemidefinite);
+}
+Relation operator<(const Expr& a, const Expr& b) {
+  return make(a - b, 0, Sense::kNegativeDefinite);
+}
+Relation operator>(const Expr& a, const Expr& b) {
+  return make(a - b, 0, Sense::kPositiveDefinite);
+}
 
 Matrix VariableLayout::value(const Variable& v, const Vector& x) const {
   const int id = v.data()->id;
@@ -178,7 +208,8 @@ Matrix VariableLayout::value(const Variable& v, const Vector& x) const {
     fail("variable '" + v.name() + "' is not a variable of this program");
   }
   if (x.size() != num_scalars) {
-    fail("solution vector: " + std::to_string(num_scalars) + " entries expected, " + std::to_string(x.size()) + " given");
+    fail("solution vector: " + std::to_string(num_scalars) + " entries expected, " +
+         std::to_string(x.size()) + " given");
   }
   return v.from_scalars(x.segment(offsets[id], v.num_scalars()));
 }
@@ -191,7 +222,8 @@ Valuation VariableLayout::valuation(const Vector& x) const {
 
 Variable Program::add_variable(const std::string& name, VariableKind kind, int rows, int cols) {
   if (name.empty()) fail("variable: a non-empty name expected");
-  if (rows < 1 || cols < 1) fail("variable '" + name + "': positive size expected, " + dims(rows, cols) + " given");
+  if (rows < 1 || cols < 1)
+    fail("variable '" + name + "': positive size expected, " + dims(rows, cols) + " given");
   for (const auto& v : variables_) {
     if (v.name() == name) fail("variable '" + name + "': name already used");
   }
@@ -201,16 +233,25 @@ Variable Program::add_variable(const std::string& name, VariableKind kind, int r
   return variables_.back();
 }
 
-Variable Program::symmetric(const std::string& name, int n) { return add_variable(name, VariableKind::kSymmetric, n, n); }
-Variable Program::full(const std::string& name, int rows, int cols) { return add_variable(name, VariableKind::kFull, rows, cols); }
-Variable Program::diagonal(const std::string& name, int n) { return add_variable(name, VariableKind::kDiagonal, n, n); }
-Variable Program::scalar(const std::string& name) { return add_variable(name, VariableKind::kScalar, 1, 1); }
+Variable Program::symmetric(const std::string& name, int n) {
+  return add_variable(name, VariableKind::kSymmetric, n, n);
+}
+Variable Program::full(const std::string& name, int rows, int cols) {
+  return add_variable(name, VariableKind::kFull, rows, cols);
+}
+Variable Program::diagonal(const std::string& name, int n) {
+  return add_variable(name, VariableKind::kDiagonal, n, n);
+}
+Variable Program::scalar(const std::string& name) {
+  return add_variable(name, VariableKind::kScalar, 1, 1);
+}
 
 Parameter Program::parameter(const std::string& name, double value) {
   if (name.empty()) fail("parameter: a non-empty name expected");
   if (!std::isfinite(value)) fail("parameter '" + name + "': finite value expected");
   if (find_parameter(name)) fail("parameter '" + name + "': name already used");
-  parameters_.push_back(Parameter(std::make_shared<detail::ParameterData>(detail::ParameterData{name, value})));
+  parameters_.push_back(
+      Parameter(std::make_shared<detail::ParameterData>(detail::ParameterData{name, value})));
   return parameters_.back();
 }
 
@@ -239,7 +280,8 @@ const Lmi& Program::add(const std::string& name, const Relation& rel, double mar
 
 void Program::minimize(const Expr& objective) {
   if (objective.rows() != 1 || objective.cols() != 1) {
-    fail("objective: 1x1 expression expected, " + dims(objective.rows(), objective.cols()) + " given");
+    fail("objective: 1x1 expression expected, " + dims(objective.rows(), objective.cols()) +
+         " given");
   }
   objective_ = objective;
   maximize_ = false;
@@ -281,14 +323,18 @@ SdpProblem Program::canonicalize() const {
     std::vector<Triplet> t;
     accumulate(objective_, 1.0, 0, 0, false, 1, lay.offsets, this, m, t);
     for (const auto& tr : t) {
-      if (tr.col() == m) p.c0 += tr.value(); else p.c[tr.col()] += tr.value();
+      if (tr.col() == m)
+        p.c0 += tr.value();
+      else
+        p.c[tr.col()] += tr.value();
     }
   }
   for (const auto& lmi : lmis_) {
     const int N = lmi.size;
     std::vector<int> off(lmi.block_sizes.size(), 0);
     for (size_t k = 1; k < off.size(); ++k) off[k] = off[k - 1] + lmi.block_sizes[k - 1];
-    const bool negative = lmi.sense == Sense::kNegativeDefinite || lmi.sense == Sense::kNegativeSemidefinite;
+    const bool negative =
+        lmi.sense == Sense::kNegativeDefinite || lmi.sense == Sense::kNegativeSemidefinite;
     std::vector<Triplet> t;
     for (const auto& en : lmi.matrix.entries()) {
       if (en.expr.empty()) continue;
@@ -297,7 +343,8 @@ SdpProblem Program::canonicalize() const {
              dims(lmi.block_sizes[en.i], lmi.block_sizes[en.j]) + " expected, " +
              dims(en.expr.rows(), en.expr.cols()) + " given");
       }
-      accumulate(en.expr, negative ? 1.0 : -1.0, off[en.i], off[en.j], en.i != en.j, N, lay.offsets, this, m, t);
+      accumulate(en.expr, negative ? 1.0 : -1.0, off[en.i], off[en.j], en.i != en.j, N, lay.offsets,
+                 this, m, t);
     }
     if (lmi.margin > 0.0) {
       for (int a = 0; a < N; ++a) t.emplace_back(int(a + Eigen::Index(N) * a), m, lmi.margin);
@@ -312,9 +359,13 @@ SdpProblem Program::canonicalize() const {
     for (int k = 0; k <= m; ++k) {
       double scale = 0.0, asym = 0.0;
       Eigen::Index where = -1;
-      for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it) scale = std::max(scale, std::abs(it.value()));
+      for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it)
+        scale = std::max(scale, std::abs(it.value()));
       for (Eigen::SparseMatrix<double>::InnerIterator it(D, k); it; ++it) {
-        if (std::abs(it.value()) > asym) { asym = std::abs(it.value()); where = it.row(); }
+        if (std::abs(it.value()) > asym) {
+          asym = std::abs(it.value());
+          where = it.row();
+        }
       }
       if (asym > 1e-12 * std::max(scale, 1e-300) && asym > 0.0) {
         const int r = int(where % N);
@@ -333,7 +384,8 @@ SdpProblem Program::canonicalize() const {
     for (int k = 0; k <= m; ++k) {
       for (Eigen::SparseMatrix<double>::InnerIterator it(S, k); it; ++it) {
         const int r = int(it.row() % N), c = int(it.row() / N);
-        if (r <= c && it.value() != 0.0) packed.emplace_back(int(SdpBlock::packed_index(r, c)), k, it.value());
+        if (r <= c && it.value() != 0.0)
+          packed.emplace_back(int(SdpBlock::packed_index(r, c)), k, it.value());
       }
     }
     SdpBlock b;
@@ -350,7 +402,8 @@ SdpProblem Program::canonicalize() const {
 }
 
 Matrix Program::evaluate_lmi(int k, const Vector& x) const {
-  if (k < 0 || k >= int(lmis_.size())) fail("evaluate_lmi: LMI index " + std::to_string(k) + " out of range");
+  if (k < 0 || k >= int(lmis_.size()))
+    fail("evaluate_lmi: LMI index " + std::to_string(k) + " out of range");
   const Lmi& lmi = lmis_[k];
   const Valuation val = layout().valuation(x);
   std::vector<int> off(lmi.block_sizes.size(), 0);

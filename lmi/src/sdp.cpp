@@ -36,25 +36,29 @@ void SdpProblem::validate() const {
   const int m = num_variables();
   if (!c.allFinite()) throw std::invalid_argument("cost vector c: contains NaN or Inf");
   if (!std::isfinite(c0)) throw std::invalid_argument("objective constant c0: NaN or Inf");
-  if (blocks.empty()) throw std::invalid_argument("problem: at least one LMI block expected, none given");
+  if (blocks.empty())
+    throw std::invalid_argument("problem: at least one LMI block expected, none given");
   if (!variable_names.empty() && int(variable_names.size()) != m) {
     throw std::invalid_argument("variable_names: " + std::to_string(m) + " names expected, " +
                                 std::to_string(variable_names.size()) + " given");
   }
   for (const auto& b : blocks) {
     const std::string who = "block '" + b.name + "'";
-    if (b.size <= 0) throw std::invalid_argument(who + ": positive size expected, " + std::to_string(b.size) + " given");
+    if (b.size <= 0)
+      throw std::invalid_argument(who + ": positive size expected, " + std::to_string(b.size) +
+                                  " given");
     const Eigen::Index packed = Eigen::Index(b.size) * (b.size + 1) / 2;
     if (b.data.rows() != packed || b.data.cols() != m + 1) {
-      throw std::invalid_argument(who + ": data " + std::to_string(packed) + "x" + std::to_string(m + 1) +
-                                  " expected, " + std::to_string(b.data.rows()) + "x" +
-                                  std::to_string(b.data.cols()) + " given");
+      throw std::invalid_argument(
+          who + ": data " + std::to_string(packed) + "x" + std::to_string(m + 1) + " expected, " +
+          std::to_string(b.data.rows()) + "x" + std::to_string(b.data.cols()) + " given");
     }
     for (int k = 0; k < b.data.outerSize(); ++k) {
       for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it) {
         if (!std::isfinite(it.value())) {
-          throw std::invalid_argument(who + ": " + (k == m ? std::string("constant F0") : "F_" + std::to_string(k + 1)) +
-                                      " contains NaN or Inf");
+          throw std::invalid_argument(
+              who + ": " + (k == m ? std::string("constant F0") : "F_" + std::to_string(k + 1)) +
+              " contains NaN or Inf");
         }
         if (b.diagonal) {
           const auto [r, cc] = SdpBlock::unpack_index(it.row());

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <unordered_set>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_set>
 #include <vector>
 
 namespace filtersynth::synthesis {
@@ -34,13 +34,15 @@ std::vector<Token> tokenize(std::istream& in) {
     }
     // Split by hand: an istringstream per line was most of the reading time of dense files.
     auto separator = [](char ch) {
-      return ch == ' ' || ch == ',' || ch == '{' || ch == '}' || ch == '(' || ch == ')' || ch == '\r' || ch == '\t';
+      return ch == ' ' || ch == ',' || ch == '{' || ch == '}' || ch == '(' || ch == ')' ||
+             ch == '\r' || ch == '\t';
     };
     for (size_t k = 0; k < line.size();) {
       while (k < line.size() && separator(line[k])) ++k;
       if (k == line.size()) break;
       const size_t e = std::find_if(line.begin() + long(k), line.end(), separator) - line.begin();
-      if (line[k] == '=' || line[k] == '"' || line[k] == '*') break;  // "=mDIM"-style remarks end the line
+      if (line[k] == '=' || line[k] == '"' || line[k] == '*')
+        break;  // "=mDIM"-style remarks end the line
       out.push_back({line.substr(k, e - k), n});
       k = e;
     }
@@ -65,7 +67,8 @@ class Cursor {
     if (errno || *end != '\0') {
       // Accept integral reals such as "2.0" for counts.
       const double d = std::strtod(s.c_str(), &end);
-      if (*end != '\0' || d != std::floor(d) || std::abs(d) > 1e9) fail(what + " (an integer) expected, '" + s + "' found");
+      if (*end != '\0' || d != std::floor(d) || std::abs(d) > 1e9)
+        fail(what + " (an integer) expected, '" + s + "' found");
       ++k_;
       return long(d);
     }
@@ -95,14 +98,17 @@ SdpProblem read_sdpa(std::istream& in, const std::string& source) {
   Cursor cur(tokenize(in), source);
   if (cur.done()) cur.fail("SDPA data expected, empty input found");
   const long m = cur.integer("number of constraint matrices m");
-  if (m < 0 || m > 10000000) cur.fail("number of constraint matrices m >= 0 expected, " + std::to_string(m) + " found");
+  if (m < 0 || m > 10000000)
+    cur.fail("number of constraint matrices m >= 0 expected, " + std::to_string(m) + " found");
   const long nb = cur.integer("number of blocks");
-  if (nb < 1 || nb > 1000000) cur.fail("number of blocks >= 1 expected, " + std::to_string(nb) + " found");
+  if (nb < 1 || nb > 1000000)
+    cur.fail("number of blocks >= 1 expected, " + std::to_string(nb) + " found");
   SdpProblem p;
   std::vector<long> sizes(nb);
   for (long b = 0; b < nb; ++b) {
     sizes[b] = cur.integer("size of block " + std::to_string(b + 1));
-    if (sizes[b] == 0 || std::abs(sizes[b]) > 100000) cur.fail("size of block " + std::to_string(b + 1) + ": non-zero size expected");
+    if (sizes[b] == 0 || std::abs(sizes[b]) > 100000)
+      cur.fail("size of block " + std::to_string(b + 1) + ": non-zero size expected");
   }
   p.c.resize(m);
   for (long i = 0; i < m; ++i) p.c[i] = cur.real("c_" + std::to_string(i + 1));
@@ -111,30 +117,37 @@ SdpProblem read_sdpa(std::istream& in, const std::string& source) {
   std::vector<std::unordered_set<unsigned long long>> seen(static_cast<size_t>(nb));
   while (!cur.done()) {
     const long mat = cur.integer("matrix number");
-    if (mat < 0 || mat > m) cur.fail("matrix number in 0.." + std::to_string(m) + " expected, " + std::to_string(mat) + " found");
+    if (mat < 0 || mat > m)
+      cur.fail("matrix number in 0.." + std::to_string(m) + " expected, " + std::to_string(mat) +
+               " found");
     const long blk = cur.integer("block number");
-    if (blk < 1 || blk > nb) cur.fail("block number in 1.." + std::to_string(nb) + " expected, " + std::to_string(blk) + " found");
+    if (blk < 1 || blk > nb)
+      cur.fail("block number in 1.." + std::to_string(nb) + " expected, " + std::to_string(blk) +
+               " found");
     const long n = std::abs(sizes[blk - 1]);
     long i = cur.integer("row index"), j = cur.integer("column index");
     if (i < 1 || i > n || j < 1 || j > n) {
-      cur.fail("entry (" + std::to_string(i) + "," + std::to_string(j) + ") of block " + std::to_string(blk) +
-               ": indices in 1.." + std::to_string(n) + " expected");
+      cur.fail("entry (" + std::to_string(i) + "," + std::to_string(j) + ") of block " +
+               std::to_string(blk) + ": indices in 1.." + std::to_string(n) + " expected");
     }
     const double v = cur.real("entry value");
     if (i > j) std::swap(i, j);
     if (sizes[blk - 1] < 0 && i != j) {
-      cur.fail("block " + std::to_string(blk) + " is diagonal (LP): off-diagonal entry (" + std::to_string(i) + "," +
-               std::to_string(j) + ") found");
+      cur.fail("block " + std::to_string(blk) + " is diagonal (LP): off-diagonal entry (" +
+               std::to_string(i) + "," + std::to_string(j) + ") found");
     }
-    const unsigned long long key = (static_cast<unsigned long long>(mat) * 100001ULL + static_cast<unsigned long long>(i)) * 100001ULL +
-                                   static_cast<unsigned long long>(j);
+    const unsigned long long key =
+        (static_cast<unsigned long long>(mat) * 100001ULL + static_cast<unsigned long long>(i)) *
+            100001ULL +
+        static_cast<unsigned long long>(j);
     if (!seen[size_t(blk - 1)].insert(key).second) {
-      cur.fail("entry (" + std::to_string(i) + "," + std::to_string(j) + ") of matrix " + std::to_string(mat) +
-               ", block " + std::to_string(blk) + " given twice");
+      cur.fail("entry (" + std::to_string(i) + "," + std::to_string(j) + ") of matrix " +
+               std::to_string(mat) + ", block " + std::to_string(blk) + " given twice");
     }
     // F_0 = G_0, F_i = -G_i (see the header).
     const int col = mat == 0 ? int(m) : int(mat - 1);
-    trip[blk - 1].emplace_back(int(SdpBlock::packed_index(int(i - 1), int(j - 1))), col, mat == 0 ? v : -v);
+    trip[blk - 1].emplace_back(int(SdpBlock::packed_index(int(i - 1), int(j - 1))), col,
+                               mat == 0 ? v : -v);
   }
   for (long b = 0; b < nb; ++b) {
     SdpBlock blk;
@@ -167,7 +180,8 @@ void write_sdpa(const SdpProblem& p, std::ostream& out) {
     out << "; objective constant c0 = " << buf << " not included";
   }
   out << "\n" << m << " =mDIM\n" << p.blocks.size() << " =nBLOCK\n";
-  for (size_t b = 0; b < p.blocks.size(); ++b) out << (b ? " " : "") << (p.blocks[b].diagonal ? -p.blocks[b].size : p.blocks[b].size);
+  for (size_t b = 0; b < p.blocks.size(); ++b)
+    out << (b ? " " : "") << (p.blocks[b].diagonal ? -p.blocks[b].size : p.blocks[b].size);
   out << " =bLOCKsTRUCT\n";
   for (int i = 0; i < m; ++i) {
     std::snprintf(buf, sizeof buf, "%.17g", p.c[i]);

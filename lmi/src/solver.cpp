@@ -8,7 +8,8 @@ namespace filtersynth::synthesis {
 namespace {
 
 // lambda_max, rounding level and binding diagonal block of a symmetric matrix.
-LmiMargin margin_of(const std::string& name, const Matrix& F, const std::vector<int>& block_sizes, bool diagonal) {
+LmiMargin margin_of(const std::string& name, const Matrix& F, const std::vector<int>& block_sizes,
+                    bool diagonal) {
   LmiMargin mg;
   mg.name = name;
   mg.rounding = kRoundingFactor * std::numeric_limits<double>::epsilon() * F.norm();
@@ -42,23 +43,35 @@ void add_scaled_margin(const SdpBlock& b, const Eigen::VectorXd& x, LmiMargin* m
     if (x[i] != 0.0) Fabs += std::abs(x[i]) * b.coefficient(i).cwiseAbs();
   const Vector d = jacobi_scaling(F.diagonal());
   const Matrix Fs = d.asDiagonal() * F * d.asDiagonal();
-  mg->scaled_max_eigenvalue = b.diagonal ? Fs.diagonal().maxCoeff()
-                                         : Eigen::SelfAdjointEigenSolver<Matrix>(Fs, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  mg->scaled_rounding = kRoundingFactor * std::numeric_limits<double>::epsilon() * (d.asDiagonal() * Fabs * d.asDiagonal()).norm();
+  mg->scaled_max_eigenvalue =
+      b.diagonal ? Fs.diagonal().maxCoeff()
+                 : Eigen::SelfAdjointEigenSolver<Matrix>(Fs, Eigen::EigenvaluesOnly)
+                       .eigenvalues()
+                       .maxCoeff();
+  mg->scaled_rounding = kRoundingFactor * std::numeric_limits<double>::epsilon() *
+                        (d.asDiagonal() * Fabs * d.asDiagonal()).norm();
 }
 
 }  // namespace
 
 std::string to_string(SolutionStatus s) {
   switch (s) {
-    case SolutionStatus::kNotSolved: return "not-solved";
-    case SolutionStatus::kSolved: return "solved";
-    case SolutionStatus::kSolvedInaccurate: return "solved-inaccurate";
-    case SolutionStatus::kInfeasible: return "infeasible";
-    case SolutionStatus::kUnbounded: return "unbounded";
-    case SolutionStatus::kIterationLimit: return "iteration-limit";
-    case SolutionStatus::kNumericalError: return "numerical-error";
-    case SolutionStatus::kInvalidInput: return "invalid-input";
+    case SolutionStatus::kNotSolved:
+      return "not-solved";
+    case SolutionStatus::kSolved:
+      return "solved";
+    case SolutionStatus::kSolvedInaccurate:
+      return "solved-inaccurate";
+    case SolutionStatus::kInfeasible:
+      return "infeasible";
+    case SolutionStatus::kUnbounded:
+      return "unbounded";
+    case SolutionStatus::kIterationLimit:
+      return "iteration-limit";
+    case SolutionStatus::kNumericalError:
+      return "numerical-error";
+    case SolutionStatus::kInvalidInput:
+      return "invalid-input";
   }
   return "unknown";
 }
@@ -74,7 +87,8 @@ std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorX
 
 Matrix ProgramResult::value(const Variable& v) const {
   if (!is_success()) {
-    throw std::invalid_argument("variable '" + v.name() + "': no value, the solve ended with status " +
+    throw std::invalid_argument("variable '" + v.name() +
+                                "': no value, the solve ended with status " +
                                 to_string(sdp.status));
   }
   return layout.value(v, sdp.x);
@@ -89,12 +103,15 @@ bool ProgramResult::is_feasible_point() const {
 
 Matrix ProgramResult::point_value(const Variable& v) const {
   if (!is_feasible_point())
-    throw std::invalid_argument("variable '" + v.name() + "': the solve returned no strictly feasible point (status " +
+    throw std::invalid_argument("variable '" + v.name() +
+                                "': the solve returned no strictly feasible point (status " +
                                 to_string(sdp.status) + ")");
   return layout.value(v, sdp.x);
 }
 
-ProgramResult solve(const Program& program, const SdpSolver& solver) { return solve(program, solver, Eigen::VectorXd()); }
+ProgramResult solve(const Program& program, const SdpSolver& solver) {
+  return solve(program, solver, Eigen::VectorXd());
+}
 
 ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen::VectorXd& hint) {
   ProgramResult out;
@@ -107,14 +124,16 @@ ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen
     out.sdp.message = e.what();
     return out;
   }
-  out.sdp = hint.size() == p.num_variables() && hint.allFinite() ? solver.solve_from(p, hint) : solver.solve(p);
+  out.sdp = hint.size() == p.num_variables() && hint.allFinite() ? solver.solve_from(p, hint)
+                                                                 : solver.solve(p);
   if (out.sdp.x.size() != out.layout.num_scalars) return out;
   // Re-check every LMI from the program's own expressions, in the canonical sign convention.
   std::vector<LmiMargin> margins;
   for (size_t k = 0; k < program.lmis().size(); ++k) {
     const Lmi& l = program.lmis()[k];
     Matrix E = program.evaluate_lmi(int(k), out.sdp.x);
-    const bool negative = l.sense == Sense::kNegativeDefinite || l.sense == Sense::kNegativeSemidefinite;
+    const bool negative =
+        l.sense == Sense::kNegativeDefinite || l.sense == Sense::kNegativeSemidefinite;
     if (!negative) E = -E;
     E.diagonal().array() += l.margin;
     margins.push_back(margin_of(l.name, E, l.block_sizes, false));
@@ -128,7 +147,8 @@ ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen
       if (!(mg.max_eigenvalue < 0.0) && !(mg.scaled_max_eigenvalue < -mg.scaled_rounding)) {
         out.sdp.status = SolutionStatus::kNumericalError;
         out.sdp.message = "independent check of LMI '" + mg.name + "' failed: lambda_max " +
-                          std::to_string(mg.max_eigenvalue) + " >= 0 (block " + std::to_string(mg.binding_block) + ")";
+                          std::to_string(mg.max_eigenvalue) + " >= 0 (block " +
+                          std::to_string(mg.binding_block) + ")";
       }
     }
   }

@@ -12,6 +12,8 @@ double normal_gravity(double lat) {
   return ge * (1.0 + k * s2) / std::sqrt(1.0 - kEccentricitySquared * s2);
 }
 
-EarthRateNed earth_rate_ned(double lat) { return {kEarthRate * std::cos(lat), -kEarthRate * std::sin(lat)}; }
+EarthRateNed earth_rate_ned(double lat) {
+  return {kEarthRate * std::cos(lat), -kEarthRate * std::sin(lat)};
+}
 
 }  // namespace filtersynth::models

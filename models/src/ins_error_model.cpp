@@ -12,7 +12,8 @@ using synthesis::Matrix;
 
 synthesis::Plant ins_plant(const InsModelConfig& cfg) {
   const double lat = cfg.latitude_deg * kDeg, g = cfg.gravity;
-  const double wn = kEarthRate * std::cos(lat), wd = kEarthRate * std::sin(lat);  // paper's Omega_N, Omega_D
+  const double wn = kEarthRate * std::cos(lat),
+               wd = kEarthRate * std::sin(lat);  // paper's Omega_N, Omega_D
   synthesis::Plant p;
   p.A = Matrix{{0, -wd, 0}, {wd, 0, wn}, {0, -wn, 0}};
   p.C = Matrix{{0, g, 0}, {-g, 0, 0}, {wd, 0, wn}};
@@ -21,10 +22,14 @@ synthesis::Plant ins_plant(const InsModelConfig& cfg) {
   p.D = Matrix{{0, 0, 0, 1, 0}, {0, 0, 0, 0, 1}, {0, 1, 0, 0, 0}};
   p.G = wn * Eigen::Vector3d(1, 1, -1).asDiagonal().toDenseMatrix();
   p.H = wn * Eigen::Vector3d(0, 0, 1).asDiagonal().toDenseMatrix();
-  p.W = Eigen::Matrix<double, 5, 1>(-1 / cfg.tau_gyro, -1 / cfg.tau_gyro, -1 / cfg.tau_gyro, -1 / cfg.tau_accel,
-                                    -1 / cfg.tau_accel).asDiagonal().toDenseMatrix();
-  p.E = Eigen::Matrix<double, 5, 1>(1e-4 * kArcsec, 1e-4 * kArcsec, 1e-4 * kArcsec, 1e-7 * g, 1e-7 * g)
-            .asDiagonal().toDenseMatrix();
+  p.W = Eigen::Matrix<double, 5, 1>(-1 / cfg.tau_gyro, -1 / cfg.tau_gyro, -1 / cfg.tau_gyro,
+                                    -1 / cfg.tau_accel, -1 / cfg.tau_accel)
+            .asDiagonal()
+            .toDenseMatrix();
+  p.E = Eigen::Matrix<double, 5, 1>(1e-4 * kArcsec, 1e-4 * kArcsec, 1e-4 * kArcsec, 1e-7 * g,
+                                    1e-7 * g)
+            .asDiagonal()
+            .toDenseMatrix();
   p.B1 = Matrix{{0.01 * kArcsec}, {0.01 * kArcsec}, {0.1 * kArcsec}};
   p.D1 = Matrix{{1e-5 * g}, {1e-5 * g}, {0.1 * kArcsec}};
   const double a = kPi / 18, b = kPi * kPi / 648;
@@ -36,14 +41,17 @@ synthesis::Plant ins_plant(const InsModelConfig& cfg) {
   for (size_t j = 0; j < cfg.fault_channels.size(); ++j) {
     const int k = cfg.fault_channels[j];
     if (k < 0 || k > 4 || !seen.insert(k).second)
-      throw std::invalid_argument("INS model: fault channels must be distinct indices in 0..4 (eps_N, eps_E, eps_D, "
-                                  "nabla_N, nabla_E), found " + std::to_string(k));
+      throw std::invalid_argument(
+          "INS model: fault channels must be distinct indices in 0..4 (eps_N, eps_E, eps_D, "
+          "nabla_N, nabla_E), found " +
+          std::to_string(k));
     p.Bf.col(Eigen::Index(j)) = p.B.col(k);
     p.Df.col(Eigen::Index(j)) = p.D.col(k);
   }
   // Section 4's weights, printed with 8 entries (no fault state): padded by augment().
   p.Cd = Matrix{{0.1, 0.1, 0.01, 0, 0, 0, 0, 0}};
-  p.C2 = Matrix{{1e-6 * g, 1e-6 * g, 1e-5 * g, 0.01 * kDeg, 0.01 * kDeg, 0.01 * kDeg, 0.1 * kDeg, 0.1 * kDeg}};
+  p.C2 = Matrix{{1e-6 * g, 1e-6 * g, 1e-5 * g, 0.01 * kDeg, 0.01 * kDeg, 0.01 * kDeg, 0.1 * kDeg,
+                 0.1 * kDeg}};
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(8);
   x0.head(3) = cfg.initial_misalignment_deg * kDeg;
   p.X0 = x0;

@@ -17,7 +17,8 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 }
 
 void positive(double v, const char* name) {
-  if (!(std::isfinite(v) && v > 0)) throw std::invalid_argument(std::string("INS simulator: ") + name + " must be finite and > 0");
+  if (!(std::isfinite(v) && v > 0))
+    throw std::invalid_argument(std::string("INS simulator: ") + name + " must be finite and > 0");
 }
 
 }  // namespace
@@ -26,7 +27,8 @@ Eigen::Matrix3d rotation_exp(const Eigen::Vector3d& v) {
   const double th = v.norm();
   const Eigen::Matrix3d K = skew(v);
   if (th < 1e-8) return Eigen::Matrix3d::Identity() + K + 0.5 * K * K;
-  return Eigen::Matrix3d::Identity() + std::sin(th) / th * K + (1 - std::cos(th)) / (th * th) * K * K;
+  return Eigen::Matrix3d::Identity() + std::sin(th) / th * K +
+         (1 - std::cos(th)) / (th * th) * K * K;
 }
 
 Eigen::Vector3d misalignment_from_dcm(const Eigen::Matrix3d& C) {
@@ -34,12 +36,15 @@ Eigen::Vector3d misalignment_from_dcm(const Eigen::Matrix3d& C) {
 }
 
 Eigen::Matrix3d dcm_from_euler(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
 }
 
 void InsSimConfig::validate() const {
-  if (!(std::abs(latitude_deg) < 89.0)) throw std::invalid_argument("INS simulator: latitude_deg must be in (-89, 89)");
+  if (!(std::abs(latitude_deg) < 89.0))
+    throw std::invalid_argument("INS simulator: latitude_deg must be in (-89, 89)");
   positive(duration, "duration");
   positive(rate, "rate");
   positive(gyro_tau, "gyro_tau");
@@ -47,8 +52,12 @@ void InsSimConfig::validate() const {
   if (!attitude_deg.allFinite() || !initial_misalignment_deg.allFinite())
     throw std::invalid_argument("INS simulator: attitude and initial misalignment must be finite");
   for (const auto& f : faults) {
-    if (f.axis < 0 || f.axis > 2) throw std::invalid_argument("INS simulator: fault axis must be 0, 1 or 2, found " + std::to_string(f.axis));
-    if (!std::isfinite(f.magnitude) || !(f.end >= f.start)) throw std::invalid_argument("INS simulator: fault magnitude finite and end >= start expected");
+    if (f.axis < 0 || f.axis > 2)
+      throw std::invalid_argument("INS simulator: fault axis must be 0, 1 or 2, found " +
+                                  std::to_string(f.axis));
+    if (!std::isfinite(f.magnitude) || !(f.end >= f.start))
+      throw std::invalid_argument(
+          "INS simulator: fault magnitude finite and end >= start expected");
   }
 }
 
@@ -66,8 +75,12 @@ InsRecord simulate_ins(const InsSimConfig& cfg) {
 
   const double sg = cfg.gyro_markov_sigma > 0 ? cfg.gyro_markov_sigma : 0.05 * kDegPerHour;
   const double sa = cfg.accel_markov_sigma > 0 ? cfg.accel_markov_sigma : 50e-6 * g;
-  const double wg = cfg.gyro_white_sigma < 0 ? 0.0 : (cfg.gyro_white_sigma > 0 ? cfg.gyro_white_sigma : 0.05 * kDegPerHour);
-  const double wa = cfg.accel_white_sigma < 0 ? 0.0 : (cfg.accel_white_sigma > 0 ? cfg.accel_white_sigma : 50e-6 * g);
+  const double wg = cfg.gyro_white_sigma < 0
+                        ? 0.0
+                        : (cfg.gyro_white_sigma > 0 ? cfg.gyro_white_sigma : 0.05 * kDegPerHour);
+  const double wa = cfg.accel_white_sigma < 0
+                        ? 0.0
+                        : (cfg.accel_white_sigma > 0 ? cfg.accel_white_sigma : 50e-6 * g);
   const double pg = std::exp(-dt / cfg.gyro_tau), pa = std::exp(-dt / cfg.accel_tau);
   const double qg = sg * std::sqrt(1 - pg * pg), qa = sa * std::sqrt(1 - pa * pa);
 
@@ -83,7 +96,8 @@ InsRecord simulate_ins(const InsSimConfig& cfg) {
   const long K = std::lround(cfg.duration * cfg.rate);
   rec.t.reserve(size_t(K));
   for (long k = 1; k <= K; ++k) {
-    const double t_mid = (double(k) - 0.5) * dt;  // faults switch on the sample whose interval starts at start
+    const double t_mid =
+        (double(k) - 0.5) * dt;  // faults switch on the sample whose interval starts at start
     Eigen::Vector3d eg = Eigen::Vector3d::Zero(), ea = Eigen::Vector3d::Zero();
     if (cfg.sensor_errors) {
       drift = pg * drift + qg * randn3();
@@ -92,7 +106,8 @@ InsRecord simulate_ins(const InsSimConfig& cfg) {
       ea = bias + wa * randn3();
     }
     for (const auto& f : cfg.faults) {
-      if (t_mid >= f.start && t_mid < f.end) (f.sensor == SensorFault::Sensor::kGyro ? eg : ea)[f.axis] += f.magnitude;
+      if (t_mid >= f.start && t_mid < f.end)
+        (f.sensor == SensorFault::Sensor::kGyro ? eg : ea)[f.axis] += f.magnitude;
     }
     const Eigen::Vector3d w_meas = C_nb * w_ie + eg, f_meas = C_nb * f_n + ea;
     // Measurements use the attitude the computer holds at the start of the step.

@@ -17,18 +17,27 @@ nlopt::algorithm algorithm_of(const std::string& name) {
   if (name == "cobyla") return nlopt::LN_COBYLA;
   if (name == "direct") return nlopt::GN_DIRECT_L;
   if (name == "crs") return nlopt::GN_CRS2_LM;
-  throw std::invalid_argument("search: algorithm must be neldermead, sbplx, bobyqa, cobyla, direct or crs, found '" + name + "'");
+  throw std::invalid_argument(
+      "search: algorithm must be neldermead, sbplx, bobyqa, cobyla, direct or crs, found '" + name +
+      "'");
 }
 
 std::string result_name(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "maximum evaluations reached";
-    case nlopt::MAXTIME_REACHED: return "maximum time reached";
-    default: return "nlopt code " + std::to_string(int(r));
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "maximum evaluations reached";
+    case nlopt::MAXTIME_REACHED:
+      return "maximum time reached";
+    default:
+      return "nlopt code " + std::to_string(int(r));
   }
 }
 
@@ -41,11 +50,12 @@ void SearchOptions::validate() const {
   if (!(lambda_min > 0 && lambda_max >= lambda_min && std::isfinite(lambda_max)))
     throw std::invalid_argument("search: 0 < lambda_min <= lambda_max (finite) expected");
   if (max_evaluations < 1) throw std::invalid_argument("search: max_evaluations >= 1 expected");
-  if (!search_alpha && !search_lambdas) throw std::invalid_argument("search: nothing to search (alpha and lambdas both fixed)");
+  if (!search_alpha && !search_lambdas)
+    throw std::invalid_argument("search: nothing to search (alpha and lambdas both fixed)");
 }
 
-SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base, const SearchOptions& so,
-                           const SdpSolver& solver) {
+SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base,
+                           const SearchOptions& so, const SdpSolver& solver) {
   so.validate();
   base.validate();
   SearchResult res;
@@ -62,7 +72,8 @@ SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base
     lo.push_back(std::log10(so.lambda_min)), hi.push_back(std::log10(so.lambda_max));
     x.push_back(clamp_log(i == 0 ? base.lambda1 : base.lambda2, so.lambda_min, so.lambda_max));
   }
-  double worst_usable = -std::numeric_limits<double>::infinity(), best = std::numeric_limits<double>::infinity();
+  double worst_usable = -std::numeric_limits<double>::infinity(),
+         best = std::numeric_limits<double>::infinity();
   Vector last_usable;
   auto decode = [&](const std::vector<double>& u, DesignOptions* o) {
     size_t k = 0;
@@ -75,7 +86,9 @@ SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base
     decode(u, &o);
     const bool warm = so.warm_start && last_usable.size() > 0;
     const Design d = synthesize(sys, o, solver, warm ? last_usable : Vector());
-    SearchEvaluation e{o.alpha, o.lambda1, o.lambda2, to_string(d.status), d.is_usable(), d.objective, d.seconds, d.iterations, warm};
+    SearchEvaluation e{o.alpha,       o.lambda1,   o.lambda2, to_string(d.status),
+                       d.is_usable(), d.objective, d.seconds, d.iterations,
+                       warm};
     res.log.push_back(e);
     if (e.usable) last_usable = d.interior_point;
     if (!e.usable || !(d.objective > 0)) {

@@ -4,8 +4,8 @@
 
 #include <array>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
@@ -15,7 +15,8 @@ namespace {
 
 std::optional<double> find_number(const std::string& text, const std::string& pattern) {
   std::smatch m;
-  if (std::regex_search(text, m, std::regex(pattern))) return std::strtod(m[1].str().c_str(), nullptr);
+  if (std::regex_search(text, m, std::regex(pattern)))
+    return std::strtod(m[1].str().c_str(), nullptr);
   return std::nullopt;
 }
 
@@ -50,7 +51,8 @@ ReferenceAnswer timed(const std::string& name, const std::string& cmd, F&& parse
 }  // namespace
 
 // CSDP's primal is max tr(F0 X); its dual, min c'y, is filtersynth's problem. Exit codes: 0 solved,
-// 1 primal infeasible (our problem unbounded), 2 dual infeasible (ours infeasible), 3 partial success.
+// 1 primal infeasible (our problem unbounded), 2 dual infeasible (ours infeasible), 3 partial
+// success.
 ReferenceAnswer run_csdp(const std::string& file) {
   return timed("csdp", "csdp '" + file + "'", [](const CommandOutput& o, ReferenceAnswer& a) {
     if (o.exit_code == 0 || o.exit_code == 3) {
@@ -72,44 +74,53 @@ ReferenceAnswer run_csdp(const std::string& file) {
 ReferenceAnswer run_sdpa(const std::string& file) {
   const std::string param = file + ".param";
   if (FILE* f = std::fopen(param.c_str(), "w")) {
-    std::fputs("100 unsigned int maxIteration;\n1.0E-9 double 0.0 < epsilonStar;\n1.0E2 double 0.0 < lambdaStar;\n"
-               "2.0 double 1.0 < omegaStar;\n-1.0E12 double lowerBound;\n1.0E12 double upperBound;\n"
-               "0.1 double 0.0 <= betaStar < 1.0;\n0.2 double 0.0 <= betaBar < 1.0, betaStar <= betaBar;\n"
-               "0.9 double 0.0 < gammaStar < 1.0;\n1.0E-9 double 0.0 < epsilonDash;\n"
-               "%+8.3e char* xPrint\n%+8.3e char* XPrint\n%+8.3e char* YPrint\n%+10.16e char* infPrint\n", f);
+    std::fputs(
+        "100 unsigned int maxIteration;\n1.0E-9 double 0.0 < epsilonStar;\n1.0E2 double 0.0 < "
+        "lambdaStar;\n"
+        "2.0 double 1.0 < omegaStar;\n-1.0E12 double lowerBound;\n1.0E12 double upperBound;\n"
+        "0.1 double 0.0 <= betaStar < 1.0;\n0.2 double 0.0 <= betaBar < 1.0, betaStar <= betaBar;\n"
+        "0.9 double 0.0 < gammaStar < 1.0;\n1.0E-9 double 0.0 < epsilonDash;\n"
+        "%+8.3e char* xPrint\n%+8.3e char* XPrint\n%+8.3e char* YPrint\n%+10.16e char* infPrint\n",
+        f);
     std::fclose(f);
   }
-  return timed("sdpa", "sdpa -ds '" + file + "' -o /dev/null -p '" + param + "'", [](const CommandOutput& o, ReferenceAnswer& a) {
-    // SDPA often ends with "pdFEAS" when its own gap test stalls near 1e-7; a relative gap below
-    // 1e-6 is accepted as optimal for the 1e-6 comparisons made here.
-    const auto rel_gap = find_number(o.output, std::string("relative gap = ") + kNumber);
-    const bool near_optimal = o.output.find("pdFEAS") != std::string::npos && rel_gap && std::abs(*rel_gap) <= 1e-6;
-    if (o.output.find("pdOPT") != std::string::npos || near_optimal) {
-      if (auto v = find_number(o.output, std::string("objValPrimal = ") + kNumber)) {
-        a.status = ReferenceAnswer::Status::kOptimal;
-        a.objective = *v;
-      }
-    } else if (o.output.find("pINF") != std::string::npos) {
-      a.status = ReferenceAnswer::Status::kInfeasible;
-    } else if (o.output.find("dINF") != std::string::npos || o.output.find("pUNBD") != std::string::npos) {
-      a.status = ReferenceAnswer::Status::kUnbounded;
-    }
-  });
+  return timed("sdpa", "sdpa -ds '" + file + "' -o /dev/null -p '" + param + "'",
+               [](const CommandOutput& o, ReferenceAnswer& a) {
+                 // SDPA often ends with "pdFEAS" when its own gap test stalls near 1e-7; a relative
+                 // gap below 1e-6 is accepted as optimal for the 1e-6 comparisons made here.
+                 const auto rel_gap =
+                     find_number(o.output, std::string("relative gap = ") + kNumber);
+                 const bool near_optimal = o.output.find("pdFEAS") != std::string::npos &&
+                                           rel_gap && std::abs(*rel_gap) <= 1e-6;
+                 if (o.output.find("pdOPT") != std::string::npos || near_optimal) {
+                   if (auto v = find_number(o.output, std::string("objValPrimal = ") + kNumber)) {
+                     a.status = ReferenceAnswer::Status::kOptimal;
+                     a.objective = *v;
+                   }
+                 } else if (o.output.find("pINF") != std::string::npos) {
+                   a.status = ReferenceAnswer::Status::kInfeasible;
+                 } else if (o.output.find("dINF") != std::string::npos ||
+                            o.output.find("pUNBD") != std::string::npos) {
+                   a.status = ReferenceAnswer::Status::kUnbounded;
+                 }
+               });
 }
 
 // DSDP maximises b'y with b = -c, so filtersynth's objective is minus its "DSDP Solution". It
 // appends a summary to results-dsdp-5.8 in its working directory, so it runs in the temporary one
 // (from the source tree it had left that file in the repository).
 ReferenceAnswer run_dsdp(const std::string& file) {
-  const std::string cmd = "cd '" + std::filesystem::temp_directory_path().string() + "' && dsdp5 '" +
-                          std::filesystem::absolute(file).string() + "' -gaptol 1e-9";
+  const std::string cmd = "cd '" + std::filesystem::temp_directory_path().string() +
+                          "' && dsdp5 '" + std::filesystem::absolute(file).string() +
+                          "' -gaptol 1e-9";
   return timed("dsdp", cmd, [](const CommandOutput& o, ReferenceAnswer& a) {
     if (o.output.find("DSDP Converged") != std::string::npos) {
       if (auto v = find_number(o.output, std::string("DSDP Solution: *") + kNumber)) {
         a.status = ReferenceAnswer::Status::kOptimal;
         a.objective = -*v;
       }
-    } else if (o.output.find("Infeasible") != std::string::npos && o.output.find("Dual Infeasible") != std::string::npos) {
+    } else if (o.output.find("Infeasible") != std::string::npos &&
+               o.output.find("Dual Infeasible") != std::string::npos) {
       a.status = ReferenceAnswer::Status::kInfeasible;
     }
   });

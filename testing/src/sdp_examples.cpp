@@ -24,7 +24,8 @@ SdpExample make(std::string name, Expected e, std::optional<double> opt, std::st
 }  // namespace
 
 SdpExample lyapunov_feasibility(const Eigen::MatrixXd& A) {
-  auto ex = make("lyapunov_feasibility", Expected::kFeasible, std::nullopt, "feasible for any Hurwitz A (Lyapunov)");
+  auto ex = make("lyapunov_feasibility", Expected::kFeasible, std::nullopt,
+                 "feasible for any Hurwitz A (Lyapunov)");
   Program& p = *ex.program;
   const int n = int(A.rows());
   auto P = p.symmetric("P", n);
@@ -35,7 +36,8 @@ SdpExample lyapunov_feasibility(const Eigen::MatrixXd& A) {
 
 SdpExample max_eigenvalue(const Eigen::MatrixXd& M) {
   const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().maxCoeff();
-  auto ex = make("max_eigenvalue", Expected::kOptimal, lmax, "lambda_max(M) by Eigen's self-adjoint eigensolver");
+  auto ex = make("max_eigenvalue", Expected::kOptimal, lmax,
+                 "lambda_max(M) by Eigen's self-adjoint eigensolver");
   Program& p = *ex.program;
   auto t = p.scalar("t");
   const int n = int(M.rows());
@@ -45,7 +47,8 @@ SdpExample max_eigenvalue(const Eigen::MatrixXd& M) {
 }
 
 SdpExample affine_eigenvalue() {
-  auto ex = make("affine_eigenvalue", Expected::kOptimal, 1.0, "closed form: lambda_max = sqrt(1 + x^2), minimum 1 at x = 0");
+  auto ex = make("affine_eigenvalue", Expected::kOptimal, 1.0,
+                 "closed form: lambda_max = sqrt(1 + x^2), minimum 1 at x = 0");
   Program& p = *ex.program;
   auto t = p.scalar("t");
   auto x = p.scalar("x");
@@ -57,8 +60,9 @@ SdpExample affine_eigenvalue() {
   return ex;
 }
 
-SdpExample bounded_real(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
-                        const Eigen::MatrixXd& D, double hinf_norm, const std::string& source) {
+SdpExample bounded_real(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        const Eigen::MatrixXd& C, const Eigen::MatrixXd& D, double hinf_norm,
+                        const std::string& source) {
   auto ex = make("bounded_real", Expected::kOptimal, hinf_norm, source);
   Program& p = *ex.program;
   const int n = int(A.rows()), m = int(B.cols()), q = int(C.rows());
@@ -115,8 +119,9 @@ SdpExample badly_scaled_hinf() {
   second_order(zeta, wn, A, B, C, D);
   Eigen::Vector2d t(1.0, 1.0);
   const Matrix T = t.asDiagonal(), Ti = t.cwiseInverse().asDiagonal();
-  auto ex = bounded_real(Ti * A * T, Ti * B, C * T, D, 1.0 / (2 * zeta * std::sqrt(1 - zeta * zeta)),
-                         "closed form: similarity transforms keep the peak 1/(2 zeta sqrt(1 - zeta^2))");
+  auto ex =
+      bounded_real(Ti * A * T, Ti * B, C * T, D, 1.0 / (2 * zeta * std::sqrt(1 - zeta * zeta)),
+                   "closed form: similarity transforms keep the peak 1/(2 zeta sqrt(1 - zeta^2))");
   ex.name = "badly_scaled_hinf";
   return ex;
 }
@@ -134,7 +139,8 @@ SdpExample unstable_lyapunov() {
 }
 
 SdpExample contradictory_bounds() {
-  auto ex = make("contradictory_bounds", Expected::kInfeasible, std::nullopt, "closed form: x >= 1 and x <= 0");
+  auto ex = make("contradictory_bounds", Expected::kInfeasible, std::nullopt,
+                 "closed form: x >= 1 and x <= 0");
   Program& p = *ex.program;
   auto x = p.scalar("x");
   p.add("x>=1", Expr(x) - Expr(Matrix::Ones(1, 1)) >= 0);
@@ -144,7 +150,8 @@ SdpExample contradictory_bounds() {
 }
 
 SdpExample unbounded_ray() {
-  auto ex = make("unbounded_ray", Expected::kUnbounded, std::nullopt, "closed form: min -x over x >= 0");
+  auto ex =
+      make("unbounded_ray", Expected::kUnbounded, std::nullopt, "closed form: min -x over x >= 0");
   Program& p = *ex.program;
   auto x = p.scalar("x");
   auto y = p.scalar("y");
@@ -158,7 +165,8 @@ SdpExample unbounded_ray() {
 }
 
 SdpExample random_sdp(int num_vars, int block_size, unsigned seed) {
-  auto ex = make("random_sdp_" + std::to_string(num_vars) + "_" + std::to_string(block_size) + "_" + std::to_string(seed),
+  auto ex = make("random_sdp_" + std::to_string(num_vars) + "_" + std::to_string(block_size) + "_" +
+                     std::to_string(seed),
                  Expected::kOptimal, std::nullopt, "reference solvers (CSDP, SDPA, DSDP)");
   Program& p = *ex.program;
   std::mt19937 rng(seed);

@@ -4,8 +4,8 @@
 // bounds written into U1, U2:
 //   g = [0.1 sin(x1)^3 (|d/dx| <= 0.1155), 0.05 x2 / (1 + |x2|) (<= 0.05)],
 //   h = [0.05 cos(x1) (<= 0.05), 0.01 exp(-x2^2) (<= 0.00858), 0.01 sqrt(1 + x1^2) (<= 0.01)].
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -17,7 +17,9 @@ namespace {
 
 std::mt19937_64 rng;
 
-double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+double uniform(double a, double b) {
+  return std::uniform_real_distribution<double>(a, b)(rng);
+}
 
 std::string matrix(const std::vector<std::vector<double>>& m) {
   std::ostringstream o;
@@ -33,7 +35,8 @@ std::string matrix(const std::vector<std::vector<double>>& m) {
 }
 
 std::vector<std::vector<double>> random(int rows, int cols, double a, double b) {
-  std::vector<std::vector<double>> m(static_cast<size_t>(rows), std::vector<double>(static_cast<size_t>(cols)));
+  std::vector<std::vector<double>> m(static_cast<size_t>(rows),
+                                     std::vector<double>(static_cast<size_t>(cols)));
   for (auto& row : m)
     for (auto& v : row) v = uniform(a, b);
   return m;
@@ -48,7 +51,8 @@ int main(int argc, char** argv) {
   }
   const unsigned seed = unsigned(std::strtoul(argv[1], nullptr, 10));
   rng.seed(seed);
-  const int nx = 2 + int(seed % 3), nw = 1 + int(seed % 2), nf = int((seed / 2) % 2), p = 2 + int((seed / 3) % 2);
+  const int nx = 2 + int(seed % 3), nw = 1 + int(seed % 2), nf = int((seed / 2) % 2),
+            p = 2 + int((seed / 3) % 2);
   auto A = random(nx, nx, -0.3, 0.3);
   for (int i = 0; i < nx; ++i) A[size_t(i)][size_t(i)] -= uniform(0.5, 1.5);
   auto C = random(p, nx, -1, 1);
@@ -76,7 +80,8 @@ int main(int argc, char** argv) {
     o << "  Bf: " << matrix(random(nx, nf, -1, 1)) << "\n";
     o << "  Df: " << matrix(random(p, nf, -0.5, 0.5)) << "\n";
   }
-  std::vector<std::vector<double>> U1(2, std::vector<double>(size_t(nx), 0.0)), U2(3, std::vector<double>(size_t(nx), 0.0));
+  std::vector<std::vector<double>> U1(2, std::vector<double>(size_t(nx), 0.0)),
+      U2(3, std::vector<double>(size_t(nx), 0.0));
   U1[0][0] = 0.1155, U1[1][1] = 0.05, U2[0][0] = 0.05, U2[1][1] = 0.00858, U2[2][0] = 0.01;
   o << "  U1: " << matrix(U1) << "\n  U2: " << matrix(U2) << "\n";
   std::vector<std::vector<double>> Cd(1, std::vector<double>(size_t(N), 0.0));

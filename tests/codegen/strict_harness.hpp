@@ -20,7 +20,8 @@ struct Harness {
   Sizes sizes;
   /// reset(x0), then step(y_k, dt_k) for k < steps; writes state() after every step into
   /// out[k * states + i]. y is steps x outputs, row-major. Returns rejected_steps().
-  std::size_t (*run)(const double* x0, const double* y, const double* dt, std::size_t steps, double* out);
+  std::size_t (*run)(const double* x0, const double* y, const double* dt, std::size_t steps,
+                     double* out);
   /// Checks the accessors against state() after a short run: plant_state(), disturbance(),
   /// fault(), the labelled ones, residual() = y - predicted_output(). Returns the number of
   /// mismatches (0 expected).

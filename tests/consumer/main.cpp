@@ -14,8 +14,10 @@ int main() {
   c.M = Eigen::MatrixXd::Constant(1, 1, -2.0);
   c.Gc = Eigen::MatrixXd::Constant(1, 1, 1.0);
   const auto d = filtersynth::filters::discretise(c, 0.1);
-  if (std::abs(d.Phi(0, 0) - std::exp(-0.2)) > 1e-15) ++failures, std::printf("Phi %.17g\n", d.Phi(0, 0));
-  if (std::abs(filtersynth::models::normal_gravity(0.0) - 9.7803253359) > 1e-8) ++failures, std::printf("gravity\n");
+  if (std::abs(d.Phi(0, 0) - std::exp(-0.2)) > 1e-15)
+    ++failures, std::printf("Phi %.17g\n", d.Phi(0, 0));
+  if (std::abs(filtersynth::models::normal_gravity(0.0) - 9.7803253359) > 1e-8)
+    ++failures, std::printf("gravity\n");
   std::printf("consumer: %s\n", failures ? "FAILED" : "ok");
   return failures ? 1 : 0;
 }

@@ -12,7 +12,9 @@
 namespace filtersynth::synthesis {
 namespace {
 
-Matrix eye(Eigen::Index n) { return Matrix::Identity(n, n); }
+Matrix eye(Eigen::Index n) {
+  return Matrix::Identity(n, n);
+}
 
 // Matrix of -Q's factor and the dissipativity FDI's R - gamma I for a supply rate.
 Matrix r_minus_gamma(const SupplyRate& s, double gamma) {
@@ -21,7 +23,8 @@ Matrix r_minus_gamma(const SupplyRate& s, double gamma) {
 
 }  // namespace
 
-double settling_time(const Matrix& A, const Vector& x0, const std::vector<int>& idx, double fraction, double horizon) {
+double settling_time(const Matrix& A, const Vector& x0, const std::vector<int>& idx,
+                     double fraction, double horizon) {
   const int steps = 6000;
   const double dt = horizon / steps;
   const Matrix Phi = (A * dt).exp();
@@ -40,11 +43,14 @@ double settling_time(const Matrix& A, const Vector& x0, const std::vector<int>& 
   return last_out >= horizon ? -1.0 : last_out;
 }
 
-Certificates certify(const AugmentedSystem& sys, const DesignOptions& opt, const SupplyRate& supply, const Matrix& Lbar,
-                     const Matrix& P1, const Matrix& P2, const Matrix& R1, double gamma, double lambda1, double lambda2) {
+Certificates certify(const AugmentedSystem& sys, const DesignOptions& opt, const SupplyRate& supply,
+                     const Matrix& Lbar, const Matrix& P1, const Matrix& P2, const Matrix& R1,
+                     double gamma, double lambda1, double lambda2) {
   Certificates c;
   // Work in the scaled units: the same transfer functions, better conditioned arithmetic.
-  const Units units = opt.units.state.size() ? opt.units : Units::identity(int(sys.Abar.rows()), int(sys.Cbar.rows()));
+  const Units units = opt.units.state.size()
+                          ? opt.units
+                          : Units::identity(int(sys.Abar.rows()), int(sys.Cbar.rows()));
   const AugmentedSystem s = to_scaled(sys, units);
   const Vector sy = units.output.cwiseInverse();
   const Matrix Ls = units.state.cwiseInverse().asDiagonal() * Lbar * sy.cwiseInverse().asDiagonal();
@@ -59,14 +65,15 @@ Certificates certify(const AugmentedSystem& sys, const DesignOptions& opt, const
     c.hinf = hinf_norm(Acl, Bcl, s.Cd, Dz, 1e-9);
     c.hinf_squared = c.hinf.value * c.hinf.value;
     c.hinf_within_gamma = c.hinf_squared <= gamma * (1.0 + 1e-6);
-    c.dissipativity = check_dissipativity(Acl, Bcl, s.Cd, supply.Q, supply.S, r_minus_gamma(supply, gamma),
-                                          {c.hinf.peak_frequency});
+    c.dissipativity = check_dissipativity(Acl, Bcl, s.Cd, supply.Q, supply.S,
+                                          r_minus_gamma(supply, gamma), {c.hinf.peak_frequency});
     if (s.X0) {
       c.j2 = guaranteed_cost(Acl, s.C2, *s.X0);
       c.cost_bound = sys.X0->dot(P1 * *sys.X0);
       c.j2_within_bound = c.j2 <= c.cost_bound * (1.0 + 1e-6);
       if (!opt.settle_states.empty())
-        c.settling_time = settling_time(Acl, *s.X0, opt.settle_states, opt.settle_fraction, opt.settle_horizon);
+        c.settling_time =
+            settling_time(Acl, *s.X0, opt.settle_states, opt.settle_fraction, opt.settle_horizon);
     } else {
       c.j2_within_bound = true;
     }

@@ -11,7 +11,9 @@
 namespace filtersynth::synthesis {
 namespace {
 
-Matrix eye(Eigen::Index n) { return Matrix::Identity(n, n); }
+Matrix eye(Eigen::Index n) {
+  return Matrix::Identity(n, n);
+}
 
 }  // namespace
 
@@ -33,13 +35,17 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
   DesignOptions& opt = dp.options;
   opt = opt_in;
   opt.validate();
-  const int N = int(sys.Abar.rows()), p = int(sys.Cbar.rows()), nz = int(sys.Cd.rows()), nd = int(sys.Bbar1.cols());
-  if (opt.supply.Q.size() == 0 && nz > 0 && opt.supply.S.size() == 0) opt.supply = make_supply_rate("hinf", 1.0, nz, nd);
+  const int N = int(sys.Abar.rows()), p = int(sys.Cbar.rows()), nz = int(sys.Cd.rows()),
+            nd = int(sys.Bbar1.cols());
+  if (opt.supply.Q.size() == 0 && nz > 0 && opt.supply.S.size() == 0)
+    opt.supply = make_supply_rate("hinf", 1.0, nz, nd);
   if (opt.units.state.size() == 0) opt.units = Units::identity(N, p);
   if ((opt.objective != Objective::kGamma) && !sys.X0)
-    throw std::invalid_argument("design: objective '" + to_string(opt.objective) + "' needs X0 in the plant");
+    throw std::invalid_argument("design: objective '" + to_string(opt.objective) +
+                                "' needs X0 in the plant");
   AugmentedSystem s = to_scaled(sys, opt.units);
-  const double kappa = opt.supply_scale > 0 ? opt.supply_scale : automatic_supply_scale(s, opt.decay_rate);
+  const double kappa =
+      opt.supply_scale > 0 ? opt.supply_scale : automatic_supply_scale(s, opt.decay_rate);
   dp.kappa = kappa;
   const double rk = 1.0 / std::sqrt(kappa);
   SupplyRate sk = opt.supply;
@@ -57,14 +63,21 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
     cost = Matrix(x0.transpose()) * (t1->P1 * Matrix(x0));
   }
   switch (opt.objective) {
-    case Objective::kGamma: t1->program.minimize(g); break;
-    case Objective::kCost: t1->program.minimize(cost); break;
-    case Objective::kWeighted: t1->program.minimize(opt.weight_gamma * g + opt.weight_cost * cost); break;
+    case Objective::kGamma:
+      t1->program.minimize(g);
+      break;
+    case Objective::kCost:
+      t1->program.minimize(cost);
+      break;
+    case Objective::kWeighted:
+      t1->program.minimize(opt.weight_gamma * g + opt.weight_cost * cost);
+      break;
   }
   return dp;
 }
 
-Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const SdpSolver& solver, const Vector& warm_start) {
+Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const SdpSolver& solver,
+                  const Vector& warm_start) {
   DesignProgram dp = build_design_program(sys, opt_in);
   const DesignOptions& opt = dp.options;
   const double kappa = dp.kappa;
@@ -72,20 +85,25 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   const ProgramResult r = solve(t1->program, solver, warm_start);
   Design d;
   d.interior_point = r.sdp.interior;
-  d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations, d.seconds = r.sdp.seconds;
+  d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations,
+  d.seconds = r.sdp.seconds;
   d.supply = opt.supply;
   d.feasible = r.is_feasible_point();
   if (!r.is_success() && !d.feasible) {
     for (const auto& mg : r.sdp.margins) {
       char buf[256];
-      std::snprintf(buf, sizeof buf, "; margin of '%s' %.3e (rounding %.1e; Jacobi-scaled %.3e, rounding %.1e)", mg.name.c_str(), mg.max_eigenvalue, mg.rounding, mg.scaled_max_eigenvalue, mg.scaled_rounding);
+      std::snprintf(buf, sizeof buf,
+                    "; margin of '%s' %.3e (rounding %.1e; Jacobi-scaled %.3e, rounding %.1e)",
+                    mg.name.c_str(), mg.max_eigenvalue, mg.rounding, mg.scaled_max_eigenvalue,
+                    mg.scaled_rounding);
       d.message += buf;
     }
     return d;
   }
   auto value = [&](const Variable& v) { return r.point_value(v); };
   const Vector T = opt.units.state, Tinv = T.cwiseInverse(), sy = opt.units.output.cwiseInverse();
-  const Matrix P1s = kappa * value(t1->P1), P2s = kappa * value(t1->P2), R1s = kappa * value(t1->R1);
+  const Matrix P1s = kappa * value(t1->P1), P2s = kappa * value(t1->P2),
+               R1s = kappa * value(t1->R1);
   d.gamma = kappa * value(t1->gamma)(0, 0);
   d.lambda1 = t1->lambda1_var ? kappa * value(*t1->lambda1_var)(0, 0) : opt.lambda1;
   d.lambda2 = t1->lambda2_var ? kappa * value(*t1->lambda2_var)(0, 0) : opt.lambda2;
@@ -102,17 +120,25 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   // feasible point returned by a stopped solve carries no reliable objective value.
   const double cost = sys.X0 ? sys.X0->dot(d.P1 * *sys.X0) : 0.0;
   switch (opt.objective) {
-    case Objective::kGamma: d.objective = d.gamma; break;
-    case Objective::kCost: d.objective = cost; break;
-    case Objective::kWeighted: d.objective = opt.weight_gamma * d.gamma + opt.weight_cost * cost; break;
+    case Objective::kGamma:
+      d.objective = d.gamma;
+      break;
+    case Objective::kCost:
+      d.objective = cost;
+      break;
+    case Objective::kWeighted:
+      d.objective = opt.weight_gamma * d.gamma + opt.weight_cost * cost;
+      break;
   }
   DesignOptions copt = opt;
-  d.certificates = certify(sys, copt, opt.supply, d.Lbar, d.P1, d.P2, d.R1, d.gamma, d.lambda1, d.lambda2);
+  d.certificates =
+      certify(sys, copt, opt.supply, d.Lbar, d.P1, d.P2, d.R1, d.gamma, d.lambda1, d.lambda2);
   // The LMI was verified, so every certificate must hold; if one does not, the numbers cannot be
   // trusted and the design is not reported solved.
   if (!d.certificates.passed && d.is_success()) {
     d.status = SolutionStatus::kNumericalError;
-    d.message += (d.message.empty() ? "" : "; ") + std::string("a certificate did not pass (see certificates)");
+    d.message += (d.message.empty() ? "" : "; ") +
+                 std::string("a certificate did not pass (see certificates)");
   }
   return d;
 }

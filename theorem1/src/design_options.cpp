@@ -22,22 +22,31 @@ Objective parse_objective(const std::string& s) {
 
 std::string to_string(Objective o) {
   switch (o) {
-    case Objective::kGamma: return "gamma";
-    case Objective::kCost: return "cost";
-    case Objective::kWeighted: return "weighted";
+    case Objective::kGamma:
+      return "gamma";
+    case Objective::kCost:
+      return "cost";
+    case Objective::kWeighted:
+      return "weighted";
   }
   return "?";
 }
 
 void DesignOptions::validate() const {
-  require(std::isfinite(alpha) && alpha > 0, "alpha must be finite and > 0, found " + std::to_string(alpha));
-  require(std::isfinite(lambda1) && lambda1 > 0, "lambda1 must be finite and > 0, found " + std::to_string(lambda1));
-  require(std::isfinite(lambda2) && lambda2 > 0, "lambda2 must be finite and > 0, found " + std::to_string(lambda2));
-  require(std::isfinite(decay_rate) && decay_rate >= 0, "decay_rate must be finite and >= 0, found " + std::to_string(decay_rate));
-  require(std::isfinite(weight_gamma) && weight_gamma >= 0 && std::isfinite(weight_cost) && weight_cost >= 0,
+  require(std::isfinite(alpha) && alpha > 0,
+          "alpha must be finite and > 0, found " + std::to_string(alpha));
+  require(std::isfinite(lambda1) && lambda1 > 0,
+          "lambda1 must be finite and > 0, found " + std::to_string(lambda1));
+  require(std::isfinite(lambda2) && lambda2 > 0,
+          "lambda2 must be finite and > 0, found " + std::to_string(lambda2));
+  require(std::isfinite(decay_rate) && decay_rate >= 0,
+          "decay_rate must be finite and >= 0, found " + std::to_string(decay_rate));
+  require(std::isfinite(weight_gamma) && weight_gamma >= 0 && std::isfinite(weight_cost) &&
+              weight_cost >= 0,
           "weights must be finite and >= 0");
   require(settle_fraction > 0 && settle_fraction < 1, "settle_fraction must be in (0, 1)");
-  require(settle_horizon > 0 && std::isfinite(settle_horizon), "settle_horizon must be finite and > 0");
+  require(settle_horizon > 0 && std::isfinite(settle_horizon),
+          "settle_horizon must be finite and > 0");
 }
 
 }  // namespace filtersynth::synthesis

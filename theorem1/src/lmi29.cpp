@@ -8,13 +8,18 @@ namespace {
 
 void expect(const char* name, const Matrix& M, Eigen::Index rows, Eigen::Index cols) {
   if (M.rows() != rows || M.cols() != cols) {
-    throw std::invalid_argument(std::string("Theorem 1: ") + name + " " + std::to_string(rows) + "x" + std::to_string(cols) +
-                                " expected, " + std::to_string(M.rows()) + "x" + std::to_string(M.cols()) + " given");
+    throw std::invalid_argument(std::string("Theorem 1: ") + name + " " + std::to_string(rows) +
+                                "x" + std::to_string(cols) + " expected, " +
+                                std::to_string(M.rows()) + "x" + std::to_string(M.cols()) +
+                                " given");
   }
-  if (!M.allFinite()) throw std::invalid_argument(std::string("Theorem 1: ") + name + " contains NaN or Inf");
+  if (!M.allFinite())
+    throw std::invalid_argument(std::string("Theorem 1: ") + name + " contains NaN or Inf");
 }
 
-Matrix identity(Eigen::Index n) { return Matrix::Identity(n, n); }
+Matrix identity(Eigen::Index n) {
+  return Matrix::Identity(n, n);
+}
 
 }  // namespace
 
@@ -43,14 +48,16 @@ void Theorem1Matrices::validate() const {
   if (nz > 0) {
     const double qmax = Eigen::SelfAdjointEigenSolver<Matrix>(Q).eigenvalues().maxCoeff();
     if (qmax > 1e-12 * (1.0 + Q.norm())) {
-      throw std::invalid_argument("Theorem 1: Q must be negative semidefinite (so that -Q = Q_-'Q_- exists), "
-                                  "largest eigenvalue " + std::to_string(qmax) + " found");
+      throw std::invalid_argument(
+          "Theorem 1: Q must be negative semidefinite (so that -Q = Q_-'Q_- exists), "
+          "largest eigenvalue " +
+          std::to_string(qmax) + " found");
     }
   }
 }
 
-Theorem1Program::Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value,
-                                 bool lambdas_free)
+Theorem1Program::Theorem1Program(int n, int p, double alpha_value, double lambda1_value,
+                                 double lambda2_value, bool lambdas_free)
     : P1(program.symmetric("P1", n)),
       P2(program.full("P2", n, n)),
       R1(program.full("R1", n, p)),
@@ -73,19 +80,27 @@ Matrix qminus_factor(const Matrix& Q) {
     if (es.eigenvalues()[k] > 1e-14 * (1.0 + Q.norm())) keep.push_back(k);
   Qm.resize(Eigen::Index(keep.size()), Q.rows());
   for (size_t r = 0; r < keep.size(); ++r)
-    Qm.row(Eigen::Index(r)) = std::sqrt(es.eigenvalues()[keep[r]]) * es.eigenvectors().col(keep[r]).transpose();
+    Qm.row(Eigen::Index(r)) =
+        std::sqrt(es.eigenvalues()[keep[r]]) * es.eigenvectors().col(keep[r]).transpose();
   return Qm;
 }
 
-std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha, double lambda1,
-                                                double lambda2, const Theorem1Options& opt) {
+std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha,
+                                                double lambda1, double lambda2,
+                                                const Theorem1Options& opt) {
   m.validate();
-  if (!(alpha > 0.0)) throw std::invalid_argument("Theorem 1: alpha > 0 expected, " + std::to_string(alpha) + " given");
-  if (!(lambda1 > 0.0) || !(lambda2 > 0.0)) throw std::invalid_argument("Theorem 1: lambda1, lambda2 > 0 expected");
-  const Eigen::Index n = m.Abar.rows(), p = m.Cbar.rows(), ng = m.Gbar.cols(), nh = m.H.cols(), nd = m.Bbar1.cols();
-  if (opt.gain_bound < 0.0 || !std::isfinite(opt.gain_bound) || !(opt.gain_mu > 0.0) || !std::isfinite(opt.gain_mu))
+  if (!(alpha > 0.0))
+    throw std::invalid_argument("Theorem 1: alpha > 0 expected, " + std::to_string(alpha) +
+                                " given");
+  if (!(lambda1 > 0.0) || !(lambda2 > 0.0))
+    throw std::invalid_argument("Theorem 1: lambda1, lambda2 > 0 expected");
+  const Eigen::Index n = m.Abar.rows(), p = m.Cbar.rows(), ng = m.Gbar.cols(), nh = m.H.cols(),
+                     nd = m.Bbar1.cols();
+  if (opt.gain_bound < 0.0 || !std::isfinite(opt.gain_bound) || !(opt.gain_mu > 0.0) ||
+      !std::isfinite(opt.gain_mu))
     throw std::invalid_argument("Theorem 1: gain_bound >= 0 and gain_mu > 0 (finite) expected");
-  auto out = std::make_unique<Theorem1Program>(int(n), int(p), alpha, lambda1, lambda2, opt.lambdas_free);
+  auto out =
+      std::make_unique<Theorem1Program>(int(n), int(p), alpha, lambda1, lambda2, opt.lambdas_free);
   Program& pr = out->program;
   const Parameter& a = out->alpha;
 
@@ -144,7 +159,8 @@ std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, doubl
   return out;
 }
 
-Theorem1Matrices theorem1_matrices(const AugmentedSystem& s, const SupplyRate& supply, double decay_rate) {
+Theorem1Matrices theorem1_matrices(const AugmentedSystem& s, const SupplyRate& supply,
+                                   double decay_rate) {
   Theorem1Matrices m;
   m.Abar = s.Abar + decay_rate * identity(s.Abar.rows());
   m.Cbar = s.Cbar, m.Gbar = s.Gbar, m.H = s.H, m.Bbar1 = s.Bbar1, m.Dbar1 = s.Dbar1;
@@ -153,15 +169,18 @@ Theorem1Matrices theorem1_matrices(const AugmentedSystem& s, const SupplyRate& s
   return m;
 }
 
-Matrix evaluate_lmi29(const Theorem1Matrices& m, const Matrix& P1, const Matrix& P2, const Matrix& R1, double gamma,
-                      double alpha, double lambda1, double lambda2) {
+Matrix evaluate_lmi29(const Theorem1Matrices& m, const Matrix& P1, const Matrix& P2,
+                      const Matrix& R1, double gamma, double alpha, double lambda1,
+                      double lambda2) {
   const Eigen::Index n = m.Abar.rows(), ng = m.Gbar.cols(), nh = m.H.cols(), nd = m.Bbar1.cols();
   const Matrix Qm = qminus_factor(m.Q);
   const Eigen::Index nq = Qm.rows(), n2 = m.C2.rows();
   const Matrix PA = P2 * m.Abar - R1 * m.Cbar, PB = P2 * m.Bbar1 - R1 * m.Dbar1;
-  const Eigen::Index o1 = n, o2 = 2 * n, o3 = o2 + ng, o4 = o3 + nh, o5 = o4 + nd, o6 = o5 + nq, N = o6 + n2;
+  const Eigen::Index o1 = n, o2 = 2 * n, o3 = o2 + ng, o4 = o3 + nh, o5 = o4 + nd, o6 = o5 + nq,
+                     N = o6 + n2;
   Matrix M = Matrix::Zero(N, N);
-  M.block(0, 0, n, n) = PA + PA.transpose() + lambda1 * m.U1.transpose() * m.U1 + lambda2 * m.U2.transpose() * m.U2;
+  M.block(0, 0, n, n) =
+      PA + PA.transpose() + lambda1 * m.U1.transpose() * m.U1 + lambda2 * m.U2.transpose() * m.U2;
   M.block(0, o1, n, n) = P1 - P2 + alpha * PA.transpose();
   M.block(0, o2, n, ng) = P2 * m.Gbar;
   M.block(0, o3, n, nh) = -R1 * m.H;
@@ -173,7 +192,9 @@ Matrix evaluate_lmi29(const Theorem1Matrices& m, const Matrix& P1, const Matrix&
   M.block(o2, o2, ng, ng) = -lambda1 * identity(ng);
   M.block(o3, o3, nh, nh) = -lambda2 * identity(nh);
   M.block(o4, o4, nd, nd) = gamma * identity(nd) - (m.R0 + gamma * m.Rg);
-  if (nq) M.block(0, o5, n, nq) = m.Cd.transpose() * Qm.transpose(), M.block(o5, o5, nq, nq) = -identity(nq);
+  if (nq)
+    M.block(0, o5, n, nq) = m.Cd.transpose() * Qm.transpose(),
+                      M.block(o5, o5, nq, nq) = -identity(nq);
   if (n2) M.block(0, o6, n, n2) = m.C2.transpose(), M.block(o6, o6, n2, n2) = -identity(n2);
   return M.selfadjointView<Eigen::Upper>();
 }

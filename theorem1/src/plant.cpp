@@ -5,14 +5,17 @@
 namespace filtersynth::synthesis {
 namespace {
 
-std::string size_str(Eigen::Index r, Eigen::Index c) { return std::to_string(r) + "x" + std::to_string(c); }
+std::string size_str(Eigen::Index r, Eigen::Index c) {
+  return std::to_string(r) + "x" + std::to_string(c);
+}
 
 void expect(const char* name, const Matrix& M, Eigen::Index rows, Eigen::Index cols) {
   if (M.rows() != rows || M.cols() != cols) {
-    throw std::invalid_argument(std::string("plant: ") + name + " must be " + size_str(rows, cols) + ", found " +
-                                size_str(M.rows(), M.cols()));
+    throw std::invalid_argument(std::string("plant: ") + name + " must be " + size_str(rows, cols) +
+                                ", found " + size_str(M.rows(), M.cols()));
   }
-  if (!M.allFinite()) throw std::invalid_argument(std::string("plant: ") + name + " contains NaN or Inf");
+  if (!M.allFinite())
+    throw std::invalid_argument(std::string("plant: ") + name + " contains NaN or Inf");
 }
 
 // Cd, C2 and X0 may omit the fault states (the paper prints 8 entries for N = 9).
@@ -23,15 +26,18 @@ Matrix pad_columns(const char* name, const Matrix& M, int short_n, int n) {
     out.leftCols(short_n) = M;
     return out;
   }
-  throw std::invalid_argument(std::string("plant: ") + name + " must have " + std::to_string(n) + " columns (or " +
-                              std::to_string(short_n) + ", without the fault states), found " + std::to_string(M.cols()));
+  throw std::invalid_argument(std::string("plant: ") + name + " must have " + std::to_string(n) +
+                              " columns (or " + std::to_string(short_n) +
+                              ", without the fault states), found " + std::to_string(M.cols()));
 }
 
 }  // namespace
 
 void Plant::validate() const {
   const Eigen::Index n = A.rows(), nw_ = W.rows(), p_ = C.rows();
-  if (n < 1) throw std::invalid_argument("plant: A must be a non-empty square matrix, found " + size_str(A.rows(), A.cols()));
+  if (n < 1)
+    throw std::invalid_argument("plant: A must be a non-empty square matrix, found " +
+                                size_str(A.rows(), A.cols()));
   if (p_ < 1) throw std::invalid_argument("plant: C must have at least one row (an output)");
   expect("A", A, n, n);
   expect("G", G, n, G.cols());
@@ -50,11 +56,13 @@ void Plant::validate() const {
   const int N = n_aug(), short_n = nx() + nw();
   (void)pad_columns("Cd", Cd, short_n, N);
   (void)pad_columns("C2", C2, short_n, N);
-  if (!Cd.allFinite() || !C2.allFinite()) throw std::invalid_argument("plant: Cd or C2 contains NaN or Inf");
+  if (!Cd.allFinite() || !C2.allFinite())
+    throw std::invalid_argument("plant: Cd or C2 contains NaN or Inf");
   if (X0) {
     if (X0->size() != N && X0->size() != short_n) {
-      throw std::invalid_argument("plant: X0 must have " + std::to_string(N) + " entries (or " + std::to_string(short_n) +
-                                  "), found " + std::to_string(X0->size()));
+      throw std::invalid_argument("plant: X0 must have " + std::to_string(N) + " entries (or " +
+                                  std::to_string(short_n) + "), found " +
+                                  std::to_string(X0->size()));
     }
     if (!X0->allFinite()) throw std::invalid_argument("plant: X0 contains NaN or Inf");
   }
@@ -97,21 +105,25 @@ AugmentedSystem augment(const Plant& pl) {
   return s;
 }
 
-Units Units::identity(int n, int p) { return Units{Vector::Ones(n), Vector::Ones(p)}; }
+Units Units::identity(int n, int p) {
+  return Units{Vector::Ones(n), Vector::Ones(p)};
+}
 
 void Units::validate(const AugmentedSystem& sys) const {
   if (state.size() != sys.Abar.rows())
-    throw std::invalid_argument("units: state scale must have " + std::to_string(sys.Abar.rows()) + " entries, found " +
-                                std::to_string(state.size()));
+    throw std::invalid_argument("units: state scale must have " + std::to_string(sys.Abar.rows()) +
+                                " entries, found " + std::to_string(state.size()));
   if (output.size() != sys.Cbar.rows())
-    throw std::invalid_argument("units: output scale must have " + std::to_string(sys.Cbar.rows()) + " entries, found " +
-                                std::to_string(output.size()));
+    throw std::invalid_argument("units: output scale must have " + std::to_string(sys.Cbar.rows()) +
+                                " entries, found " + std::to_string(output.size()));
   for (Eigen::Index i = 0; i < state.size(); ++i)
     if (!(std::isfinite(state[i]) && state[i] > 0))
-      throw std::invalid_argument("units: state scale entry " + std::to_string(i) + " must be finite and > 0");
+      throw std::invalid_argument("units: state scale entry " + std::to_string(i) +
+                                  " must be finite and > 0");
   for (Eigen::Index i = 0; i < output.size(); ++i)
     if (!(std::isfinite(output[i]) && output[i] > 0))
-      throw std::invalid_argument("units: output scale entry " + std::to_string(i) + " must be finite and > 0");
+      throw std::invalid_argument("units: output scale entry " + std::to_string(i) +
+                                  " must be finite and > 0");
 }
 
 AugmentedSystem to_scaled(const AugmentedSystem& sys, const Units& u) {

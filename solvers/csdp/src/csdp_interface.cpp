@@ -26,7 +26,8 @@ thread_local Monitor* active_monitor = nullptr;
 
 template <class T>
 T* csdp_alloc(size_t count) {
-  // CSDP frees with free(): its memory comes from calloc. Zeroed, so partly built data frees cleanly.
+  // CSDP frees with free(): its memory comes from calloc. Zeroed, so partly built data frees
+  // cleanly.
   void* p = std::calloc(count, sizeof(T));
   if (!p) throw std::bad_alloc();
   return static_cast<T*>(p);
@@ -71,7 +72,8 @@ void build_c(const SdpProblem& p, CsdpProblem* q) {
     rec.blockcategory = is_diagonal(b) ? DIAG : MATRIX;
     q->n += b.size;
     const bool diag = rec.blockcategory == DIAG;
-    double* data = diag ? csdp_alloc<double>(size_t(b.size) + 1) : csdp_alloc<double>(size_t(b.size) * size_t(b.size));
+    double* data = diag ? csdp_alloc<double>(size_t(b.size) + 1)
+                        : csdp_alloc<double>(size_t(b.size) * size_t(b.size));
     rec.data.vec = data;
     for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, p.num_variables()); it; ++it) {
       const auto [r, c] = SdpBlock::unpack_index(it.row());
@@ -98,7 +100,8 @@ void build_constraints(const SdpProblem& p, const std::vector<int>& kept, CsdpPr
     for (size_t j = 0; j < p.blocks.size(); ++j) {
       const SdpBlock& b = p.blocks[j];
       int count = 0;
-      for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, i); it; ++it) count += it.value() != 0.0;
+      for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, i); it; ++it)
+        count += it.value() != 0.0;
       if (count == 0) continue;
       sparseblock* sb = csdp_alloc<sparseblock>(1);
       *tail = sb;  // linked in first, so free_prob() frees it if an allocation below fails
@@ -125,14 +128,16 @@ void build_constraints(const SdpProblem& p, const std::vector<int>& kept, CsdpPr
 
 // The storage sdp() works in (what easy_sdp() allocates), freed on every path.
 struct Workspace {
-  blockmatrix work1{0, nullptr}, work2{0, nullptr}, work3{0, nullptr}, Zi{0, nullptr}, dZ{0, nullptr}, dX{0, nullptr};
+  blockmatrix work1{0, nullptr}, work2{0, nullptr}, work3{0, nullptr}, Zi{0, nullptr},
+      dZ{0, nullptr}, dX{0, nullptr};
   blockmatrix bestx{0, nullptr}, bestz{0, nullptr}, cholxinv{0, nullptr}, cholzinv{0, nullptr};
   std::vector<std::vector<double>> workvec;  // workvec1..8, then diagO
   std::vector<double> rhs, dy, dy1, Fp, besty, O;
   std::vector<sparseblock*> byblocks;
   constraintmatrix fill{nullptr};
 
-  Workspace(const CsdpProblem& q) : workvec(9, std::vector<double>(size_t(std::max(q.n, q.k)) + 1)) {
+  Workspace(const CsdpProblem& q)
+      : workvec(9, std::vector<double>(size_t(std::max(q.n, q.k)) + 1)) {
     for (blockmatrix* m : {&work1, &work2, &work3, &Zi, &dZ, &dX}) alloc_mat(q.C, m);
     for (blockmatrix* m : {&bestx, &bestz, &cholxinv, &cholzinv}) alloc_mat_packed(q.C, m);
     for (std::vector<double>* v : {&rhs, &dy, &dy1, &Fp, &besty}) v->assign(size_t(q.k) + 1, 0.0);
@@ -167,7 +172,8 @@ void prepare(CsdpProblem& q, Workspace& w) {
   for (int i = 1; i <= q.k; ++i) {
     for (sparseblock* p = q.constraints[i].blocks; p; p = p->next) {
       const double ne = p->numentries, bs = p->blocksize;
-      const bool dense = 1.0 * q.k * q.k * ne * ne > 0.125 * (1.0 * q.k * bs * bs * bs) && p->numentries > 5;
+      const bool dense =
+          1.0 * q.k * q.k * ne * ne > 0.125 * (1.0 * q.k * bs * bs * bs) && p->numentries > 5;
       p->issparse = q.C.blocks[p->blocknum].blockcategory == DIAG || !dense;
       p->nextbyblock = nullptr;
       sparseblock*& tail = last[size_t(p->blocknum)];
@@ -204,7 +210,8 @@ paramstruc to_params(const CsdpSolver::Options& o) {
 
 Eigen::MatrixXd to_dense(const blockrec& b) {
   const int n = b.blocksize;
-  if (b.blockcategory == DIAG) return Eigen::Map<const Eigen::VectorXd>(b.data.vec + 1, n).asDiagonal();
+  if (b.blockcategory == DIAG)
+    return Eigen::Map<const Eigen::VectorXd>(b.data.vec + 1, n).asDiagonal();
   return Eigen::Map<const Eigen::MatrixXd>(b.data.mat, n, n);
 }
 
@@ -218,8 +225,8 @@ struct MonitorScope {
 
 }  // namespace
 
-CsdpRun run_csdp(const SdpProblem& p, const std::vector<int>& kept, const CsdpSolver::Options& options,
-                 double time_limit) {
+CsdpRun run_csdp(const SdpProblem& p, const std::vector<int>& kept,
+                 const CsdpSolver::Options& options, double time_limit) {
   CsdpProblem q;
   build_c(p, &q);
   build_constraints(p, kept, &q);
@@ -235,11 +242,12 @@ CsdpRun run_csdp(const SdpProblem& p, const std::vector<int>& kept, const CsdpSo
     MonitorScope scope(&monitor);
     std::vector<std::vector<double>>& v = w.workvec;
     run.return_code =
-        sdp(q.n, q.k, q.C, q.a, p.c0, q.constraints, w.byblocks.data(), w.fill, q.X, q.y, q.Z, w.cholxinv, w.cholzinv,
-            &run.primal_objective, &run.dual_objective, w.work1, w.work2, w.work3, v[0].data(), v[1].data(),
-            v[2].data(), v[3].data(), v[4].data(), v[5].data(), v[6].data(), v[7].data(), v[8].data(), w.bestx,
-            w.besty.data(), w.bestz, w.Zi, w.O.data(), w.rhs.data(), w.dZ, w.dX, w.dy.data(), w.dy1.data(),
-            w.Fp.data(), options.print_level, to_params(options));
+        sdp(q.n, q.k, q.C, q.a, p.c0, q.constraints, w.byblocks.data(), w.fill, q.X, q.y, q.Z,
+            w.cholxinv, w.cholzinv, &run.primal_objective, &run.dual_objective, w.work1, w.work2,
+            w.work3, v[0].data(), v[1].data(), v[2].data(), v[3].data(), v[4].data(), v[5].data(),
+            v[6].data(), v[7].data(), v[8].data(), w.bestx, w.besty.data(), w.bestz, w.Zi,
+            w.O.data(), w.rhs.data(), w.dZ, w.dX, w.dy.data(), w.dy1.data(), w.Fp.data(),
+            options.print_level, to_params(options));
   }
   run.iterations = monitor.iterations;
   run.timed_out = monitor.timed_out;
@@ -258,17 +266,20 @@ CsdpRun run_csdp(const SdpProblem& p, const std::vector<int>& kept, const CsdpSo
 // default, which returns 0. Returning 1 makes sdp() stop with code 10. Outside run_csdp() no
 // monitor is active and the default behaviour is kept.
 extern "C" int user_exit(int n, int k, struct blockmatrix C, double* a, double dobj, double pobj,
-                         double constant_offset, struct constraintmatrix* constraints, struct blockmatrix X,
-                         double* y, struct blockmatrix Z, struct paramstruc params) {
+                         double constant_offset, struct constraintmatrix* constraints,
+                         struct blockmatrix X, double* y, struct blockmatrix Z,
+                         struct paramstruc params) {
   static_cast<void>(n), static_cast<void>(k), static_cast<void>(C), static_cast<void>(a);
-  static_cast<void>(constant_offset), static_cast<void>(constraints), static_cast<void>(y), static_cast<void>(Z);
+  static_cast<void>(constant_offset), static_cast<void>(constraints), static_cast<void>(y),
+      static_cast<void>(Z);
   static_cast<void>(params);
   using filtersynth::synthesis::internal::active_monitor;
   auto* m = active_monitor;
   if (!m || X.blocks != m->iterate_x) return 0;  // not ours, or the trial point of an affine step
   ++m->iterations;
   m->iterates.push_back({pobj, dobj});
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m->start).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - m->start).count();
   if (elapsed > m->time_limit) {
     m->timed_out = true;
     return 1;

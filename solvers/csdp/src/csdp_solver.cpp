@@ -20,21 +20,34 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // sums in a different order and works on the PSD part of X.
 constexpr double kRecomputeSlack = 10.0;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 std::string describe(int code) {
   switch (code) {
-    case 0: return "solved to optimality";
-    case 1: return "primal infeasible";
-    case 2: return "dual infeasible";
-    case 3: return "solved to near optimality";
-    case 4: return "maximum iterations reached";
-    case 5: return "stuck at edge of primal feasibility";
-    case 6: return "stuck at edge of dual feasibility";
-    case 7: return "lack of progress";
-    case 8: return "X, Z or O was singular";
-    case 9: return "NaN or Inf values encountered";
-    case 10: return "stopped by user_exit";
+    case 0:
+      return "solved to optimality";
+    case 1:
+      return "primal infeasible";
+    case 2:
+      return "dual infeasible";
+    case 3:
+      return "solved to near optimality";
+    case 4:
+      return "maximum iterations reached";
+    case 5:
+      return "stuck at edge of primal feasibility";
+    case 6:
+      return "stuck at edge of dual feasibility";
+    case 7:
+      return "lack of progress";
+    case 8:
+      return "X, Z or O was singular";
+    case 9:
+      return "NaN or Inf values encountered";
+    case 10:
+      return "stopped by user_exit";
   }
   return "unknown return code";
 }
@@ -69,12 +82,16 @@ Eigen::VectorXd traces(const SdpProblem& p, const std::vector<Eigen::MatrixXd>& 
 Eigen::MatrixXd psd_part(const Eigen::MatrixXd& M, double* min_eig) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
   *min_eig = std::min(*min_eig, es.eigenvalues().minCoeff());
-  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() * es.eigenvectors().transpose();
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() *
+         es.eigenvectors().transpose();
 }
 
 double min_eigenvalue(const std::vector<Eigen::MatrixXd>& M) {
   double m = std::numeric_limits<double>::infinity();
-  for (const auto& b : M) m = std::min(m, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(b, Eigen::EigenvaluesOnly).eigenvalues().minCoeff());
+  for (const auto& b : M)
+    m = std::min(m, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(b, Eigen::EigenvaluesOnly)
+                        .eigenvalues()
+                        .minCoeff());
   return m;
 }
 
@@ -86,14 +103,18 @@ Eigen::VectorXd expand(const Eigen::VectorXd& y, const std::vector<int>& kept, i
 
 // Margins of a point that CSDP returned as a solution: code 0 may become kSolved, code 3 at
 // best kSolvedInaccurate (see the header).
-Outcome classify_solution(int code, const MarginCheck& mc, const CsdpSolverDetails& d, const CsdpSolver::Options& o) {
-  if (mc.violated) return {SolutionStatus::kNumericalError, "independent check failed: " + mc.summary};
+Outcome classify_solution(int code, const MarginCheck& mc, const CsdpSolverDetails& d,
+                          const CsdpSolver::Options& o) {
+  if (mc.violated)
+    return {SolutionStatus::kNumericalError, "independent check failed: " + mc.summary};
   std::string why;
   if (code == 3) why = "CSDP solved to near optimality only (return code 3)";
   if (mc.near_zero) why = "a margin is within rounding of 0 (" + mc.summary + ")";
   if (d.relative_primal_infeasibility > kRecomputeSlack * o.axtol)
-    why = fmt("the recomputed relative primal infeasibility %.2e is above axtol", d.relative_primal_infeasibility);
-  if (std::abs(d.relative_gap) > kRecomputeSlack * o.objtol) why = fmt("the recomputed relative gap %.2e is above objtol", d.relative_gap);
+    why = fmt("the recomputed relative primal infeasibility %.2e is above axtol",
+              d.relative_primal_infeasibility);
+  if (std::abs(d.relative_gap) > kRecomputeSlack * o.objtol)
+    why = fmt("the recomputed relative gap %.2e is above objtol", d.relative_gap);
   if (why.empty()) return {SolutionStatus::kSolved, "solved"};
   return {SolutionStatus::kSolvedInaccurate, "solved inaccurately: " + why};
 }
@@ -109,11 +130,16 @@ Outcome classify_farkas(const SdpProblem& p, const CsdpSolver::Options& o, CsdpS
   const double value = t[p.num_variables()], residual = t.head(p.num_variables()).norm();
   d->farkas_value = value;
   d->farkas_radius = residual > 0.0 ? value / residual : std::numeric_limits<double>::infinity();
-  const std::string cert = fmt("Farkas certificate X >= 0 with tr(F_0 X) = %.3e and ||(tr(F_i X))_i|| = %.3e", value, residual);
+  const std::string cert =
+      fmt("Farkas certificate X >= 0 with tr(F_0 X) = %.3e and ||(tr(F_i X))_i|| = %.3e", value,
+          residual);
   if (value > 0.0 && d->farkas_radius >= o.dinftol / kRecomputeSlack) {
-    return {SolutionStatus::kInfeasible, "infeasible: CSDP's " + cert + fmt(": no x with ||x|| < %.3e satisfies the LMIs", d->farkas_radius)};
+    return {SolutionStatus::kInfeasible,
+            "infeasible: CSDP's " + cert +
+                fmt(": no x with ||x|| < %.3e satisfies the LMIs", d->farkas_radius)};
   }
-  return {SolutionStatus::kNumericalError, "CSDP reported infeasibility (return code 2), but its " + cert + " does not verify"};
+  return {SolutionStatus::kNumericalError,
+          "CSDP reported infeasibility (return code 2), but its " + cert + " does not verify"};
 }
 
 // Code 1: y is a ray d with c'd < 0 along which every F_j(x + s d) decreases or stays
@@ -124,19 +150,26 @@ Outcome classify_ray(const SdpProblem& p, const Eigen::VectorXd& d, const CsdpSo
   bool ok = cd < 0.0;
   for (const auto& b : p.blocks) {
     const Eigen::MatrixXd D = b.value(d) - b.coefficient(p.num_variables());
-    const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+    const double lmax = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D, Eigen::EigenvaluesOnly)
+                            .eigenvalues()
+                            .maxCoeff();
     worst = std::max(worst, lmax);
     ok = ok && lmax <= std::max(64.0 * kEps * D.norm(), kRecomputeSlack * std::abs(cd) / o.pinftol);
   }
-  const std::string ray = fmt("ray d with c'd = %.3e and lambda_max(sum d_i F_i) = %.3e", cd, worst);
-  if (ok) return {SolutionStatus::kUnbounded, "unbounded: the objective decreases without bound along CSDP's " + ray};
-  return {SolutionStatus::kNumericalError, "CSDP reported primal infeasibility (return code 1), but its " + ray + " does not verify"};
+  const std::string ray =
+      fmt("ray d with c'd = %.3e and lambda_max(sum d_i F_i) = %.3e", cd, worst);
+  if (ok)
+    return {SolutionStatus::kUnbounded,
+            "unbounded: the objective decreases without bound along CSDP's " + ray};
+  return {
+      SolutionStatus::kNumericalError,
+      "CSDP reported primal infeasibility (return code 1), but its " + ray + " does not verify"};
 }
 
 // The quantities of CsdpSolverDetails and SdpResult that are recomputed from p, x and CSDP's
 // X (in d) and Z.
-void evaluate(const SdpProblem& p, const Eigen::VectorXd& x, const std::vector<Eigen::MatrixXd>& Z, CsdpSolverDetails* d,
-              SdpResult* res) {
+void evaluate(const SdpProblem& p, const Eigen::VectorXd& x, const std::vector<Eigen::MatrixXd>& Z,
+              CsdpSolverDetails* d, SdpResult* res) {
   res->x = x;
   res->objective = p.c.dot(x) + p.c0;
   res->margins = compute_margins(p, x);
@@ -150,7 +183,8 @@ void evaluate(const SdpProblem& p, const Eigen::VectorXd& x, const std::vector<E
   res->dual_bound = t[m] + p.c0;
   res->suboptimality = std::max(0.0, res->objective - res->dual_bound);
   d->relative_primal_infeasibility = (p.c + t.head(m)).norm() / (1.0 + p.c.norm());
-  d->relative_gap = (res->objective - res->dual_bound) / (1.0 + std::abs(res->objective) + std::abs(res->dual_bound));
+  d->relative_gap = (res->objective - res->dual_bound) /
+                    (1.0 + std::abs(res->objective) + std::abs(res->dual_bound));
   double dres = 0.0, f0 = 0.0;
   for (size_t j = 0; j < p.blocks.size(); ++j) {
     dres += (p.blocks[j].value(x) + Z[j]).squaredNorm();
@@ -160,8 +194,9 @@ void evaluate(const SdpProblem& p, const Eigen::VectorXd& x, const std::vector<E
 }
 
 // One CSDP run on the kept variables, classified by its return code (see the header).
-Outcome solve_with_csdp(const SdpProblem& p, const std::vector<int>& kept, const CsdpSolver::Options& o,
-                        double time_limit, CsdpSolverDetails* d, SdpResult* res) {
+Outcome solve_with_csdp(const SdpProblem& p, const std::vector<int>& kept,
+                        const CsdpSolver::Options& o, double time_limit, CsdpSolverDetails* d,
+                        SdpResult* res) {
   internal::CsdpRun run = internal::run_csdp(p, kept, o, time_limit);
   const int code = run.return_code;
   d->return_code = code;
@@ -175,9 +210,15 @@ Outcome solve_with_csdp(const SdpProblem& p, const std::vector<int>& kept, const
   if (code == 1) return classify_ray(p, x, o);
   evaluate(p, x, run.Z, d, res);
   if (code == 0 || code == 3) return classify_solution(code, check_margins(res->margins), *d, o);
-  if (code == 4) return {SolutionStatus::kIterationLimit, "iteration limit: CSDP stopped after max_iterations = " + std::to_string(o.max_iterations)};
-  if (code == 10 && run.timed_out) return {SolutionStatus::kIterationLimit, fmt("time limit: CSDP stopped after %.3g s", o.time_limit)};
-  return {SolutionStatus::kNumericalError, "CSDP: " + describe(code) + " (return code " + std::to_string(code) + ")"};
+  if (code == 4)
+    return {
+        SolutionStatus::kIterationLimit,
+        "iteration limit: CSDP stopped after max_iterations = " + std::to_string(o.max_iterations)};
+  if (code == 10 && run.timed_out)
+    return {SolutionStatus::kIterationLimit,
+            fmt("time limit: CSDP stopped after %.3g s", o.time_limit)};
+  return {SolutionStatus::kNumericalError,
+          "CSDP: " + describe(code) + " (return code " + std::to_string(code) + ")"};
 }
 
 // No variable enters any block: the LMIs are the constants F_j0, decided by their margins.
@@ -185,12 +226,16 @@ Outcome constant_problem(const SdpProblem& p, SdpResult* res) {
   const Eigen::VectorXd x = Eigen::VectorXd::Zero(p.num_variables());
   res->margins = compute_margins(p, x);
   const MarginCheck mc = check_margins(res->margins);
-  if (mc.violated) return {SolutionStatus::kInfeasible, "infeasible: no variable enters the LMIs, and " + mc.summary};
+  if (mc.violated)
+    return {SolutionStatus::kInfeasible,
+            "infeasible: no variable enters the LMIs, and " + mc.summary};
   res->x = x;
   res->objective = p.c.dot(x) + p.c0;
   res->dual_bound = res->objective;
   res->suboptimality = 0.0;
-  if (mc.near_zero) return {SolutionStatus::kSolvedInaccurate, "solved inaccurately: a margin is within rounding of 0 (" + mc.summary + ")"};
+  if (mc.near_zero)
+    return {SolutionStatus::kSolvedInaccurate,
+            "solved inaccurately: a margin is within rounding of 0 (" + mc.summary + ")"};
   return {SolutionStatus::kSolved, "solved"};
 }
 
@@ -213,19 +258,28 @@ bool CsdpSolver::Options::is_valid(std::string* error) const {
     return false;
   };
   auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
-  if (!positive(axtol)) return bad("axtol: finite value > 0 expected, " + std::to_string(axtol) + " given");
-  if (!positive(atytol)) return bad("atytol: finite value > 0 expected, " + std::to_string(atytol) + " given");
-  if (!positive(objtol)) return bad("objtol: finite value > 0 expected, " + std::to_string(objtol) + " given");
-  if (!positive(pinftol)) return bad("pinftol: finite value > 0 expected, " + std::to_string(pinftol) + " given");
-  if (!positive(dinftol)) return bad("dinftol: finite value > 0 expected, " + std::to_string(dinftol) + " given");
-  if (max_iterations < 1) return bad("max_iterations: >= 1 expected, " + std::to_string(max_iterations) + " given");
+  if (!positive(axtol))
+    return bad("axtol: finite value > 0 expected, " + std::to_string(axtol) + " given");
+  if (!positive(atytol))
+    return bad("atytol: finite value > 0 expected, " + std::to_string(atytol) + " given");
+  if (!positive(objtol))
+    return bad("objtol: finite value > 0 expected, " + std::to_string(objtol) + " given");
+  if (!positive(pinftol))
+    return bad("pinftol: finite value > 0 expected, " + std::to_string(pinftol) + " given");
+  if (!positive(dinftol))
+    return bad("dinftol: finite value > 0 expected, " + std::to_string(dinftol) + " given");
+  if (max_iterations < 1)
+    return bad("max_iterations: >= 1 expected, " + std::to_string(max_iterations) + " given");
   if (!(minstepfrac > 0.0 && minstepfrac <= maxstepfrac && maxstepfrac < 1.0))
     return bad("minstepfrac, maxstepfrac: 0 < minstepfrac <= maxstepfrac < 1 expected");
   if (!positive(minstepp)) return bad("minstepp: finite value > 0 expected");
   if (!positive(minstepd)) return bad("minstepd: finite value > 0 expected");
-  if (!(perturbobj >= 0.0) || !std::isfinite(perturbobj)) return bad("perturbobj: finite value >= 0 expected");
-  if (!(time_limit > 0.0)) return bad("time_limit: > 0 expected, " + std::to_string(time_limit) + " given");
-  if (print_level < 0) return bad("print_level: >= 0 expected, " + std::to_string(print_level) + " given");
+  if (!(perturbobj >= 0.0) || !std::isfinite(perturbobj))
+    return bad("perturbobj: finite value >= 0 expected");
+  if (!(time_limit > 0.0))
+    return bad("time_limit: > 0 expected, " + std::to_string(time_limit) + " given");
+  if (print_level < 0)
+    return bad("print_level: >= 0 expected, " + std::to_string(print_level) + " given");
   return true;
 }
 
@@ -262,10 +316,11 @@ SdpResult CsdpSolver::solve(const SdpProblem& p) const {
     if (kept.empty()) return constant_problem(q, &res);
     return solve_with_csdp(q, kept, options_, options_.time_limit - seconds_since(start), d, &res);
   };
-  Outcome out = free_cost >= 0 ? Outcome{SolutionStatus::kUnbounded,
-                                         "unbounded: variable '" + variable_name(p, free_cost) +
-                                             "' enters no LMI and has cost " + fmt("%.3e", p.c[free_cost])}
-                               : solve_kept(p, details.get());
+  Outcome out = free_cost >= 0
+                    ? Outcome{SolutionStatus::kUnbounded,
+                              "unbounded: variable '" + variable_name(p, free_cost) +
+                                  "' enters no LMI and has cost " + fmt("%.3e", p.c[free_cost])}
+                    : solve_kept(p, details.get());
   if (out.status != SolutionStatus::kUnbounded) return finish(out);
   // A verified ray proves unboundedness once a feasible point exists: the same LMIs, cost 0.
   SdpProblem feasibility = p;
@@ -280,7 +335,8 @@ SdpResult CsdpSolver::solve(const SdpProblem& p) const {
   }
   res.x.resize(0);
   if (f.status == SolutionStatus::kInfeasible) return finish(f);
-  return finish({SolutionStatus::kNumericalError, out.message + ", but no feasible point was established (" + f.message + ")"});
+  return finish({SolutionStatus::kNumericalError,
+                 out.message + ", but no feasible point was established (" + f.message + ")"});
 }
 
 }  // namespace filtersynth::synthesis

@@ -25,7 +25,9 @@ class CholmodBlock {
     // Column-compressed upper triangle, rows sorted within each column.
     std::vector<std::pair<int, int>> pat = upper_pattern;
     for (int a = 0; a < N; ++a) pat.emplace_back(a, a);
-    std::sort(pat.begin(), pat.end(), [](auto x, auto y) { return x.second != y.second ? x.second < y.second : x.first < y.first; });
+    std::sort(pat.begin(), pat.end(), [](auto x, auto y) {
+      return x.second != y.second ? x.second < y.second : x.first < y.first;
+    });
     pat.erase(std::unique(pat.begin(), pat.end()), pat.end());
     A_ = cholmod_allocate_sparse(N, N, pat.size(), 1, 1, 1, CHOLMOD_REAL, &c_);
     auto* Ap = static_cast<int*>(A_->p);
@@ -50,8 +52,10 @@ class CholmodBlock {
 
   /// Position of upper entry (r, c) in the value array.
   int position(int r, int c) const {
-    auto it = std::lower_bound(pattern_.begin(), pattern_.end(), std::make_pair(r, c),
-                               [](auto x, auto y) { return x.second != y.second ? x.second < y.second : x.first < y.first; });
+    auto it = std::lower_bound(
+        pattern_.begin(), pattern_.end(), std::make_pair(r, c), [](auto x, auto y) {
+          return x.second != y.second ? x.second < y.second : x.first < y.first;
+        });
     return int(it - pattern_.begin());
   }
   double* values() { return static_cast<double*>(A_->x); }
@@ -97,7 +101,9 @@ class CholmodBlock {
 };
 
 namespace {
-inline double mult(int r, int c) { return r == c ? 1.0 : 2.0; }
+inline double mult(int r, int c) {
+  return r == c ? 1.0 : 2.0;
+}
 // Hessian work (variables x rows^2) above which add_hessian runs on several threads.
 constexpr double kThreadedWork = 2e6;
 // Union-pattern density and size (packed entries x variables) of blocks using add_hessian_gemm.
@@ -136,7 +142,8 @@ LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
       b.F0 = sb.coefficient(m_);
       std::vector<std::pair<int, int>> pattern;
       for (const auto& e : b.entries) pattern.emplace_back(e.r, e.c);
-      for (Eigen::SparseMatrix<double>::InnerIterator it(sb.data, m_); it; ++it) pattern.push_back(SdpBlock::unpack_index(it.row()));
+      for (Eigen::SparseMatrix<double>::InnerIterator it(sb.data, m_); it; ++it)
+        pattern.push_back(SdpBlock::unpack_index(it.row()));
       std::sort(pattern.begin(), pattern.end());
       pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
       const double density = double(pattern.size()) / (0.5 * double(b.N) * (b.N + 1));
@@ -158,7 +165,8 @@ LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
       }
       b.order.resize(nv);
       std::iota(b.order.begin(), b.order.end(), 0);
-      std::stable_sort(b.order.begin(), b.order.end(), [&](int x, int y) { return nnz[x] > nnz[y]; });
+      std::stable_sort(b.order.begin(), b.order.end(),
+                       [&](int x, int y) { return nnz[x] > nnz[y]; });
       double rest = 0.0;
       for (int l = 0; l < nv; ++l) rest += double(nnz[l]);
       b.dense_formula.resize(nv);
@@ -173,8 +181,10 @@ LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
       // The matrix-product form pays off when the coefficient matrices are dense (random dense
       // SDPs: 60 x 60 blocks, 200 variables) and fits in kGemmEntries doubles.
       const double packed = 0.5 * double(b.N) * (b.N + 1);
-      const bool all_dense = std::all_of(b.dense_formula.begin(), b.dense_formula.end(), [](char d) { return d != 0; });
-      if (!b.sparse && nv > 0 && all_dense && density >= kGemmDensity && packed * nv <= kGemmEntries) {
+      const bool all_dense = std::all_of(b.dense_formula.begin(), b.dense_formula.end(),
+                                         [](char d) { return d != 0; });
+      if (!b.sparse && nv > 0 && all_dense && density >= kGemmDensity &&
+          packed * nv <= kGemmEntries) {
         b.gemm = true;
         b.Fp = Eigen::MatrixXd::Zero(Eigen::Index(packed), nv);
         for (int l = 0; l < nv; ++l)
@@ -230,7 +240,8 @@ bool LogDetBarrier::factor(Block& b, const Eigen::VectorXd& x, double* logdet) {
   for (size_t l = 0; l < b.vars.size(); ++l) {
     const double xi = x[b.vars[l]];
     if (xi == 0.0) continue;
-    for (int e = b.start[l]; e < b.start[l + 1]; ++e) b.S(b.entries[e].r, b.entries[e].c) -= xi * b.entries[e].v;
+    for (int e = b.start[l]; e < b.start[l + 1]; ++e)
+      b.S(b.entries[e].r, b.entries[e].c) -= xi * b.entries[e].v;
   }
   b.llt.compute(b.S);
   if (b.llt.info() != Eigen::Success) return false;
@@ -274,7 +285,8 @@ bool LogDetBarrier::value(const Eigen::VectorXd& x, double* phi) {
   return true;
 }
 
-bool LogDetBarrier::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad, Eigen::MatrixXd* hess) {
+bool LogDetBarrier::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
+                                Eigen::MatrixXd* hess) {
   if (!(last_ok_ && x.size() == last_x_.size() && x == last_x_)) {
     double phi = 0.0;
     if (!value(x, &phi)) return false;
@@ -310,27 +322,34 @@ bool LogDetBarrier::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
       hess->diagonal().array() += 2.0 / slack;
       hess->triangularView<Eigen::Lower>() += (4.0 / (slack * slack)) * x * x.transpose();
     }
-    hess->triangularView<Eigen::StrictlyUpper>() = hess->transpose();  // disjoint triangles: no aliasing
+    hess->triangularView<Eigen::StrictlyUpper>() =
+        hess->transpose();  // disjoint triangles: no aliasing
   }
   return true;
 }
 
 // Lower triangle of H += [tr(F_i Z F_k Z)]; diagonal blocks use z (Z = diag(z)).
-void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z, Eigen::MatrixXd& H) const {
+void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
+                                Eigen::MatrixXd& H) const {
   const int nv = int(b.vars.size());
   auto add = [&H](int gi, int gj, double v) {
-    if (gi >= gj) H(gi, gj) += v; else H(gj, gi) += v;
+    if (gi >= gj)
+      H(gi, gj) += v;
+    else
+      H(gj, gi) += v;
   };
   if (b.diagonal) {
     // Row-wise: H += A' diag(z^2) A with z = 1/s.
     std::vector<std::vector<std::pair<int, double>>> rows(b.N);
     for (int l = 0; l < nv; ++l)
-      for (int e = b.start[l]; e < b.start[l + 1]; ++e) rows[b.entries[e].r].emplace_back(b.vars[l], b.entries[e].v);
+      for (int e = b.start[l]; e < b.start[l + 1]; ++e)
+        rows[b.entries[e].r].emplace_back(b.vars[l], b.entries[e].v);
     for (int a = 0; a < b.N; ++a) {
       const double z2 = z[a] * z[a];
       const auto& row = rows[a];
       for (size_t i = 0; i < row.size(); ++i)
-        for (size_t j = 0; j <= i; ++j) add(row[i].first, row[j].first, z2 * row[i].second * row[j].second);
+        for (size_t j = 0; j <= i; ++j)
+          add(row[i].first, row[j].first, z2 * row[i].second * row[j].second);
     }
     return;
   }
@@ -386,7 +405,8 @@ void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const 
             for (int e2 = b.start[l2]; e2 < b.start[l2 + 1]; ++e2) {
               const Entry& q = b.entries[e2];
               const double k2 = q.r == q.c ? 0.5 : 1.0;
-              v += 2.0 * k1 * k2 * p.v * q.v * (Z(p.c, q.r) * Z(p.r, q.c) + Z(p.c, q.c) * Z(p.r, q.r));
+              v += 2.0 * k1 * k2 * p.v * q.v *
+                   (Z(p.c, q.r) * Z(p.r, q.c) + Z(p.c, q.c) * Z(p.r, q.r));
             }
           }
           add(gi, b.vars[l2], v);
@@ -397,7 +417,8 @@ void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const 
 }
 
 // H_ik += tr(Z F_i Z F_k) = <packed(Z F_i Z), Fp_k> for all pairs at once (lower triangle of H).
-void LogDetBarrier::add_hessian_gemm(const Block& b, const Eigen::MatrixXd& Z, Eigen::MatrixXd& H) const {
+void LogDetBarrier::add_hessian_gemm(const Block& b, const Eigen::MatrixXd& Z,
+                                     Eigen::MatrixXd& H) const {
   const int nv = int(b.vars.size()), N = b.N;
   Eigen::MatrixXd& Wp = b.Wp;
   Wp.resize(b.Fp.rows(), nv);
@@ -427,14 +448,16 @@ double LogDetBarrier::magnitude(const Block& b, const Eigen::VectorXd& x) const 
   double m = 0.0;
   for (size_t l = 0; l < b.vars.size(); ++l) {
     double n2 = 0.0;
-    for (int e = b.start[l]; e < b.start[l + 1]; ++e) n2 += mult(b.entries[e].r, b.entries[e].c) * b.entries[e].v * b.entries[e].v;
+    for (int e = b.start[l]; e < b.start[l + 1]; ++e)
+      n2 += mult(b.entries[e].r, b.entries[e].c) * b.entries[e].v * b.entries[e].v;
     m += std::abs(x[b.vars[l]]) * std::sqrt(n2);
   }
   return m;
 }
 
-bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap,
-                             double* residual, double* floor, std::vector<Eigen::MatrixXd>* dual) {
+bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t,
+                             double* gap, double* residual, double* floor,
+                             std::vector<Eigen::MatrixXd>* dual) {
   if (dual) dual->clear();
   Eigen::VectorXd res = c;
   double fl = 0.0;
@@ -513,7 +536,8 @@ double LogDetBarrier::block_scale(int j, const Eigen::VectorXd& x) const {
   return (b.diagonal ? b.f0.norm() : b.F0.norm()) + magnitude(b, x);
 }
 
-void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W, Eigen::MatrixXd* M) const {
+void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,
+                                   Eigen::MatrixXd* M) const {
   M->setZero(m_, m_);
   for (size_t j = 0; j < blocks_.size(); ++j) {
     const Block& b = blocks_[j];
@@ -527,8 +551,8 @@ void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W, Eigen:
 }
 
 double LogDetBarrier::ray_max_eigenvalue(const Eigen::VectorXd& d) const {
-  // lambda_max(sum_i d_i F_ji) over blocks, in units of its rounding level 64 eps sum_i |d_i| ||F_ji||:
-  // a value <= 1 means sum_i d_i F_ji <= 0 to working accuracy.
+  // lambda_max(sum_i d_i F_ji) over blocks, in units of its rounding level 64 eps sum_i |d_i|
+  // ||F_ji||: a value <= 1 means sum_i d_i F_ji <= 0 to working accuracy.
   double worst = -1e300;
   for (const auto& b : blocks_) {
     Eigen::MatrixXd D = Eigen::MatrixXd::Zero(b.N, b.N);
@@ -545,9 +569,13 @@ double LogDetBarrier::ray_max_eigenvalue(const Eigen::VectorXd& d) const {
       scale += std::abs(di) * std::sqrt(norm);
     }
     if (scale == 0.0) continue;
-    const double lmax = b.diagonal ? D.diagonal().maxCoeff()
-                                   : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-    worst = std::max(worst, lmax / (kRoundingFactor * std::numeric_limits<double>::epsilon() * scale));
+    const double lmax =
+        b.diagonal ? D.diagonal().maxCoeff()
+                   : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D, Eigen::EigenvaluesOnly)
+                         .eigenvalues()
+                         .maxCoeff();
+    worst =
+        std::max(worst, lmax / (kRoundingFactor * std::numeric_limits<double>::epsilon() * scale));
   }
   return worst;
 }

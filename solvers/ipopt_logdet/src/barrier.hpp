@@ -37,7 +37,8 @@ class LogDetBarrier {
   LogDetBarrier& operator=(const LogDetBarrier&) = delete;
 
   int num_variables() const { return m_; }
-  /// Sum of the block sizes (+1 for the ball): the barrier parameter theta (gap at a centre is theta/t).
+  /// Sum of the block sizes (+1 for the ball): the barrier parameter theta (gap at a centre is
+  /// theta/t).
   int theta() const { return theta_; }
   double radius() const { return radius_; }
   /// Changes the ball radius (> 0 when the barrier was built with a ball).
@@ -59,10 +60,11 @@ class LogDetBarrier {
   /// c'x - *gap is a lower bound on min c'x over {F_j(x) <= 0, ||x|| <= R}:
   ///   gap = sum_j tr(Y_j S_j) + x'r + R ||r||,   tr(Y_j S_j) = (N_j + tr(Z_j dF_j)) / t,
   /// (S_j = -F_j(x)), which avoids the cancellation in c'x - sum_j tr(Y_j F_j0); *residual = ||r||.
-  /// *floor estimates the rounding level of the gap: N eps sum_j ||Y_j||_F (||F_j0||_F + sum_i |x_i| ||F_ji||_F).
-  /// If `dual` is given it receives the Y_j (diagonal blocks as N x 1 columns, as for apply()).
-  bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap, double* residual,
-                double* floor, std::vector<Eigen::MatrixXd>* dual = nullptr);
+  /// *floor estimates the rounding level of the gap: N eps sum_j ||Y_j||_F (||F_j0||_F + sum_i
+  /// |x_i| ||F_ji||_F). If `dual` is given it receives the Y_j (diagonal blocks as N x 1 columns,
+  /// as for apply()).
+  bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap,
+                double* residual, double* floor, std::vector<Eigen::MatrixXd>* dual = nullptr);
 
   // ---- The linear map A(x) = sum_i x_i F_i and its adjoint, for the primal-dual endgame
   // (internal/primal_dual.hpp). Block values are dense N x N matrices, or N x 1 columns holding
@@ -121,7 +123,8 @@ class LogDetBarrier {
 
   bool factor(Block& b, const Eigen::VectorXd& x, double* logdet);
   void inverse(Block& b);
-  void add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z, Eigen::MatrixXd& H) const;
+  void add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
+                   Eigen::MatrixXd& H) const;
   void add_hessian_gemm(const Block& b, const Eigen::MatrixXd& Z, Eigen::MatrixXd& H) const;
   double magnitude(const Block& b, const Eigen::VectorXd& x) const;
 

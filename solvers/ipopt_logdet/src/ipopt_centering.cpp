@@ -22,12 +22,13 @@ using Ipopt::Number;
 
 class CenteringNlp final : public Ipopt::TNLP {
  public:
-  CenteringNlp(LogDetBarrier& barrier, const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0,
-               const Eigen::VectorXd& x_scaling, const std::function<bool(const Eigen::VectorXd&)>& stop)
+  CenteringNlp(LogDetBarrier& barrier, const Eigen::VectorXd& c, double t,
+               const Eigen::VectorXd& x0, const Eigen::VectorXd& x_scaling,
+               const std::function<bool(const Eigen::VectorXd&)>& stop)
       : barrier_(barrier), c_(c), t_(t), x_(x0), best_(x0), scaling_(x_scaling), stop_(stop) {}
 
-  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n, Number* x_scaling, bool& use_g_scaling,
-                              Index, Number*) override {
+  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n, Number* x_scaling,
+                              bool& use_g_scaling, Index, Number*) override {
     obj_scaling = 1.0;
     use_x_scaling = scaling_.size() == n;
     if (use_x_scaling) std::copy(scaling_.data(), scaling_.data() + n, x_scaling);
@@ -35,7 +36,8 @@ class CenteringNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& style) override {
     n = Index(c_.size());
     m = 0;
     nnz_jac_g = 0;
@@ -48,7 +50,8 @@ class CenteringNlp final : public Ipopt::TNLP {
     std::fill(x_u, x_u + n, 1e20);
     return true;
   }
-  bool get_starting_point(Index n, bool, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+  bool get_starting_point(Index n, bool, Number* x, bool, Number*, Number*, Index, bool,
+                          Number*) override {
     std::copy(x_.data(), x_.data() + n, x);
     return true;
   }
@@ -70,7 +73,9 @@ class CenteringNlp final : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
-  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override { return true; }
+  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override {
+    return true;
+  }
   bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index,
               Index* iRow, Index* jCol, Number* values) override {
     if (!values) {
@@ -90,17 +95,18 @@ class CenteringNlp final : public Ipopt::TNLP {
       for (Index j = 0; j <= i; ++j) values[k++] = obj_factor * H_(i, j);
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
-                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     // Ipopt's final x is an accepted iterate except after a failure; only a point where the
     // barrier is defined may be returned.
     const Eigen::VectorXd xv = Eigen::Map<const Eigen::VectorXd>(x, n);
     double phi = 0.0;
     x_ = barrier_.value(xv, &phi) ? xv : best_;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number,
-                             Number, Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     return !stop_requested_;
   }
@@ -123,17 +129,28 @@ class CenteringNlp final : public Ipopt::TNLP {
 
 std::string status_text(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    default: return "Ipopt status " + std::to_string(int(s));
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    default:
+      return "Ipopt status " + std::to_string(int(s));
   }
 }
 
@@ -162,7 +179,7 @@ IpoptCentering::IpoptCentering(LogDetBarrier& barrier, int verbosity)
   // 16 % of thm1_n16 in sdp_benchmark).
   o.SetIntegerValue("mumps_scaling", 0);
   o.SetIntegerValue("mumps_permuting_scaling", 0);
-  o.SetNumericValue("acceptable_tol", 1e300);   // never stop on the "acceptable" test...
+  o.SetNumericValue("acceptable_tol", 1e300);     // never stop on the "acceptable" test...
   o.SetIntegerValue("acceptable_iter", 1000000);  // ...only on tol or the iteration limit
   impl_->app->Initialize();
 }
@@ -172,8 +189,8 @@ IpoptCentering::~IpoptCentering() {
 }
 
 CenteringResult IpoptCentering::run(const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0,
-                                    const Eigen::VectorXd& x_scaling, double tol,
-                                    int max_iter, double max_seconds,
+                                    const Eigen::VectorXd& x_scaling, double tol, int max_iter,
+                                    double max_seconds,
                                     const std::function<bool(const Eigen::VectorXd&)>& stop) {
   auto& o = *impl_->app->Options();
   o.SetNumericValue("tol", tol);

@@ -14,12 +14,12 @@
 namespace filtersynth::synthesis::internal {
 
 struct CenteringResult {
-  Eigen::VectorXd x;          ///< Last accepted iterate (always inside the domain).
-  int iterations = 0;         ///< Ipopt iterations.
-  bool converged = false;     ///< Ipopt met its tolerance (or could not improve further).
-  bool stopped = false;       ///< The stop predicate fired.
-  bool failed = false;        ///< Ipopt failed (evaluation, step computation, ...).
-  std::string ipopt_status;   ///< Ipopt's return code as text.
+  Eigen::VectorXd x;         ///< Last accepted iterate (always inside the domain).
+  int iterations = 0;        ///< Ipopt iterations.
+  bool converged = false;    ///< Ipopt met its tolerance (or could not improve further).
+  bool stopped = false;      ///< The stop predicate fired.
+  bool failed = false;       ///< Ipopt failed (evaluation, step computation, ...).
+  std::string ipopt_status;  ///< Ipopt's return code as text.
 };
 
 class IpoptCentering {
@@ -35,9 +35,8 @@ class IpoptCentering {
   /// the variables x_scaling .* x (x_scaling > 0, e.g. sqrt(diag(Hessian)) at x0), so that its
   /// Newton systems and its gradient tolerance `tol` see a unit-diagonal Hessian.
   CenteringResult run(const Eigen::VectorXd& c, double t, const Eigen::VectorXd& x0,
-                      const Eigen::VectorXd& x_scaling, double tol,
-                      int max_iter, double max_seconds,
-                      const std::function<bool(const Eigen::VectorXd&)>& stop);
+                      const Eigen::VectorXd& x_scaling, double tol, int max_iter,
+                      double max_seconds, const std::function<bool(const Eigen::VectorXd&)>& stop);
 
  private:
   struct Impl;

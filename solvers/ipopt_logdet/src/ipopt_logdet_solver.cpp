@@ -9,9 +9,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -34,21 +34,23 @@ constexpr double kBallShrinkTo = 3.0;
 constexpr double kLooseGap = 1e-4;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
 constexpr double kPhase1Zero = 1e-8;
-using internal::LogDetBarrier;
 using internal::IpoptCentering;
+using internal::LogDetBarrier;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // Outcome of one run of the path-following loop.
 struct Path {
   enum Kind { kCentre, kStopped, kIterationLimit, kTimeLimit, kFailed } kind = kFailed;
   Eigen::VectorXd x;
-  double objective = 0.0;   // c'x (scaled units, without c0)
+  double objective = 0.0;                                   // c'x (scaled units, without c0)
   double bound = -std::numeric_limits<double>::infinity();  // certified lower bound
   bool certified = false;
-  double floor = 0.0;    // rounding level of the last certified gap
-  bool pressed = false;  // the last centre lies against the ball
-  bool at_ball = false;  // ... and the ball has its largest allowed radius
+  double floor = 0.0;                    // rounding level of the last certified gap
+  bool pressed = false;                  // the last centre lies against the ball
+  bool at_ball = false;                  // ... and the ball has its largest allowed radius
   std::vector<Eigen::VectorXd> centres;  // every centre reached, in order
   std::vector<Eigen::MatrixXd> dual;     // the dual point Y_j of the last certified centre
   std::string detail;
@@ -61,8 +63,8 @@ struct PathContext {
   Clock::time_point start;
   SdpResult& result;
   int phase;
-  int* steps;          // centering steps used so far (shared by both phases)
-  bool ball_follows;   // phase II: the ball grows when pressed and shrinks when loose
+  int* steps;         // centering steps used so far (shared by both phases)
+  bool ball_follows;  // phase II: the ball grows when pressed and shrinks when loose
 };
 
 // Ipopt's gradient tolerance in the Hessian-scaled variables (see IpoptCentering::run): there the
@@ -95,7 +97,8 @@ bool jacobi_newton_step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, Eige
 // Algorithm 9.5, backtracking with alpha = 0.25, beta = 0.5), used when Ipopt stops short of the
 // centre: on badly conditioned centerings its inertia correction regularises the Hessian and its
 // steps stall. Stops at Newton decrement <= 1e-6 or after max_steps. Returns the steps taken.
-int newton_polish(LogDetBarrier& barrier, const Eigen::VectorXd& c, double t, Eigen::VectorXd& x, int max_steps) {
+int newton_polish(LogDetBarrier& barrier, const Eigen::VectorXd& c, double t, Eigen::VectorXd& x,
+                  int max_steps) {
   int k = 0;
   for (; k < max_steps; ++k) {
     Eigen::VectorXd g;
@@ -147,8 +150,8 @@ double initial_t(LogDetBarrier& barrier, const Eigen::VectorXd& c, const Eigen::
 //   inner_stop(x): asked at every accepted Ipopt iterate (early exit, e.g. phase I success).
 //   at_centre(path): asked after every certified centering; true ends the loop (kCentre).
 template <class InnerStop, class AtCentre>
-Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, double t, const InnerStop& inner_stop,
-            const AtCentre& at_centre) {
+Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, double t,
+            const InnerStop& inner_stop, const AtCentre& at_centre) {
   const auto& o = ctx.options;
   Path path;
   std::function<bool(const Eigen::VectorXd&)> stop = inner_stop;
@@ -167,10 +170,12 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     }
     ++*ctx.steps;
     const Eigen::VectorXd scaling = hessian_scaling(ctx.barrier, x);
-    internal::CenteringResult cr = ctx.centering.run(c, t, x, scaling, kCenteringTol, o.max_inner_iterations, remaining, stop);
+    internal::CenteringResult cr =
+        ctx.centering.run(c, t, x, scaling, kCenteringTol, o.max_inner_iterations, remaining, stop);
     x = cr.x;
     ctx.result.iterations += cr.iterations;
-    if (!cr.converged && !cr.stopped) ctx.result.iterations += newton_polish(ctx.barrier, c, t, x, 30);
+    if (!cr.converged && !cr.stopped)
+      ctx.result.iterations += newton_polish(ctx.barrier, c, t, x, 30);
     path.x = x;
     path.objective = c.dot(x);
     auto record = [&](double gap_bound) {
@@ -196,14 +201,16 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     const bool outward = ctx.phase == 1 || c.dot(x) < -1e-6 * c.norm() * x.norm();
     if (ctx.ball_follows && outward && x.norm() > kBallActive * ctx.barrier.radius() &&
         ctx.barrier.radius() < o.max_variable_bound) {
-      ctx.barrier.set_radius(std::min(o.max_variable_bound, kBallGrowth * std::max(x.norm(), ctx.barrier.radius())));
+      ctx.barrier.set_radius(
+          std::min(o.max_variable_bound, kBallGrowth * std::max(x.norm(), ctx.barrier.radius())));
       continue;
     }
     // Certificate from the Newton step at x (docs/solver.md, "Dual bound").
     Eigen::VectorXd g;
     Eigen::MatrixXd H;
     bool certified = false;
-    double bound = -std::numeric_limits<double>::infinity(), residual = 0.0, decrement = 0.0, floor = 0.0;
+    double bound = -std::numeric_limits<double>::infinity(), residual = 0.0, decrement = 0.0,
+           floor = 0.0;
     std::vector<Eigen::MatrixXd> dual;
     if (ctx.barrier.derivatives(x, &g, &H)) {
       g += t * c;
@@ -211,14 +218,19 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       if (jacobi_newton_step(H, g, &dx)) {
         decrement = std::sqrt(std::max(0.0, -g.dot(dx)));
         double gap = 0.0;
-        certified = ctx.barrier.dual_gap(c, dx, t, &gap, &residual, &floor, &dual) && std::isfinite(gap);
+        certified =
+            ctx.barrier.dual_gap(c, dx, t, &gap, &residual, &floor, &dual) && std::isfinite(gap);
         bound = c.dot(x) - gap;
       }
     }
-    const IterationRecord rec = record(certified ? path.objective - bound : std::numeric_limits<double>::infinity());
+    const IterationRecord rec =
+        record(certified ? path.objective - bound : std::numeric_limits<double>::infinity());
     if (o.verbosity >= 1) {
-      std::fprintf(stderr, "phase %d  t %.3e  scaled obj %+.10e  gap %.3e  newton-dec %.2e  dual-res %.1e  ipopt %d it (%s)\n",
-                   ctx.phase, t, path.objective, rec.gap_bound, decrement, residual, cr.iterations, cr.ipopt_status.c_str());
+      std::fprintf(stderr,
+                   "phase %d  t %.3e  scaled obj %+.10e  gap %.3e  newton-dec %.2e  dual-res %.1e  "
+                   "ipopt %d it (%s)\n",
+                   ctx.phase, t, path.objective, rec.gap_bound, decrement, residual, cr.iterations,
+                   cr.ipopt_status.c_str());
     }
     if (certified) {
       path.bound = std::max(path.bound, bound);
@@ -236,14 +248,19 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
     path.pressed = x.norm() > kBallActive * ctx.barrier.radius();
     path.at_ball = path.pressed && ctx.barrier.radius() >= o.max_variable_bound;
     if (at_centre(path, certified, t)) {
-      if (o.verbosity >= 1) std::fprintf(stderr, "phase %d: stop at this centre (certified %d, floor %.3e, pressed %d, at_ball %d)\n", ctx.phase, int(certified), path.floor, int(path.pressed), int(path.at_ball));
+      if (o.verbosity >= 1)
+        std::fprintf(
+            stderr,
+            "phase %d: stop at this centre (certified %d, floor %.3e, pressed %d, at_ball %d)\n",
+            ctx.phase, int(certified), path.floor, int(path.pressed), int(path.at_ball));
       path.kind = Path::kCentre;
       return path;
     }
     if (!certified && decrement > 0.5 && retries++ < 2) continue;  // re-centre at the same t
     retries = 0;
     // A ball much larger than the iterate only weakens the bound (it costs R ||r||): shrink it.
-    if (ctx.ball_follows && ctx.barrier.radius() > kBallSlack * x.norm() && ctx.barrier.radius() > o.variable_bound) {
+    if (ctx.ball_follows && ctx.barrier.radius() > kBallSlack * x.norm() &&
+        ctx.barrier.radius() > o.variable_bound) {
       ctx.barrier.set_radius(std::max(o.variable_bound, kBallShrinkTo * x.norm()));
     }
     t *= o.mu;
@@ -254,8 +271,8 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
 // t, with the solver's limits; `eo` brings the phase's stopping rule (gap_target, stop,
 // min_radius). The barrier's ball stays a constraint, with its multiplier at the centre: the dual
 // of -log(R^2 - ||x||^2), z = 2 (R, -x) / (t (R^2 - ||x||^2)).
-internal::EndgameResult run_endgame(const PathContext& ctx, internal::EndgameOptions eo, const Eigen::VectorXd& c,
-                                    const Path& centre, double t) {
+internal::EndgameResult run_endgame(const PathContext& ctx, internal::EndgameOptions eo,
+                                    const Eigen::VectorXd& c, const Path& centre, double t) {
   const Eigen::VectorXd& x = centre.x;
   const double R = ctx.barrier.radius(), slack = R * R - x.squaredNorm();
   if (slack > 0.0 && t > 0.0) {
@@ -270,7 +287,9 @@ internal::EndgameResult run_endgame(const PathContext& ctx, internal::EndgameOpt
   eo.verbosity = ctx.options.verbosity;
   internal::EndgameResult eg = internal::primal_dual_endgame(ctx.barrier, c, x, centre.dual, eo);
   ctx.result.iterations += eg.iterations;
-  if (eo.verbosity >= 1) std::fprintf(stderr, "phase %d endgame: %s after %d iterations\n", ctx.phase, eg.detail.c_str(), eg.iterations);
+  if (eo.verbosity >= 1)
+    std::fprintf(stderr, "phase %d endgame: %s after %d iterations\n", ctx.phase, eg.detail.c_str(),
+                 eg.iterations);
   return eg;
 }
 
@@ -292,25 +311,33 @@ bool IpoptLogDetSolver::Options::is_valid(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (!(rel_gap_tol >= 0.0) || !std::isfinite(rel_gap_tol)) return bad("rel_gap_tol: finite value >= 0 expected");
-  if (!(abs_gap_tol >= 0.0) || !std::isfinite(abs_gap_tol)) return bad("abs_gap_tol: finite value >= 0 expected");
-  if (rel_gap_tol == 0.0 && abs_gap_tol == 0.0) return bad("rel_gap_tol, abs_gap_tol: at least one must be > 0");
-  if (!(mu > 1.0) || !std::isfinite(mu)) return bad("mu: finite value > 1 expected, " + std::to_string(mu) + " given");
+  if (!(rel_gap_tol >= 0.0) || !std::isfinite(rel_gap_tol))
+    return bad("rel_gap_tol: finite value >= 0 expected");
+  if (!(abs_gap_tol >= 0.0) || !std::isfinite(abs_gap_tol))
+    return bad("abs_gap_tol: finite value >= 0 expected");
+  if (rel_gap_tol == 0.0 && abs_gap_tol == 0.0)
+    return bad("rel_gap_tol, abs_gap_tol: at least one must be > 0");
+  if (!(mu > 1.0) || !std::isfinite(mu))
+    return bad("mu: finite value > 1 expected, " + std::to_string(mu) + " given");
   if (max_centering_steps < 1) return bad("max_centering_steps: >= 1 expected");
   if (max_inner_iterations < 1) return bad("max_inner_iterations: >= 1 expected");
   if (max_endgame_iterations < 0) return bad("max_endgame_iterations: >= 0 expected");
   if (!(time_limit > 0.0)) return bad("time_limit: > 0 expected");
   if (scaling_passes < 0) return bad("scaling_passes: >= 0 expected");
   if (sparse_threshold < 1) return bad("sparse_threshold: >= 1 expected");
-  if (!(sparse_density >= 0.0 && sparse_density <= 1.0)) return bad("sparse_density: value in [0, 1] expected");
-  if (!(variable_bound > 0.0) || !std::isfinite(variable_bound)) return bad("variable_bound: finite value > 0 expected");
+  if (!(sparse_density >= 0.0 && sparse_density <= 1.0))
+    return bad("sparse_density: value in [0, 1] expected");
+  if (!(variable_bound > 0.0) || !std::isfinite(variable_bound))
+    return bad("variable_bound: finite value > 0 expected");
   if (!(max_variable_bound >= variable_bound) || !std::isfinite(max_variable_bound)) {
     return bad("max_variable_bound: finite value >= variable_bound expected");
   }
   return true;
 }
 
-SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const { return solve_from(user, Eigen::VectorXd()); }
+SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
+  return solve_from(user, Eigen::VectorXd());
+}
 
 SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::VectorXd& hint) const {
   const Clock::time_point start = Clock::now();
@@ -338,9 +365,11 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     if (used) {
       keep.push_back(i);
     } else if (user.c[i] != 0.0) {
-      const std::string who = user.variable_names.empty() ? "x_" + std::to_string(i + 1) : user.variable_names[i];
-      return finish(SolutionStatus::kUnbounded, "variable " + who + " has cost " + std::to_string(user.c[i]) +
-                                                    " and enters no constraint: the objective is unbounded below");
+      const std::string who =
+          user.variable_names.empty() ? "x_" + std::to_string(i + 1) : user.variable_names[i];
+      return finish(SolutionStatus::kUnbounded,
+                    "variable " + who + " has cost " + std::to_string(user.c[i]) +
+                        " and enters no constraint: the objective is unbounded below");
     }
   }
   SdpProblem reduced;
@@ -354,7 +383,8 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       std::vector<Eigen::Triplet<double>> t;
       for (size_t k = 0; k <= keep.size(); ++k) {
         const int src = k < keep.size() ? keep[k] : m;
-        for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, src); it; ++it) t.emplace_back(int(it.row()), int(k), it.value());
+        for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, src); it; ++it)
+          t.emplace_back(int(it.row()), int(k), it.value());
       }
       d.setFromTriplets(t.begin(), t.end());
       nb.data = std::move(d);
@@ -363,9 +393,11 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     pr = &reduced;
   }
   const int mr = pr->num_variables();
-  const internal::Scaling sc = options_.scale ? internal::equilibrate(*pr, options_.scaling_passes) : internal::identity_scaling(*pr);
+  const internal::Scaling sc = options_.scale ? internal::equilibrate(*pr, options_.scaling_passes)
+                                              : internal::identity_scaling(*pr);
   const SdpProblem ps = internal::apply_scaling(*pr, sc);
-  const internal::BarrierOptions bopt{options_.sparse_threshold, options_.sparse_density, options_.variable_bound};
+  const internal::BarrierOptions bopt{options_.sparse_threshold, options_.sparse_density,
+                                      options_.variable_bound};
 
   auto to_user = [&](const Eigen::VectorXd& xs) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(m);
@@ -390,7 +422,8 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     for (auto& b : p1.blocks) {
       std::vector<Eigen::Triplet<double>> t;
       for (int k = 0; k <= mr; ++k)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it) t.emplace_back(int(it.row()), k == mr ? mr + 1 : k, it.value());
+        for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it)
+          t.emplace_back(int(it.row()), k == mr ? mr + 1 : k, it.value());
       for (int a = 0; a < b.size; ++a) t.emplace_back(int(SdpBlock::packed_index(a, a)), mr, -1.0);
       b.data.resize(b.data.rows(), mr + 2);
       b.data.setFromTriplets(t.begin(), t.end());
@@ -401,7 +434,8 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     x1.head(mr) = x;  // 0, or the warm start
     x1[mr] = std::max(lambda0, 0.0) + 1.0;
     internal::BarrierOptions bopt1 = bopt;
-    bopt1.radius = std::min(options_.max_variable_bound, std::max(options_.phase1_bound, kBallGrowth * (1.0 + x1.norm())));
+    bopt1.radius = std::min(options_.max_variable_bound,
+                            std::max(options_.phase1_bound, kBallGrowth * (1.0 + x1.norm())));
     LogDetBarrier bar1(p1, bopt1);
     IpoptCentering cen1(bar1, options_.verbosity);
     PathContext ctx{bar1, cen1, options_, start, res, 1, &steps, false};
@@ -410,31 +444,33 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     int zero_growths = 0, feasible_growths = 0;
     auto feasible_enough = [&](const Eigen::VectorXd& xv) { return xv[mr] < -target; };
     auto phase1_at_centre = [&](const Path& p, bool certified, double) {
-          if (p.objective < 0.0) {
-            // Strictly feasible. A margin far below the target with the ball pressed means the
-            // margin grows with the ball (badly scaled LMIs whose natural solution is large):
-            // grow it a few times, so that phase II starts clear of the boundary.
-            if (p.pressed && !p.at_ball && p.objective > -target && feasible_growths++ < kPhase1FeasibleGrowths) {
-              bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
-              return false;
-            }
-            return true;
-          }
-          // Infeasibility needs a bound clear of rounding; a gap at rounding level around 0 means
-          // the best margin is 0 to working accuracy.
-          const bool positive = certified && p.bound > 10.0 * p.floor;
-          const bool zero = certified && p.objective - p.bound <= kPhase1Zero + 10.0 * p.floor && p.objective <= kPhase1Zero;
-          if (!positive && !zero) return false;
-          if (!p.pressed) return true;    // certified infeasible: the ball is inactive
-          if (p.at_ball) return true;     // nothing feasible within the largest ball
-          // A margin of 0 along an unbounded ray (weak infeasibility) presses the ball however
-          // large it is: a few growths tell it apart from a feasible point further out.
-          if (zero && !positive && zero_growths++ >= 6) return true;
-          // Phase I is usually unbounded below (scaling a homogeneous LMI improves its margin), so
-          // its centres press against the ball; only when no feasible point fits does it grow.
+      if (p.objective < 0.0) {
+        // Strictly feasible. A margin far below the target with the ball pressed means the
+        // margin grows with the ball (badly scaled LMIs whose natural solution is large):
+        // grow it a few times, so that phase II starts clear of the boundary.
+        if (p.pressed && !p.at_ball && p.objective > -target &&
+            feasible_growths++ < kPhase1FeasibleGrowths) {
           bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
           return false;
-        };
+        }
+        return true;
+      }
+      // Infeasibility needs a bound clear of rounding; a gap at rounding level around 0 means
+      // the best margin is 0 to working accuracy.
+      const bool positive = certified && p.bound > 10.0 * p.floor;
+      const bool zero = certified && p.objective - p.bound <= kPhase1Zero + 10.0 * p.floor &&
+                        p.objective <= kPhase1Zero;
+      if (!positive && !zero) return false;
+      if (!p.pressed) return true;  // certified infeasible: the ball is inactive
+      if (p.at_ball) return true;   // nothing feasible within the largest ball
+      // A margin of 0 along an unbounded ray (weak infeasibility) presses the ball however
+      // large it is: a few growths tell it apart from a feasible point further out.
+      if (zero && !positive && zero_growths++ >= 6) return true;
+      // Phase I is usually unbounded below (scaling a homogeneous LMI improves its margin), so
+      // its centres press against the ball; only when no feasible point fits does it grow.
+      bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
+      return false;
+    };
     // As in phase II, the path hands over to the primal-dual endgame at its first certified centre
     // that is not yet feasible; the endgame stops at its first iterate with margin below -target.
     // If it does not get there (an infeasible or marginal problem), the Ipopt path resumes from
@@ -442,14 +478,15 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     const bool handover1 = options_.primal_dual_endgame;
     bool handed_over = false;
     double t1_stop = 0.0;
-    Path ph1 = follow(ctx, p1.c, x1, t1, feasible_enough, [&](const Path& p, bool certified, double t) {
-      t1_stop = t;
-      if (handover1 && certified && !p.dual.empty() && !(p.objective < 0.0) && !p.pressed) {
-        handed_over = true;
-        return true;
-      }
-      return phase1_at_centre(p, certified, t);
-    });
+    Path ph1 =
+        follow(ctx, p1.c, x1, t1, feasible_enough, [&](const Path& p, bool certified, double t) {
+          t1_stop = t;
+          if (handover1 && certified && !p.dual.empty() && !(p.objective < 0.0) && !p.pressed) {
+            handed_over = true;
+            return true;
+          }
+          return phase1_at_centre(p, certified, t);
+        });
     if (handed_over) {
       internal::EndgameOptions eo;
       eo.gap_target = [](double) { return kPhase1Zero; };
@@ -469,14 +506,18 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       res.x = to_user(ph1.x.head(mr));
       return finish(SolutionStatus::kIterationLimit,
                     std::string(ph1.kind == Path::kTimeLimit ? "time" : "iteration") +
-                        " limit in phase I (best max-eigenvalue margin " + std::to_string(s_best) + ", scaled units)");
+                        " limit in phase I (best max-eigenvalue margin " + std::to_string(s_best) +
+                        ", scaled units)");
     }
-    if (ph1.kind == Path::kFailed) return finish(SolutionStatus::kNumericalError, "phase I: " + ph1.detail);
+    if (ph1.kind == Path::kFailed)
+      return finish(SolutionStatus::kNumericalError, "phase I: " + ph1.detail);
     if (ph1.at_ball && !(ph1.x[mr] < 0.0) && zero_growths <= 6) {
       // Not a proof of infeasibility: the margin might need a point beyond the largest ball.
       return finish(SolutionStatus::kNumericalError,
-                    "phase I found no strictly feasible point with ||x_scaled|| <= max_variable_bound; the problem "
-                    "is infeasible or too badly scaled (best max-eigenvalue margin " + std::to_string(ph1.x[mr]) + ", scaled)");
+                    "phase I found no strictly feasible point with ||x_scaled|| <= "
+                    "max_variable_bound; the problem "
+                    "is infeasible or too badly scaled (best max-eigenvalue margin " +
+                        std::to_string(ph1.x[mr]) + ", scaled)");
     }
     if (!(s_best < 0.0)) {
       // Best margin in the user's units, computed independently.
@@ -484,17 +525,29 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       double worst = -std::numeric_limits<double>::infinity();
       std::string where;
       for (const auto& mg : res.margins)
-        if (mg.max_eigenvalue > worst) { worst = mg.max_eigenvalue; where = mg.name; }
+        if (mg.max_eigenvalue > worst) {
+          worst = mg.max_eigenvalue;
+          where = mg.name;
+        }
       char buf[256];
       if (ph1.at_ball) {
-        std::snprintf(buf, sizeof buf, "infeasible: no strictly feasible point with ||x_scaled|| <= %.1e (max_variable_bound); "
-                      "best point has lambda_max %.3e in block '%s'", options_.max_variable_bound, worst, where.c_str());
+        std::snprintf(buf, sizeof buf,
+                      "infeasible: no strictly feasible point with ||x_scaled|| <= %.1e "
+                      "(max_variable_bound); "
+                      "best point has lambda_max %.3e in block '%s'",
+                      options_.max_variable_bound, worst, where.c_str());
       } else if (ph1.bound > 0.0) {
-        std::snprintf(buf, sizeof buf, "infeasible: phase I certifies lambda_max >= %.3e (scaled) everywhere; best point has "
-                      "lambda_max %.3e in block '%s'", ph1.bound, worst, where.c_str());
+        std::snprintf(
+            buf, sizeof buf,
+            "infeasible: phase I certifies lambda_max >= %.3e (scaled) everywhere; best point has "
+            "lambda_max %.3e in block '%s'",
+            ph1.bound, worst, where.c_str());
       } else {
-        std::snprintf(buf, sizeof buf, "infeasible: no strictly feasible point (the largest margin is 0 to within %.1e, scaled); best "
-                      "point has lambda_max %.3e in block '%s'", ph1.objective - ph1.bound, worst, where.c_str());
+        std::snprintf(buf, sizeof buf,
+                      "infeasible: no strictly feasible point (the largest margin is 0 to within "
+                      "%.1e, scaled); best "
+                      "point has lambda_max %.3e in block '%s'",
+                      ph1.objective - ph1.bound, worst, where.c_str());
       }
       return finish(SolutionStatus::kInfeasible, buf);
     }
@@ -504,8 +557,11 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
   // ---- Phase II.
   res.interior = to_user(x);
   internal::BarrierOptions bopt2 = bopt;
-  bopt2.radius = std::min(options_.max_variable_bound, std::max(options_.variable_bound, kBallGrowth * x.norm()));
-  if (options_.verbosity >= 1) std::fprintf(stderr, "phase 2 start: ||x_scaled|| %.3e, ball radius %.3e\n", x.norm(), bopt2.radius);
+  bopt2.radius = std::min(options_.max_variable_bound,
+                          std::max(options_.variable_bound, kBallGrowth * x.norm()));
+  if (options_.verbosity >= 1)
+    std::fprintf(stderr, "phase 2 start: ||x_scaled|| %.3e, ball radius %.3e\n", x.norm(),
+                 bopt2.radius);
   LogDetBarrier bar(ps, bopt2);
   IpoptCentering cen(bar, options_.verbosity);
   PathContext ctx{bar, cen, options_, start, res, 2, &steps, true};
@@ -549,9 +605,13 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
       }
       return false;
     };
-    ph2 = follow(ctx, ps.c, x, initial_t(bar, ps.c, x), [](const Eigen::VectorXd&) { return false; }, at_centre);
-    const bool short_of_target = ph2.certified && (ph2.objective - ph2.bound) / sigma > gap_target(ph2.objective);
-    if (handover && ph2.kind == Path::kCentre && short_of_target && !ph2.at_ball && !ph2.dual.empty()) {
+    ph2 = follow(
+        ctx, ps.c, x, initial_t(bar, ps.c, x), [](const Eigen::VectorXd&) { return false; },
+        at_centre);
+    const bool short_of_target =
+        ph2.certified && (ph2.objective - ph2.bound) / sigma > gap_target(ph2.objective);
+    if (handover && ph2.kind == Path::kCentre && short_of_target && !ph2.at_ball &&
+        !ph2.dual.empty()) {
       internal::EndgameOptions eo;
       eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
       eo.min_radius = options_.variable_bound;
@@ -574,8 +634,10 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
         // Resume the barrier path from that point (or the hand-over centre), at the weight its
         // gap corresponds to.
         handover = false;
-        const double t_resume = std::max(t_stop * options_.mu, theta / std::max(ph2.objective - ph2.bound, 1e-300));
-        Path more = follow(ctx, ps.c, ph2.x, t_resume, [](const Eigen::VectorXd&) { return false; }, at_centre);
+        const double t_resume =
+            std::max(t_stop * options_.mu, theta / std::max(ph2.objective - ph2.bound, 1e-300));
+        Path more = follow(
+            ctx, ps.c, ph2.x, t_resume, [](const Eigen::VectorXd&) { return false; }, at_centre);
         more.centres.insert(more.centres.begin(), ph2.centres.begin(), ph2.centres.end());
         if (ph2.certified && (!more.certified || ph2.bound > more.bound)) {
           more.bound = ph2.bound;
@@ -594,7 +656,8 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
   Eigen::VectorXd chosen = ph2.x;
   for (auto it = ph2.centres.rbegin(); it != ph2.centres.rend(); ++it) {
     bool clear = true;
-    for (const auto& mg : compute_margins(user, to_user(*it))) clear = clear && mg.strictly_satisfied();
+    for (const auto& mg : compute_margins(user, to_user(*it)))
+      clear = clear && mg.strictly_satisfied();
     if (clear) {
       chosen = *it;
       break;
@@ -622,38 +685,47 @@ SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::Vec
     if (nc >= 2) rays.push_back(ph2.centres[nc - 1] - ph2.centres[nc - 2]);
     for (const auto& d : rays) {
       if (ps.c.dot(d) < 0.0 && bar.ray_max_eigenvalue(d) <= 1.0) {
-        return finish(SolutionStatus::kUnbounded, "unbounded: the objective decreases along a verified recession direction d "
-                                                  "(lambda_max of sum d_i F_i is at rounding level)");
+        return finish(SolutionStatus::kUnbounded,
+                      "unbounded: the objective decreases along a verified recession direction d "
+                      "(lambda_max of sum d_i F_i is at rounding level)");
       }
     }
   }
   res.margins = compute_margins(user, res.x);
   if (ph2.kind == Path::kIterationLimit || ph2.kind == Path::kTimeLimit) {
-    return finish(SolutionStatus::kIterationLimit, std::string(ph2.kind == Path::kTimeLimit ? "time" : "iteration") +
-                                                      " limit in phase II");
+    return finish(
+        SolutionStatus::kIterationLimit,
+        std::string(ph2.kind == Path::kTimeLimit ? "time" : "iteration") + " limit in phase II");
   }
-  if (ph2.kind == Path::kFailed) return finish(SolutionStatus::kNumericalError, "phase II: " + ph2.detail);
+  if (ph2.kind == Path::kFailed)
+    return finish(SolutionStatus::kNumericalError, "phase II: " + ph2.detail);
 
   // Independent verification: every block strictly negative definite in the user's data.
   bool near_zero = false;
   for (const auto& mg : res.margins) {
     if (mg.max_eigenvalue > mg.rounding && !mg.strictly_satisfied()) {
-      return finish(SolutionStatus::kNumericalError, "independent check failed: block '" + mg.name + "' has lambda_max " +
-                                                         std::to_string(mg.max_eigenvalue) + " > 0");
+      return finish(SolutionStatus::kNumericalError,
+                    "independent check failed: block '" + mg.name + "' has lambda_max " +
+                        std::to_string(mg.max_eigenvalue) + " > 0");
     }
     near_zero = near_zero || !mg.strictly_satisfied();
   }
   const bool gap_ok = ph2.certified && res.suboptimality <= gap_target(ph2.objective) * 1.0000001;
   if (!ph2.certified || res.suboptimality > kLooseGap * std::max(1.0, std::abs(res.objective))) {
-    return finish(SolutionStatus::kNumericalError,
-                  "no dual certificate: the suboptimality of the returned point is unknown (best bound " +
-                      std::to_string(res.dual_bound) + ")");
+    return finish(
+        SolutionStatus::kNumericalError,
+        "no dual certificate: the suboptimality of the returned point is unknown (best bound " +
+            std::to_string(res.dual_bound) + ")");
   }
   if (!gap_ok || near_zero || gave_up_certificate || at_ball) {
-    std::string why = near_zero ? "a margin is within rounding of 0" : "the suboptimality bound is above tolerance";
-    if (!gap_ok && res.suboptimality <= 10.0 * ph2.floor / sigma) why = "the dual certificate is limited by rounding";
+    std::string why = near_zero ? "a margin is within rounding of 0"
+                                : "the suboptimality bound is above tolerance";
+    if (!gap_ok && res.suboptimality <= 10.0 * ph2.floor / sigma)
+      why = "the dual certificate is limited by rounding";
     if (gave_up_certificate) why = "no dual certificate reached the tolerance";
-    if (at_ball) why = "the solution lies at the artificial bound ||x_scaled|| <= max_variable_bound (raise it)";
+    if (at_ball)
+      why =
+          "the solution lies at the artificial bound ||x_scaled|| <= max_variable_bound (raise it)";
     return finish(SolutionStatus::kSolvedInaccurate, "solved inaccurately: " + why);
   }
   return finish(SolutionStatus::kSolved, "solved");

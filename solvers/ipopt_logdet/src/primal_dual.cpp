@@ -32,11 +32,12 @@ constexpr double kRadiusFactor = 10.0;
 // NT scaling of one block at (S, Y): W S W = Y, W = G G', G' S G = G^-1 Y G^-T = diag(v).
 struct Scaling {
   bool diagonal = false;
-  Eigen::MatrixXd L;   // chol(S), lower (dense)
-  Eigen::MatrixXd G;   // dense: L^-T U D^{1/4};  diagonal: sqrt(w) as a column
-  Eigen::MatrixXd W;   // dense: G G';           diagonal: w = sqrt(y/s) as a column
-  Eigen::VectorXd v;   // sqrt of the eigenvalues of Y S
-  Eigen::MatrixXd LY;  // chol(Y), lower (dense; empty if Y fails Cholesky), for the dual step length
+  Eigen::MatrixXd L;  // chol(S), lower (dense)
+  Eigen::MatrixXd G;  // dense: L^-T U D^{1/4};  diagonal: sqrt(w) as a column
+  Eigen::MatrixXd W;  // dense: G G';           diagonal: w = sqrt(y/s) as a column
+  Eigen::VectorXd v;  // sqrt of the eigenvalues of Y S
+  Eigen::MatrixXd
+      LY;  // chol(Y), lower (dense; empty if Y fails Cholesky), for the dual step length
 };
 
 bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& Y, Scaling* sc) {
@@ -58,19 +59,24 @@ bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& 
   const Eigen::VectorXd d = eig.eigenvalues();
   sc->v = d.cwiseSqrt();
   // G = L^-T U D^{1/4}
-  sc->G = sc->L.transpose().triangularView<Eigen::Upper>().solve(eig.eigenvectors() * d.cwiseSqrt().cwiseSqrt().asDiagonal());
+  sc->G = sc->L.transpose().triangularView<Eigen::Upper>().solve(
+      eig.eigenvectors() * d.cwiseSqrt().cwiseSqrt().asDiagonal());
   sc->W.noalias() = sc->G * sc->G.transpose();
   Eigen::LLT<Eigen::MatrixXd> ly(Y);
   sc->LY = ly.info() == Eigen::Success ? Eigen::MatrixXd(ly.matrixL()) : Eigen::MatrixXd();
   return true;
 }
 
-// Largest step a with X + a dX > 0 for X = L L' (dense) or the column X (diagonal); +inf if none binds.
+// Largest step a with X + a dX > 0 for X = L L' (dense) or the column X (diagonal); +inf if none
+// binds.
 double max_step_dense(const Eigen::MatrixXd& L, const Eigen::MatrixXd& dX) {
   const auto Lt = L.triangularView<Eigen::Lower>();
   Eigen::MatrixXd T = Lt.solve(dX);
   T = Lt.solve(T.transpose()).eval();
-  const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (T + T.transpose()), Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (T + T.transpose()),
+                                                                     Eigen::EigenvaluesOnly)
+                          .eigenvalues()
+                          .minCoeff();
   return lmin < 0.0 ? -1.0 / lmin : kInf;
 }
 
@@ -90,17 +96,20 @@ double inner(bool diagonal, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) 
 //   gamma(u) = sqrt(u'Ju), J = diag(1, -I);  w = (z/gamma(z) + J u/gamma(u)) / (2 g),
 //   g = sqrt((1 + z'u / (gamma(z) gamma(u))) / 2);  eta = sqrt(gamma(z) / gamma(u));
 //   W = eta [a q'; q I + q q'/(1 + a)] (a = w_0, q = w_bar),  W u = W^-1 z = lambda,
-//   W^2 = eta^2 (2 w w' - J), so the Schur complement gains E'W^2E = eta^2 (I + 2 q q'), E = [0; I].
+//   W^2 = eta^2 (2 w w' - J), so the Schur complement gains E'W^2E = eta^2 (I + 2 q q'), E = [0;
+//   I].
 // It is the barrier path's ball (docs/solver.md, "Bounded iterates") kept as a constraint: on LMIs
 // with a zero-cost recession direction it keeps the endgame's iterates from drifting along it,
 // and its multiplier makes the dual strictly feasible.
 struct BallCone {
   double R = 0.0;
-  Eigen::VectorXd z;                    // dual (m + 1)
+  Eigen::VectorXd z;  // dual (m + 1)
   double eta = 1.0, a = 1.0;
-  Eigen::VectorXd w, q, lambda;         // scaling point, its tail, lambda = W u
+  Eigen::VectorXd w, q, lambda;  // scaling point, its tail, lambda = W u
 
-  static double det(const Eigen::VectorXd& v) { return v[0] * v[0] - v.tail(v.size() - 1).squaredNorm(); }
+  static double det(const Eigen::VectorXd& v) {
+    return v[0] * v[0] - v.tail(v.size() - 1).squaredNorm();
+  }
   static bool interior(const Eigen::VectorXd& v) { return v[0] > 0.0 && det(v) > 0.0; }
   Eigen::VectorXd u(const Eigen::VectorXd& x) const {
     Eigen::VectorXd v(x.size() + 1);
@@ -197,13 +206,15 @@ struct SchurSolver {
     }
     return llt.info() == Eigen::Success;
   }
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return D.asDiagonal() * llt.solve(D.asDiagonal() * b); }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    return D.asDiagonal() * llt.solve(D.asDiagonal() * b);
+  }
 };
 
 }  // namespace
 
-EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd& c, const Eigen::VectorXd& x0,
-                                  Blocks Y, const EndgameOptions& o) {
+EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd& c,
+                                  const Eigen::VectorXd& x0, Blocks Y, const EndgameOptions& o) {
   const Clock::time_point start = Clock::now();
   const int nb = op.num_blocks(), m = int(c.size());
   int n = 0;
@@ -240,7 +251,8 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     Blocks I(nbs);
     for (int j = 0; j < nb; ++j) {
       const int N = op.block_size(j);
-      I[size_t(j)] = op.block_is_diagonal(j) ? Eigen::MatrixXd(Eigen::MatrixXd::Ones(N, 1)) : Eigen::MatrixXd(Eigen::MatrixXd::Identity(N, N));
+      I[size_t(j)] = op.block_is_diagonal(j) ? Eigen::MatrixXd(Eigen::MatrixXd::Ones(N, 1))
+                                             : Eigen::MatrixXd(Eigen::MatrixXd::Identity(N, N));
     }
     Eigen::MatrixXd Gm;
     op.scaled_hessian(I, &Gm);
@@ -284,7 +296,8 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     for (int round = 0; round < kRefinements; ++round) {
       const Eigen::VectorXd defect = defect_of(rD);
       const double size = defect.norm();
-      if (o.verbosity >= 2) std::fprintf(stderr, "   refine %d  |defect| %.3e  |rD| %.3e\n", round, size, rD.norm());
+      if (o.verbosity >= 2)
+        std::fprintf(stderr, "   refine %d  |defect| %.3e  |rD| %.3e\n", round, size, rD.norm());
       if (!(size < 0.5 * last)) break;
       last = size;
       const Eigen::VectorXd before = dx;
@@ -330,7 +343,8 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
   for (;; ++res.iterations) {
     // Certificates of the current pair: Y itself, and Y + A(z) with (A*A) z = -r, the nearest
     // (Frobenius) point on the dual affine set, which removes the residual that the Newton steps
-    // leave (their Schur complement loses accuracy like 1/mu) when it keeps Y positive semidefinite.
+    // leave (their Schur complement loses accuracy like 1/mu) when it keeps Y positive
+    // semidefinite.
     const double radius = has_ball ? ball.R : std::max(o.min_radius, kRadiusFactor * x.norm());
     const double zu = has_ball ? ball.z.dot(ball.u(x)) : 0.0;  // z'u, the ball's complementarity
     // r = c + A*(Y) - z_bar and tr(Y S) + z'u of a dual point.
@@ -368,7 +382,8 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
       bool psd = true;
       for (int j = 0; j < nb && psd; ++j) {
         const Eigen::MatrixXd& y = Yp[size_t(j)];
-        psd = op.block_is_diagonal(j) ? (y.col(0).array() >= 0.0).all() : Eigen::LLT<Eigen::MatrixXd>(y).info() == Eigen::Success;
+        psd = op.block_is_diagonal(j) ? (y.col(0).array() >= 0.0).all()
+                                      : Eigen::LLT<Eigen::MatrixXd>(y).info() == Eigen::Success;
       }
       if (psd) certify(Yp, residual(Yp), complementarity(Yp));
     }
@@ -377,8 +392,11 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     if (o.verbosity >= 1) {
       double ynorm = 0.0;
       for (const auto& y : Y) ynorm = std::max(ynorm, y.norm());
-      std::fprintf(stderr, "endgame %2d  obj %+.12e  gap %.3e  mu %.3e  dual-res %.2e  |x| %.2e  |Y| %.2e  R %.2e\n",
-                   res.iterations, c.dot(x), best_gap, ys / (n + (has_ball ? 1 : 0)), r.norm(), x.norm(), ynorm, radius);
+      std::fprintf(
+          stderr,
+          "endgame %2d  obj %+.12e  gap %.3e  mu %.3e  dual-res %.2e  |x| %.2e  |Y| %.2e  R %.2e\n",
+          res.iterations, c.dot(x), best_gap, ys / (n + (has_ball ? 1 : 0)), r.norm(), x.norm(),
+          ynorm, radius);
     }
     if (best_gap <= o.gap_target(res.objective)) {
       res.converged = true;
@@ -397,13 +415,15 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
       res.detail = "time limit";
       break;
     }
-    if (int(gaps.size()) > kStallWindow && best_gap > kStallFactor * gaps[gaps.size() - 1 - kStallWindow]) {
+    if (int(gaps.size()) > kStallWindow &&
+        best_gap > kStallFactor * gaps[gaps.size() - 1 - kStallWindow]) {
       res.detail = "stalled";
       break;
     }
     const double mu = ys / (n + (has_ball ? 1 : 0));
     bool ok = !has_ball || ball.scale(x);
-    for (int j = 0; j < nb && ok; ++j) ok = nt_scaling(op.block_is_diagonal(j), S[size_t(j)], Y[size_t(j)], &sc[size_t(j)]);
+    for (int j = 0; j < nb && ok; ++j)
+      ok = nt_scaling(op.block_is_diagonal(j), S[size_t(j)], Y[size_t(j)], &sc[size_t(j)]);
     if (!ok) {
       res.detail = "scaling failed (S or Y not positive definite to working accuracy)";
       break;
@@ -417,7 +437,8 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     }
     lo = lo * lo / mu;
     hi = hi * hi / mu;
-    if (o.verbosity >= 2) std::fprintf(stderr, "   centrality: eig(YS)/mu in [%.3e, %.3e]\n", lo, hi);
+    if (o.verbosity >= 2)
+      std::fprintf(stderr, "   centrality: eig(YS)/mu in [%.3e, %.3e]\n", lo, hi);
     Blocks W(nbs);
     for (int j = 0; j < nb; ++j) W[size_t(j)] = sc[size_t(j)].W;
     op.scaled_hessian(W, &M);
@@ -443,7 +464,8 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
     if (has_ball) ys_aff += (ball.z + ad * dz).dot(ball.u(x + ap * dS_x));
     double sigma = std::clamp(std::pow(std::max(ys_aff, 0.0) / ys, 3.0), 0.0, 1.0);
     if (lo < kPoorCentrality) sigma = std::max(sigma, kRecentre);
-    // Corrector: R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^), H_ab = R_ab / (v_a + v_b), R_c = G H G'.
+    // Corrector: R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^), H_ab = R_ab / (v_a + v_b), R_c = G
+    // H G'.
     for (int j = 0; j < nb; ++j) {
       const size_t k = size_t(j);
       const Scaling& s = sc[k];
@@ -466,15 +488,19 @@ EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd
       }
     }
     if (has_ball) {
-      // v = sigma mu e - lambda o lambda - (W du) o (W^-1 dz), W^-1 dz = -lambda - W du (predictor).
+      // v = sigma mu e - lambda o lambda - (W du) o (W^-1 dz), W^-1 dz = -lambda - W du
+      // (predictor).
       const Eigen::VectorXd Wdu = ball.apply_W(lift(dS_x));
-      Eigen::VectorXd v = -BallCone::jordan(ball.lambda, ball.lambda) - BallCone::jordan(Wdu, Eigen::VectorXd(-ball.lambda - Wdu));
+      Eigen::VectorXd v = -BallCone::jordan(ball.lambda, ball.lambda) -
+                          BallCone::jordan(Wdu, Eigen::VectorXd(-ball.lambda - Wdu));
       v[0] += sigma * mu;
       rc_ball = ball.apply_W(ball.jordan_solve(v));
     }
     const Eigen::VectorXd dx = direction(rD);
     steps(&ap, &ad);
-    if (o.verbosity >= 2) std::fprintf(stderr, "   sigma %.3e  steps %.3e %.3e  delta %.1e\n", sigma, ap, ad, schur.delta);
+    if (o.verbosity >= 2)
+      std::fprintf(stderr, "   sigma %.3e  steps %.3e %.3e  delta %.1e\n", sigma, ap, ad,
+                   schur.delta);
     ap = std::min(1.0, kStepFraction * ap);
     ad = std::min(1.0, kStepFraction * ad);
     // Primal step: S is recomputed from x (so S = -F(x) holds exactly); a step whose recomputed

@@ -8,11 +8,12 @@
 // pair (x, Y); from there Nesterov-Todd predictor-corrector steps (Mehrotra) scale the Newton
 // system by W, W S W = Y, instead of S^{-1}, which stays as well conditioned as the pair itself.
 //
-//   problem   min c'x  s.t.  S_j = -F_j(x) > 0;   dual  max sum_j tr(F_j0 Y_j)  s.t.  A*(Y) = -c, Y > 0
-//   Newton    M dx = r_D - A*(R_c),  M_ik = sum_j tr(F_ji W_j F_jk W_j),  r_D = -c - A*(Y)
+//   problem   min c'x  s.t.  S_j = -F_j(x) > 0;   dual  max sum_j tr(F_j0 Y_j)  s.t.  A*(Y) = -c, Y
+//   > 0 Newton    M dx = r_D - A*(R_c),  M_ik = sum_j tr(F_ji W_j F_jk W_j),  r_D = -c - A*(Y)
 //             dS = -A(dx),  dY = R_c - W dS W
 //   predictor R_c = -Y;  corrector R_c = G H G' with H_ab = R_ab / (v_a + v_b),
-//             R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^)_predictor  (scaled by G, G'SG = G^-1 Y G^-T = V)
+//             R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^)_predictor  (scaled by G, G'SG = G^-1 Y
+//             G^-T = V)
 //
 // Every iterate keeps S = -F(x) > 0 exactly (S is recomputed from x), so each one is a strictly
 // feasible primal point, and each Y a PSD dual point whose bound is certified as in
@@ -42,9 +43,9 @@ struct EndgameOptions {
   /// With the ball the bound is over the ball itself, R = ball_radius.
   double ball_radius = 0.0;
   Eigen::VectorXd ball_dual;
-  int max_iterations = 80;  ///< Predictor-corrector iterations.
+  int max_iterations = 80;    ///< Predictor-corrector iterations.
   double time_limit = 1e300;  ///< Seconds.
-  int verbosity = 0;        ///< 1: one line per iteration on stderr.
+  int verbosity = 0;          ///< 1: one line per iteration on stderr.
   /// Asked at every accepted primal iterate; true ends the run (EndgameResult::stopped), as
   /// phase I does once its margin is clear of the boundary.
   std::function<bool(const Eigen::VectorXd&)> stop;
@@ -52,21 +53,22 @@ struct EndgameOptions {
 
 /// Outcome of the endgame; x and bound are usable whenever `certified` is true.
 struct EndgameResult {
-  bool certified = false;   ///< Some iterate had a PSD dual point (finite gap).
-  bool converged = false;   ///< gap <= gap_target reached.
-  bool stopped = false;     ///< The stop predicate fired at `x`.
-  Eigen::VectorXd x;        ///< Last accepted primal iterate (strictly feasible).
-  double objective = 0.0;   ///< c'x at `x`.
-  double bound = -1e300;    ///< Best certified lower bound over all iterates.
-  double floor = 0.0;       ///< Rounding level of the gap at the best bound.
-  int iterations = 0;       ///< Predictor-corrector iterations taken.
+  bool certified = false;                 ///< Some iterate had a PSD dual point (finite gap).
+  bool converged = false;                 ///< gap <= gap_target reached.
+  bool stopped = false;                   ///< The stop predicate fired at `x`.
+  Eigen::VectorXd x;                      ///< Last accepted primal iterate (strictly feasible).
+  double objective = 0.0;                 ///< c'x at `x`.
+  double bound = -1e300;                  ///< Best certified lower bound over all iterates.
+  double floor = 0.0;                     ///< Rounding level of the gap at the best bound.
+  int iterations = 0;                     ///< Predictor-corrector iterations taken.
   std::vector<Eigen::VectorXd> iterates;  ///< Every accepted primal iterate, in order.
-  std::string detail;       ///< Why it stopped.
+  std::string detail;                     ///< Why it stopped.
 };
 
 /// Runs predictor-corrector NT steps from the strictly feasible x0 and the PSD dual estimate Y0
 /// (one matrix per block of `op`, N x 1 columns for diagonal blocks).
-EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd& c, const Eigen::VectorXd& x0,
-                                  std::vector<Eigen::MatrixXd> Y0, const EndgameOptions& options);
+EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd& c,
+                                  const Eigen::VectorXd& x0, std::vector<Eigen::MatrixXd> Y0,
+                                  const EndgameOptions& options);
 
 }  // namespace filtersynth::synthesis::internal

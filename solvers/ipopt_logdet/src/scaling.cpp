@@ -8,7 +8,9 @@ namespace {
 using InnerIt = Eigen::SparseMatrix<double>::InnerIterator;
 
 // Powers of two keep the scaling exact in floating point.
-double pow2_round(double v) { return std::exp2(std::round(std::log2(v))); }
+double pow2_round(double v) {
+  return std::exp2(std::round(std::log2(v)));
+}
 
 }  // namespace
 

@@ -12,7 +12,8 @@ using Factory = std::function<std::unique_ptr<SdpSolver>(const SolverOptions&)>;
 // One line per back-end, the default first.
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> table{
-      {"ipopt-logdet", [](const SolverOptions& o) { return std::make_unique<IpoptLogDetSolver>(o.ipopt_logdet); }},
+      {"ipopt-logdet",
+       [](const SolverOptions& o) { return std::make_unique<IpoptLogDetSolver>(o.ipopt_logdet); }},
       {"csdp", [](const SolverOptions& o) { return std::make_unique<CsdpSolver>(o.csdp); }},
   };
   return table;
@@ -31,7 +32,8 @@ std::unique_ptr<SdpSolver> make_solver(const std::string& name, const SolverOpti
     if (known == name) return factory(options);
   std::string list;
   for (const auto& known : solver_names()) list += (list.empty() ? "" : ", ") + known;
-  throw std::invalid_argument("solver '" + name + "': unknown back-end; one of " + list + " expected");
+  throw std::invalid_argument("solver '" + name + "': unknown back-end; one of " + list +
+                              " expected");
 }
 
 }  // namespace filtersynth::synthesis

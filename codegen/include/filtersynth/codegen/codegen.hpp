@@ -4,8 +4,8 @@
 // (docs/codegen.md). The generated class runs the same integration rule as the runtime
 // AdftFilter (adft_filter.hpp) with the same Phi and Gamma at the nominal step.
 
-#include "filtersynth/theorem1/plant.hpp"
 #include "filtersynth/io/problem_file.hpp"
+#include "filtersynth/theorem1/plant.hpp"
 
 #include <map>
 #include <string>
@@ -32,9 +32,9 @@ struct CodegenInput {
 
 /// How to emit it.
 struct CodegenOptions {
-  std::string class_name;         ///< A C++ identifier.
-  std::string name_space;         ///< Identifiers separated by "::" (may be empty: global namespace).
-  double nominal_dt = 0.01;       ///< s; Phi and Gamma for this step are constants of the class.
+  std::string class_name;    ///< A C++ identifier.
+  std::string name_space;    ///< Identifiers separated by "::" (may be empty: global namespace).
+  double nominal_dt = 0.01;  ///< s; Phi and Gamma for this step are constants of the class.
   std::string generator_version;  ///< Written into the header comment.
 };
 

@@ -41,7 +41,8 @@ struct AdftDiscretisation {
   Eigen::MatrixXd Gamma;  ///< (int_0^dt exp(M t) dt) Gc
 };
 
-/// M and Gc of the filter (21). @throws std::invalid_argument on a size mismatch or a non-finite Lbar.
+/// M and Gc of the filter (21). @throws std::invalid_argument on a size mismatch or a non-finite
+/// Lbar.
 AdftContinuous adft_continuous(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar);
 
 /// Phi and Gamma for a step of dt seconds, from the exponential of the Van Loan block matrix
@@ -56,7 +57,8 @@ class AdftFilter final : public Estimator {
   /// @param Lbar  (nx + nw + nf) x p gain
   /// @param g, h  the nonlinearities (may be empty when G, H have no columns)
   /// @throws std::invalid_argument on a size mismatch or missing nonlinearity.
-  AdftFilter(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar, StateFunction g, StateFunction h);
+  AdftFilter(const synthesis::Plant& plant, const Eigen::MatrixXd& Lbar, StateFunction g,
+             StateFunction h);
 
   std::string name() const override { return "adft"; }
   void reset(const Eigen::VectorXd& x0) override;

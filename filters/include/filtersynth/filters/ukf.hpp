@@ -17,9 +17,9 @@ namespace filtersynth::filters {
 struct UkfModel {
   std::function<Eigen::VectorXd(const Eigen::VectorXd&)> f;  ///< x' = f(x)
   std::function<Eigen::VectorXd(const Eigen::VectorXd&)> h;  ///< y = h(x)
-  Eigen::MatrixXd Q;   ///< Process noise spectral density, n x n.
-  Eigen::MatrixXd R;   ///< Measurement noise covariance, p x p.
-  Eigen::MatrixXd P0;  ///< Initial covariance, n x n.
+  Eigen::MatrixXd Q;                            ///< Process noise spectral density, n x n.
+  Eigen::MatrixXd R;                            ///< Measurement noise covariance, p x p.
+  Eigen::MatrixXd P0;                           ///< Initial covariance, n x n.
   double alpha = 1.0, beta = 2.0, kappa = 0.0;  ///< Scaled sigma-point parameters.
 };
 

@@ -53,7 +53,8 @@ nlohmann::json design_to_json(const synthesis::Design& d, const synthesis::Augme
 struct FilterData {
   synthesis::Plant plant;
   synthesis::Matrix Lbar;
-  std::vector<std::string> g_text, h_text;  ///< Expressions in x1..xnx (empty without nonlinearity).
+  std::vector<std::string> g_text,
+      h_text;  ///< Expressions in x1..xnx (empty without nonlinearity).
   std::map<std::string, double> constants;  ///< Names they use.
   synthesis::VectorFunction g, h;           ///< Compiled from g_text, h_text.
   synthesis::StateLabels labels;

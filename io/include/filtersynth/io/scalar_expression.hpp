@@ -18,7 +18,8 @@ namespace filtersynth::synthesis {
 /// s (1), min (60), h (3600), g0 (9.80665), mg and ug (1e-3 and 1e-6 times g when the file
 /// defines g, else times g0), and the names in `symbols` (which take precedence).
 /// @throws std::invalid_argument naming the expression, the position and what was expected.
-double evaluate_expression(const std::string& text, const std::map<std::string, double>& symbols = {});
+double evaluate_expression(const std::string& text,
+                           const std::map<std::string, double>& symbols = {});
 
 /// A parsed vector expression f(x) in the variables x1..xn (for the nonlinearities g, h).
 using VectorFunction = std::function<Vector(const Vector&)>;
@@ -39,6 +40,7 @@ struct CppExpression {
 /// `Scalar(<v with 17 significant digits>)`: a C++ literal that round-trips a double and never
 /// promotes a float Scalar to double.
 std::string cpp_scalar_literal(double v);
-CppExpression expression_to_cpp(const std::string& text, int n, const std::map<std::string, double>& symbols);
+CppExpression expression_to_cpp(const std::string& text, int n,
+                                const std::map<std::string, double>& symbols);
 
 }  // namespace filtersynth::synthesis

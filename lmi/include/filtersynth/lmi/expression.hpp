@@ -11,8 +11,8 @@
 #include <Eigen/Dense>
 
 #include <memory>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -93,8 +93,8 @@ struct Term {
   std::vector<std::shared_ptr<const detail::ParameterData>> params;
   std::shared_ptr<const detail::VariableData> var;  ///< Null for a constant term.
   bool transposed = false;                          ///< Matrix variables: L * X' * R.
-  Matrix L, R;  ///< Matrix variables only.
-  Matrix K;     ///< Constant and scalar-variable terms.
+  Matrix L, R;                                      ///< Matrix variables only.
+  Matrix K;                                         ///< Constant and scalar-variable terms.
 
   /// coeff times the current values of the parameters.
   double scale() const;
@@ -161,21 +161,31 @@ template <class E>
 concept ExprLike = std::is_same_v<E, Expr> || std::is_same_v<E, Variable>;
 /// Left multiplication by a constant (see Expr::left_multiply).
 template <ExprLike E>
-Expr operator*(const Matrix& m, const E& e) { return Expr(e).left_multiply(m); }
+Expr operator*(const Matrix& m, const E& e) {
+  return Expr(e).left_multiply(m);
+}
 /// Right multiplication by a constant (see Expr::right_multiply).
 template <ExprLike E>
-Expr operator*(const E& e, const Matrix& m) { return Expr(e).right_multiply(m); }
+Expr operator*(const E& e, const Matrix& m) {
+  return Expr(e).right_multiply(m);
+}
 Expr operator*(double s, const Expr& e);
-inline Expr operator*(const Expr& e, double s) { return s * e; }
+inline Expr operator*(const Expr& e, double s) {
+  return s * e;
+}
 /// Parameter times expression: the term's value follows the parameter.
 Expr operator*(const Parameter& p, const Expr& e);
-inline Expr operator*(const Expr& e, const Parameter& p) { return p * e; }
+inline Expr operator*(const Expr& e, const Parameter& p) {
+  return p * e;
+}
 
 /// sym(E) = E + E' (the paper's notation). @throws std::invalid_argument if E is not square.
 Expr sym(const Expr& e);
 /// Trace of a square expression, as a 1x1 expression.
 Expr trace(const Expr& e);
 /// Transpose (same as e.T()).
-inline Expr transpose(const Expr& e) { return e.T(); }
+inline Expr transpose(const Expr& e) {
+  return e.T();
+}
 
 }  // namespace filtersynth::synthesis

@@ -53,7 +53,9 @@ enum class Sense {
 };
 
 /// True for < and >.
-inline bool is_strict(Sense s) { return s == Sense::kNegativeDefinite || s == Sense::kPositiveDefinite; }
+inline bool is_strict(Sense s) {
+  return s == Sense::kNegativeDefinite || s == Sense::kPositiveDefinite;
+}
 
 /// A pending inequality "matrix (sense) 0", produced by the comparison operators below.
 struct Relation {
@@ -90,7 +92,8 @@ struct VariableLayout {
   std::vector<Variable> variables;
   std::vector<int> offsets;  ///< offsets[k]: first scalar of variables[k].
   int num_scalars = 0;
-  /// Value of variable v from the scalar vector x. @throws std::invalid_argument for a foreign variable.
+  /// Value of variable v from the scalar vector x. @throws std::invalid_argument for a foreign
+  /// variable.
   Matrix value(const Variable& v, const Vector& x) const;
   /// All variable values, keyed by id, for Expr::evaluate.
   Valuation valuation(const Vector& x) const;

@@ -17,16 +17,16 @@ namespace filtersynth::synthesis {
 
 /// Outcome of a solve. Only kSolved and kSolvedInaccurate carry a usable x.
 enum class SolutionStatus {
-  kNotSolved,          ///< No solve attempted yet.
-  kSolved,             ///< Strictly feasible, suboptimality within tolerance, margins verified.
-  kSolvedInaccurate,   ///< Feasible and verified, but the optimality or margin test is only
-                       ///< met loosely (gap above tolerance, or a margin within rounding of 0).
-  kInfeasible,         ///< No strictly feasible point (certified by a phase-I dual bound, or
-                       ///< the phase-I optimum is 0 to within tolerance).
-  kUnbounded,          ///< The objective decreases without bound along a verified recession ray.
-  kIterationLimit,     ///< Stopped by the iteration or time limit.
-  kNumericalError,     ///< The inner solver failed or the independent check disagreed.
-  kInvalidInput,       ///< The problem was rejected before solving (see message).
+  kNotSolved,         ///< No solve attempted yet.
+  kSolved,            ///< Strictly feasible, suboptimality within tolerance, margins verified.
+  kSolvedInaccurate,  ///< Feasible and verified, but the optimality or margin test is only
+                      ///< met loosely (gap above tolerance, or a margin within rounding of 0).
+  kInfeasible,        ///< No strictly feasible point (certified by a phase-I dual bound, or
+                      ///< the phase-I optimum is 0 to within tolerance).
+  kUnbounded,         ///< The objective decreases without bound along a verified recession ray.
+  kIterationLimit,    ///< Stopped by the iteration or time limit.
+  kNumericalError,    ///< The inner solver failed or the independent check disagreed.
+  kInvalidInput,      ///< The problem was rejected before solving (see message).
 };
 
 /// "solved", "solved-inaccurate", "infeasible", ...
@@ -57,19 +57,19 @@ struct LmiMargin {
 
 /// One centering step of the barrier method (history).
 struct IterationRecord {
-  int phase = 2;            ///< 1: feasibility, 2: optimisation.
-  double t = 0.0;           ///< Barrier weight on the objective; 0 marks a run of the primal-dual
-                            ///< endgame (inner_iterations = its iterations, see docs/solver.md).
-  double objective = 0.0;   ///< c'x + c0 (phase 2) or the max-eigenvalue bound s (phase 1).
-  double gap_bound = 0.0;   ///< Objective minus the certified dual bound (inf if uncertified).
-  int inner_iterations = 0; ///< Ipopt iterations of this centering.
+  int phase = 2;             ///< 1: feasibility, 2: optimisation.
+  double t = 0.0;            ///< Barrier weight on the objective; 0 marks a run of the primal-dual
+                             ///< endgame (inner_iterations = its iterations, see docs/solver.md).
+  double objective = 0.0;    ///< c'x + c0 (phase 2) or the max-eigenvalue bound s (phase 1).
+  double gap_bound = 0.0;    ///< Objective minus the certified dual bound (inf if uncertified).
+  int inner_iterations = 0;  ///< Ipopt iterations of this centering.
 };
 
 /// What every back-end returns.
 struct SdpResult {
   SolutionStatus status = SolutionStatus::kNotSolved;
   std::string message;
-  Eigen::VectorXd x;             ///< Solution (user's units), when solved.
+  Eigen::VectorXd x;  ///< Solution (user's units), when solved.
   /// A strictly feasible point well inside the LMIs (user's units; empty if none was found): where
   /// the central path started. The warm start for a nearby problem (solve_from): a solution sits
   /// on the boundary, and a path started there is slower than one started from scratch.
@@ -78,8 +78,8 @@ struct SdpResult {
   double dual_bound = -1e300;    ///< Certified lower bound on the optimum (-1e300 if none).
   double suboptimality = 1e300;  ///< objective - dual_bound.
   std::vector<LmiMargin> margins;
-  int iterations = 0;            ///< Inner (Newton) iterations in total.
-  double seconds = 0.0;          ///< Wall time of the solve.
+  int iterations = 0;    ///< Inner (Newton) iterations in total.
+  double seconds = 0.0;  ///< Wall time of the solve.
   std::vector<IterationRecord> history;
 
   [[nodiscard]] bool is_success() const {
@@ -123,7 +123,8 @@ struct ProgramResult {
   /// is strictly satisfied beyond its rounding level, whatever the status says about optimality
   /// (a feasible point of an LMI still carries every guarantee the LMI encodes).
   [[nodiscard]] bool is_feasible_point() const;
-  /// Value of a variable at a feasible point (is_feasible_point()). @throws std::invalid_argument otherwise.
+  /// Value of a variable at a feasible point (is_feasible_point()). @throws std::invalid_argument
+  /// otherwise.
   Matrix point_value(const Variable& v) const;
 };
 

@@ -25,9 +25,9 @@ enum class SensorChannel { kGyroN = 0, kGyroE = 1, kGyroD = 2, kAccelN = 3, kAcc
 /// Parameters of the model (defaults: Section 4 of the paper).
 struct InsModelConfig {
   double latitude_deg = 39.9;
-  double gravity = 9.801609;       ///< m/s^2, the paper's value (WGS-84 gives 9.80163 at 39.9 deg).
-  double tau_gyro = 3600.0;        ///< s, Gauss-Markov correlation time of the gyro drifts.
-  double tau_accel = 1800.0;       ///< s, of the accelerometer biases.
+  double gravity = 9.801609;  ///< m/s^2, the paper's value (WGS-84 gives 9.80163 at 39.9 deg).
+  double tau_gyro = 3600.0;   ///< s, Gauss-Markov correlation time of the gyro drifts.
+  double tau_accel = 1800.0;  ///< s, of the accelerometer biases.
   /// Fault channels: indices into w (0..4); each adds one fault state with Bf = B e_k, Df = D e_k.
   std::vector<int> fault_channels{int(SensorChannel::kGyroD)};
   /// Initial error X(0) for the guaranteed cost: the paper's initial misalignment, deg.
@@ -45,8 +45,8 @@ Eigen::Vector3d ins_h(const Eigen::Vector3d& x);
 
 /// Conversion constants.
 inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kDeg = kPi / 180.0;            ///< rad per degree
-inline constexpr double kArcsec = kPi / 648000.0;      ///< rad per arc second
-inline constexpr double kDegPerHour = kDeg / 3600.0;   ///< rad/s per deg/h
+inline constexpr double kDeg = kPi / 180.0;           ///< rad per degree
+inline constexpr double kArcsec = kPi / 648000.0;     ///< rad per arc second
+inline constexpr double kDegPerHour = kDeg / 3600.0;  ///< rad/s per deg/h
 
 }  // namespace filtersynth::models

@@ -3,8 +3,8 @@
 // is propagated with exact rotation math from simulated gyro outputs, and the measurements are
 // formed from simulated accelerometer and gyro outputs resolved in p (docs/ins.md).
 //
-//   true body attitude C_b^n constant (stationary); gyro  w~ = C_n^b w_ie^n + drift + noise + fault,
-//   accelerometer f~ = C_n^b [0 0 -g]' + bias + noise + fault, both in the body frame;
+//   true body attitude C_b^n constant (stationary); gyro  w~ = C_n^b w_ie^n + drift + noise +
+//   fault, accelerometer f~ = C_n^b [0 0 -g]' + bias + noise + fault, both in the body frame;
 //   C_b^p(k+1) = exp(-[w_ie^n x] dt) C_b^p(k) exp([w~ x] dt)   (rates held over each step);
 //   y = [ (C_b^p f~)_N, (C_b^p f~)_E, -(C_b^p w~)_E ]          (ins_error_model.hpp conventions);
 //   true misalignment from C_n^p = C_b^p C_n^b by eq. (2): phi_D = atan2(C12, C11),
@@ -34,8 +34,8 @@ struct InsSimConfig {
   double gravity = 0.0;  ///< m/s^2; 0 means WGS-84 normal gravity at the latitude.
   Eigen::Vector3d attitude_deg{0.0, 0.0, 0.0};  ///< True roll, pitch, yaw (deg), Z-Y-X order.
   Eigen::Vector3d initial_misalignment_deg{0.5, 0.5, 5.0};  ///< phi_N, phi_E, phi_D.
-  double duration = 300.0;  ///< s
-  double rate = 100.0;      ///< IMU rate, Hz
+  double duration = 300.0;                                  ///< s
+  double rate = 100.0;                                      ///< IMU rate, Hz
   double gyro_markov_sigma = 0.0;   ///< rad/s; 0 means 0.05 deg/h (Section 4).
   double gyro_tau = 3600.0;         ///< s
   double accel_markov_sigma = 0.0;  ///< m/s^2; 0 means 50 micro-g.
@@ -53,10 +53,11 @@ struct InsSimConfig {
 /// The recorded run, one row per IMU sample k (time t_k = k / rate, k = 1..K).
 struct InsRecord {
   std::vector<double> t;
-  std::vector<Eigen::Vector3d> y;         ///< [f_N, f_E, w_E] as in ins_error_model.hpp.
-  std::vector<Eigen::Vector3d> phi;       ///< True misalignment after the step.
-  std::vector<Eigen::Vector3d> gyro_error, accel_error;  ///< Body-frame sensor errors (incl. faults).
-  Eigen::Vector3d phi0;                   ///< True misalignment at t = 0.
+  std::vector<Eigen::Vector3d> y;    ///< [f_N, f_E, w_E] as in ins_error_model.hpp.
+  std::vector<Eigen::Vector3d> phi;  ///< True misalignment after the step.
+  std::vector<Eigen::Vector3d> gyro_error,
+      accel_error;       ///< Body-frame sensor errors (incl. faults).
+  Eigen::Vector3d phi0;  ///< True misalignment at t = 0.
   double gravity = 0.0;
   double dt = 0.0;
 };

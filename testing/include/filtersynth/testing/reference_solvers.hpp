@@ -12,7 +12,7 @@ struct ReferenceAnswer {
   enum class Status { kOptimal, kInfeasible, kUnbounded, kFailed } status = Status::kFailed;
   double objective = 0.0;  ///< c'x at the optimum (filtersynth's sign convention).
   double seconds = 0.0;
-  std::string raw;         ///< The solver's output, for failure messages.
+  std::string raw;  ///< The solver's output, for failure messages.
 };
 
 /// Output and exit status of a shell command.

@@ -27,12 +27,14 @@ struct SdpExample {
 SdpExample lyapunov_feasibility(const Eigen::MatrixXd& A);
 /// min t s.t. M - t I <= 0: optimum lambda_max(M) (computed by the caller's eigen-solver).
 SdpExample max_eigenvalue(const Eigen::MatrixXd& M);
-/// min lambda_max(A0 + x A1) with A0 = diag(1, -1), A1 = [0 1; 1 0]: sqrt(1 + x^2), optimum 1 at x = 0.
+/// min lambda_max(A0 + x A1) with A0 = diag(1, -1), A1 = [0 1; 1 0]: sqrt(1 + x^2), optimum 1 at x
+/// = 0.
 SdpExample affine_eigenvalue();
 /// Bounded-real lemma: min gamma s.t. P > 0, [A'P+PA, PB, C'; *, -gamma I, D'; *, *, -gamma I] < 0.
 /// The optimum is the H-infinity norm of (A, B, C, D), which the caller provides in closed form.
-SdpExample bounded_real(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
-                        const Eigen::MatrixXd& D, double hinf_norm, const std::string& source);
+SdpExample bounded_real(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        const Eigen::MatrixXd& C, const Eigen::MatrixXd& D, double hinf_norm,
+                        const std::string& source);
 /// 1/(s + a): H-infinity norm 1/a.
 SdpExample first_order_hinf(double a);
 /// wn^2/(s^2 + 2 zeta wn s + wn^2), zeta < 1/sqrt(2): peak 1/(2 zeta sqrt(1 - zeta^2)).
@@ -48,7 +50,8 @@ SdpExample unstable_lyapunov();
 SdpExample contradictory_bounds();
 /// min -x s.t. x >= 0: unbounded below.
 SdpExample unbounded_ray();
-/// A random strictly feasible, dual strictly feasible SDP (bounded), answer from the reference solvers.
+/// A random strictly feasible, dual strictly feasible SDP (bounded), answer from the reference
+/// solvers.
 SdpExample random_sdp(int num_vars, int block_size, unsigned seed);
 
 /// The whole set (fresh programs each call).

@@ -1,6 +1,7 @@
 #pragma once
 // Random plants in the shape of the paper's augmented error system (23), for benchmarks:
-// n = nx + nw + nf augmented states (plant, Markov sensor errors, one fault integrator per channel).
+// n = nx + nw + nf augmented states (plant, Markov sensor errors, one fault integrator per
+// channel).
 
 #include "filtersynth/theorem1/lmi29.hpp"
 

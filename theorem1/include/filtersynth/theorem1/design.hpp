@@ -3,10 +3,10 @@
 // objective, the solve, gain recovery Lbar = P2^{-1} R1 (Theorem 1) and the certificates.
 // docs/theorem1.md has the derivation and the decisions.
 
-#include "filtersynth/theorem1/certificates.hpp"
-#include "filtersynth/theorem1/plant.hpp"
 #include "filtersynth/lmi/solver.hpp"
+#include "filtersynth/theorem1/certificates.hpp"
 #include "filtersynth/theorem1/lmi29.hpp"
+#include "filtersynth/theorem1/plant.hpp"
 
 #include <string>
 
@@ -53,8 +53,8 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
 
 /// Builds and solves LMI (29) for sys with the options, recovers the gain and computes the
 /// certificates. Never throws for numerical trouble (see Design::status); throws
-/// std::invalid_argument for invalid input. `warm_start`: a previous Design::interior_point for the same
-/// plant and units (other alpha, lambdas or supply rate), handed to SdpSolver::solve_from.
+/// std::invalid_argument for invalid input. `warm_start`: a previous Design::interior_point for the
+/// same plant and units (other alpha, lambdas or supply rate), handed to SdpSolver::solve_from.
 Design synthesize(const AugmentedSystem& sys, const DesignOptions& options, const SdpSolver& solver,
                   const Vector& warm_start = Vector());
 

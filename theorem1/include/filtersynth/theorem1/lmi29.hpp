@@ -47,7 +47,8 @@ struct Theorem1Options {
 /// The decision variables and parameters of one Theorem 1 program.
 struct Theorem1Program {
   /// Creates the variables for n augmented states and p outputs.
-  Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value, bool lambdas_free);
+  Theorem1Program(int n, int p, double alpha_value, double lambda1_value, double lambda2_value,
+                  bool lambdas_free);
   Program program;
   Variable P1;  ///< n x n symmetric, P1 > 0.
   Variable P2;  ///< n x n full (slack).
@@ -68,15 +69,17 @@ Matrix qminus_factor(const Matrix& Q);
 /// values can be changed and the program re-solved). The objective is min gamma; callers may
 /// replace it. @throws std::invalid_argument from Theorem1Matrices::validate or on alpha <= 0,
 /// lambda <= 0.
-std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha, double lambda1,
-                                                double lambda2, const Theorem1Options& options = {});
+std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha,
+                                                double lambda1, double lambda2,
+                                                const Theorem1Options& options = {});
 
 /// The Theorem1Matrices for sys in scaled units, with Abar shifted by sigma I.
-Theorem1Matrices theorem1_matrices(const AugmentedSystem& scaled, const SupplyRate& supply, double decay_rate);
+Theorem1Matrices theorem1_matrices(const AugmentedSystem& scaled, const SupplyRate& supply,
+                                   double decay_rate);
 
 /// LMI (29) evaluated at (P1, P2, R1, gamma) in whatever units sys is in (dense, from the
 /// formula, independent of the LMI builder); used by the certificates and `filtersynth certify`.
-Matrix evaluate_lmi29(const Theorem1Matrices& m, const Matrix& P1, const Matrix& P2, const Matrix& R1, double gamma,
-                      double alpha, double lambda1, double lambda2);
+Matrix evaluate_lmi29(const Theorem1Matrices& m, const Matrix& P1, const Matrix& P2,
+                      const Matrix& R1, double gamma, double alpha, double lambda1, double lambda2);
 
 }  // namespace filtersynth::synthesis

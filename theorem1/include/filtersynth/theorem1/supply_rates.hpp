@@ -23,6 +23,7 @@ struct SupplyRate {
 ///    +gamma I, never negative, and needs nz = nd; this is passivity with level gamma).
 /// S0 defaults to the nz x nd matrix with ones on its diagonal.
 /// @throws std::invalid_argument on an unknown setting, theta outside [0, 1] or a wrongly sized S0.
-SupplyRate make_supply_rate(const std::string& setting, double theta, int nz, int nd, const Matrix& S0 = Matrix());
+SupplyRate make_supply_rate(const std::string& setting, double theta, int nz, int nd,
+                            const Matrix& S0 = Matrix());
 
 }  // namespace filtersynth::synthesis

@@ -100,23 +100,23 @@ class CsdpSolver final : public SdpSolver {
   /// and the print level. CSDP stops when tr(XZ) / (1 + |a'y| + |tr(CX)|) < objtol,
   /// ||A(X) - a|| / (1 + ||a||) < axtol and ||A'(y) - C - Z||_F / (1 + ||C||_F) < atytol.
   struct Options {
-    double axtol = 1e-8;          ///< Relative primal feasibility tolerance (> 0).
-    double atytol = 1e-8;         ///< Relative dual feasibility tolerance (> 0).
-    double objtol = 1e-8;         ///< Relative duality gap tolerance (> 0).
-    double pinftol = 1e8;         ///< Primal infeasibility test threshold (> 1).
-    double dinftol = 1e8;         ///< Dual infeasibility test threshold (> 1).
-    int max_iterations = 100;     ///< CSDP's maxiter (>= 1).
-    double minstepfrac = 0.90;    ///< Smallest fraction of the step to the boundary, (0, 1).
-    double maxstepfrac = 0.97;    ///< Largest fraction, [minstepfrac, 1).
-    double minstepp = 1e-8;       ///< Primal step below which CSDP gives up (> 0).
-    double minstepd = 1e-8;       ///< Dual step below which CSDP gives up (> 0).
-    bool usexzgap = true;         ///< Gap measured as tr(XZ) (true) or dobj - pobj.
-    bool tweakgap = false;        ///< Try to fix a negative gap (only with usexzgap false).
-    bool affine = false;          ///< Primal-dual affine steps only (no centring).
-    double perturbobj = 1.0;      ///< Objective perturbation factor (0 off, >= 0).
-    bool fastmode = false;        ///< Skip accuracy-improving work.
-    double time_limit = 3600.0;   ///< Seconds for the whole solve (> 0), checked per iteration.
-    int print_level = 0;          ///< CSDP's printlevel: 0 silent; >= 1 CSDP writes to stdout.
+    double axtol = 1e-8;         ///< Relative primal feasibility tolerance (> 0).
+    double atytol = 1e-8;        ///< Relative dual feasibility tolerance (> 0).
+    double objtol = 1e-8;        ///< Relative duality gap tolerance (> 0).
+    double pinftol = 1e8;        ///< Primal infeasibility test threshold (> 1).
+    double dinftol = 1e8;        ///< Dual infeasibility test threshold (> 1).
+    int max_iterations = 100;    ///< CSDP's maxiter (>= 1).
+    double minstepfrac = 0.90;   ///< Smallest fraction of the step to the boundary, (0, 1).
+    double maxstepfrac = 0.97;   ///< Largest fraction, [minstepfrac, 1).
+    double minstepp = 1e-8;      ///< Primal step below which CSDP gives up (> 0).
+    double minstepd = 1e-8;      ///< Dual step below which CSDP gives up (> 0).
+    bool usexzgap = true;        ///< Gap measured as tr(XZ) (true) or dobj - pobj.
+    bool tweakgap = false;       ///< Try to fix a negative gap (only with usexzgap false).
+    bool affine = false;         ///< Primal-dual affine steps only (no centring).
+    double perturbobj = 1.0;     ///< Objective perturbation factor (0 off, >= 0).
+    bool fastmode = false;       ///< Skip accuracy-improving work.
+    double time_limit = 3600.0;  ///< Seconds for the whole solve (> 0), checked per iteration.
+    int print_level = 0;         ///< CSDP's printlevel: 0 silent; >= 1 CSDP writes to stdout.
 
     /// @return true if every field is in range; otherwise false, with `error` naming the field.
     bool is_valid(std::string* error) const;

@@ -48,7 +48,7 @@ class IpoptLogDetSolver final : public SdpSolver {
     /// tolerance, path following resumes from their last point. false: barrier path only.
     bool primal_dual_endgame = true;
     int max_endgame_iterations = 80;  ///< Predictor-corrector iterations of the endgame.
-    int verbosity = 0;               ///< 0 silent, 1 one line per centering, 2 plus Ipopt output.
+    int verbosity = 0;                ///< 0 silent, 1 one line per centering, 2 plus Ipopt output.
 
     /// @return true if every field is in range; otherwise false, with `error` naming the field.
     bool is_valid(std::string* error) const;
