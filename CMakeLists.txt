@@ -5,6 +5,7 @@ option(FILTERSYNTH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FILTERSYNTH_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(FILTERSYNTH_BUILD_EXAMPLES "Build the examples" ON)
 option(FILTERSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FILTERSYNTH_WITH_MPI "Build `sweep --mpi` when MPI is found" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -18,6 +19,14 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(NLopt REQUIRED)
+if(FILTERSYNTH_WITH_MPI)  # optional: `sweep --mpi` (cli/sweep_mpi.cpp); FindMPI's C part needs C
+  include(CheckLanguage)
+  check_language(C)
+  if(CMAKE_C_COMPILER)
+    enable_language(C)
+    find_package(MPI COMPONENTS C)
+  endif()
+endif()
 
 # Project-wide compile settings live on an interface target, never in global flags.
 add_library(filtersynth_options INTERFACE)

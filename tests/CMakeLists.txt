@@ -26,6 +26,11 @@ filtersynth_test(reference_solvers_test SLOW)
 filtersynth_test(cli_test LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE FILTERSYNTH_CLI_PATH="$<TARGET_FILE:filtersynth>")
 add_dependencies(cli_test filtersynth)
+# Sweeps: local vs `mpirun -np 3` (when MPI is found), SIGKILL + --resume, failing points, families.
+filtersynth_test(sweep_test LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(sweep_test PRIVATE FILTERSYNTH_CLI_PATH="$<TARGET_FILE:filtersynth>"
+  FS_SWEEP_DATA="${CMAKE_CURRENT_SOURCE_DIR}/sweep" FS_MPIEXEC="$<$<BOOL:${MPI_C_FOUND}>:${MPIEXEC_EXECUTABLE}>")
+add_dependencies(sweep_test filtersynth)
 filtersynth_test(models_test LIBS filtersynth::models)
 filtersynth_test(theorem1_test)
 filtersynth_test(certificates_test)
