@@ -127,7 +127,8 @@ TEST(IpoptLogDet, EndgameReachesTheClosedFormInFewerIterations) {
       EXPECT_LE(r->dual_bound, *ex.optimum + 1e-10 * std::abs(*ex.optimum));
     }
     bool ran = false;
-    for (const auto& rec : with.history)
+    ASSERT_NE(with.details_as<IpoptLogDetDetails>(), nullptr);
+    for (const auto& rec : with.details_as<IpoptLogDetDetails>()->history)
       ran = ran || (rec.phase == 2 && rec.t == 0.0 && rec.inner_iterations > 0);
     EXPECT_TRUE(ran) << "no endgame record in the history";
     EXPECT_LT(with.iterations, without.iterations);
@@ -164,15 +165,15 @@ TEST(IpoptLogDet, WarmStartFromAnInteriorPointSkipsPhaseOne) {
   Parameter& a = e.a;
   auto phase1_steps = [](const SdpResult& r) {
     int n = 0;
-    for (const auto& h : r.history) n += h.phase == 1;
+    for (const auto& h : r.details_as<IpoptLogDetDetails>()->history) n += h.phase == 1;
     return n;
   };
   const ProgramResult cold = solve(p, IpoptLogDetSolver());
   ASSERT_TRUE(cold.is_success()) << cold.sdp.message;
   EXPECT_GT(phase1_steps(cold.sdp), 0) << "t = 0 is infeasible: a cold start needs phase I";
-  ASSERT_EQ(cold.sdp.interior.size(), 1);
+  ASSERT_EQ(cold.sdp.warm_start_point().size(), 1);
   a.set(0.9);
-  const ProgramResult warm = solve(p, IpoptLogDetSolver(), cold.sdp.interior);
+  const ProgramResult warm = solve(p, IpoptLogDetSolver(), cold.sdp.warm_start_point());
   ASSERT_TRUE(warm.is_success()) << warm.sdp.message;
   EXPECT_EQ(phase1_steps(warm.sdp), 0);
   EXPECT_TRUE(ScalarsNear(warm.objective, 0.9 * lmax, 1e-8, 1e-8));

@@ -15,6 +15,38 @@ Matrix eye(Eigen::Index n) {
   return Matrix::Identity(n, n);
 }
 
+// The regions (RD) and the H2 channel (H1)-(H3) of docs/regions_h2.md, in solver units (s), on
+// the unshifted Abar; unobservable modes a region excludes are substituted by its interior point.
+void add_regions_and_h2(DesignProgram& dp, const AugmentedSystem& sys, const AugmentedSystem& s,
+                        double kappa) {
+  const DesignOptions& opt = dp.options;
+  ObservabilityReport& obs = dp.observability;
+  for (size_t k = 0; k < opt.regions.size(); ++k) {
+    const LmiRegion& r = opt.regions[k];
+    std::vector<std::complex<double>> out;
+    for (auto l : obs.unobservable_eigenvalues)
+      if (region_value(r, l) >= 0) out.push_back(l);
+    Matrix abar = s.Abar;
+    if (!out.empty() && opt.observable_part_only) {
+      abar = substitute_modes(s.Abar, obs.unobservable_basis, r.interior);
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "region %zu (%s) applied to the observable part only: %zu unobservable "
+                    "eigenvalue(s), e.g. %.3e%+.3ej 1/s, lie outside it and no gain can move them",
+                    k + 1, r.describe().c_str(), out.size(), out[0].real(), out[0].imag());
+      obs.notes.push_back(buf);
+    }
+    const double e = r.epsilon > 0            ? r.epsilon
+                     : opt.region_epsilon > 0 ? opt.region_epsilon
+                                              : opt.alpha;
+    add_region_lmis(*dp.theorem, {abar}, s.Cbar, {r}, e, int(k));
+  }
+  if (opt.h2.enabled()) {
+    const H2Channel h = scale_h2(resolve_h2(opt.h2, sys), opt.units, kappa);
+    dp.h2 = add_h2_lmis(*dp.theorem, s.Abar, s.Cbar, h, h.epsilon > 0 ? h.epsilon : opt.alpha);
+  }
+}
+
 }  // namespace
 
 double automatic_supply_scale(const AugmentedSystem& s, double decay_rate) {
@@ -40,7 +72,9 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
   if (opt.supply.Q.size() == 0 && nz > 0 && opt.supply.S.size() == 0)
     opt.supply = make_supply_rate("hinf", 1.0, nz, nd);
   if (opt.units.state.size() == 0) opt.units = Units::identity(N, p);
-  if ((opt.objective != Objective::kGamma) && !sys.X0)
+  if ((opt.objective == Objective::kCost ||
+       (opt.objective == Objective::kWeighted && opt.weight_cost > 0)) &&
+      !sys.X0)
     throw std::invalid_argument("design: objective '" + to_string(opt.objective) +
                                 "' needs X0 in the plant");
   AugmentedSystem s = to_scaled(sys, opt.units);
@@ -51,11 +85,16 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
   SupplyRate sk = opt.supply;
   sk.S *= rk, sk.R0 /= kappa;
   s.Cd *= rk, s.C2 *= rk;
-  const Theorem1Matrices m = theorem1_matrices(s, sk, opt.decay_rate);
+  dp.observability = observability_report(s.Abar, s.Cbar, opt.state_labels, opt.observability);
+  std::string note;
+  Theorem1Matrices m = theorem1_matrices(s, sk, 0.0);
+  m.Abar += decay_shift(dp.observability, N, opt.decay_rate, opt.observable_part_only, &note);
+  if (!note.empty()) dp.observability.notes.push_back(note);
   Theorem1Options topt = opt.theorem;
   topt.gain_mu /= kappa;
   dp.theorem = build_theorem1(m, opt.alpha, opt.lambda1 / kappa, opt.lambda2 / kappa, topt);
   auto& t1 = dp.theorem;
+  add_regions_and_h2(dp, sys, s, kappa);
   const Expr g = t1->gamma;
   Expr cost;
   if (s.X0) {
@@ -69,8 +108,17 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
     case Objective::kCost:
       t1->program.minimize(cost);
       break;
-    case Objective::kWeighted:
-      t1->program.minimize(opt.weight_gamma * g + opt.weight_cost * cost);
+    case Objective::kWeighted: {
+      Expr f = opt.weight_gamma * g;
+      if (sys.X0) f += opt.weight_cost * cost;
+      if (dp.h2) f += opt.weight_h2 * dp.h2->trace_Z;
+      t1->program.minimize(f);
+      break;
+    }
+    case Objective::kH2:
+      if (!dp.h2)
+        throw std::invalid_argument("design: objective 'h2' needs an H2 channel (h2.output)");
+      t1->program.minimize(dp.h2->trace_Z);
       break;
   }
   return dp;
@@ -84,10 +132,11 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   const auto& t1 = dp.theorem;
   const ProgramResult r = solve(t1->program, solver, warm_start);
   Design d;
-  d.interior_point = r.sdp.interior;
+  d.interior_point = r.sdp.warm_start_point();
   d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations,
   d.seconds = r.sdp.seconds;
   d.supply = opt.supply;
+  d.observability = dp.observability;
   d.feasible = r.is_feasible_point();
   if (!r.is_success() && !d.feasible) {
     for (const auto& mg : r.sdp.margins) {
@@ -116,6 +165,7 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
   d.L = d.Lbar.topRows(sys.nx);
   d.K1 = d.Lbar.middleRows(sys.nx, sys.nw);
   d.K2 = d.Lbar.bottomRows(sys.nf);
+  if (dp.h2) d.h2_bound = kappa * value(dp.h2->Z).trace();
   // The objective from the recovered variables (user units), not from the solver's report: a
   // feasible point returned by a stopped solve carries no reliable objective value.
   const double cost = sys.X0 ? sys.X0->dot(d.P1 * *sys.X0) : 0.0;
@@ -127,12 +177,16 @@ Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const
       d.objective = cost;
       break;
     case Objective::kWeighted:
-      d.objective = opt.weight_gamma * d.gamma + opt.weight_cost * cost;
+      d.objective =
+          opt.weight_gamma * d.gamma + opt.weight_cost * cost + opt.weight_h2 * d.h2_bound;
+      break;
+    case Objective::kH2:
+      d.objective = d.h2_bound;
       break;
   }
   DesignOptions copt = opt;
-  d.certificates =
-      certify(sys, copt, opt.supply, d.Lbar, d.P1, d.P2, d.R1, d.gamma, d.lambda1, d.lambda2);
+  d.certificates = certify(sys, copt, opt.supply, d.Lbar, d.P1, d.P2, d.R1, d.gamma, d.lambda1,
+                           d.lambda2, d.h2_bound);
   // The LMI was verified, so every certificate must hold; if one does not, the numbers cannot be
   // trusted and the design is not reported solved.
   if (!d.certificates.passed && d.is_success()) {

@@ -1,6 +1,7 @@
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 
 #include "filtersynth/lmi/jacobi.hpp"
+#include "filtersynth/lmi/presolve.hpp"
 
 #include "barrier.hpp"
 #include "ipopt_centering.hpp"
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 namespace filtersynth::synthesis {
@@ -23,15 +25,13 @@ using Clock = std::chrono::steady_clock;
 // ball grows to kBallGrowth times the iterate's norm, a ball beyond kBallSlack times it shrinks
 // to kBallShrinkTo times it.
 constexpr double kBallActive = 0.5;
-// Ball growths phase I may spend on a feasible point whose margin is far below its target
-// (0 = none: on the INS Theorem-1 LMI they only made every later iterate larger, and the
-// margin relative to the iterate is what limits the certificate).
-constexpr int kPhase1FeasibleGrowths = 0;
 constexpr double kBallGrowth = 10.0;
 constexpr double kBallSlack = 30.0;
 constexpr double kBallShrinkTo = 3.0;
 // A certified gap above this (relative) is no answer at all: numerical error, not inaccuracy.
 constexpr double kLooseGap = 1e-4;
+// Relative slack on the gap target when classifying (the target is met up to rounding).
+constexpr double kGapSlack = 1e-7;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
 constexpr double kPhase1Zero = 1e-8;
 using internal::IpoptCentering;
@@ -62,6 +62,7 @@ struct PathContext {
   const IpoptLogDetSolver::Options& options;
   Clock::time_point start;
   SdpResult& result;
+  std::vector<IterationRecord>& history;
   int phase;
   int* steps;         // centering steps used so far (shared by both phases)
   bool ball_follows;  // phase II: the ball grows when pressed and shrinks when loose
@@ -185,7 +186,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       rec.objective = path.objective;
       rec.gap_bound = gap_bound;
       rec.inner_iterations = cr.iterations;
-      ctx.result.history.push_back(rec);
+      ctx.history.push_back(rec);
       return rec;
     };
     if (cr.stopped) {  // recorded too: the history shows every centering, also one cut short
@@ -294,14 +295,15 @@ internal::EndgameResult run_endgame(const PathContext& ctx, internal::EndgameOpt
 }
 
 // One history record per endgame run: t = 0 marks it (primal-dual steps have no barrier weight).
-void record_endgame(SdpResult& res, int phase, const internal::EndgameResult& eg, double bound) {
+void record_endgame(std::vector<IterationRecord>& history, int phase,
+                    const internal::EndgameResult& eg, double bound) {
   IterationRecord rec;
   rec.phase = phase;
   rec.t = 0.0;
   rec.objective = eg.objective;
   rec.gap_bound = eg.objective - bound;
   rec.inner_iterations = eg.iterations;
-  res.history.push_back(rec);
+  history.push_back(rec);
 }
 
 }  // namespace
@@ -335,400 +337,443 @@ bool IpoptLogDetSolver::Options::is_valid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// Phase I's stopping margin: every block below -kPhase1Target I (scaled units).
+constexpr double kPhase1Target = 1e-3;
+// Ball growths phase I may spend on a weakly infeasible margin of 0 along an unbounded ray.
+constexpr int kPhase1ZeroGrowths = 6;
+
+// One solve, as named phases: presolve and scaling, phase I, phase II (path following with the
+// primal-dual endgame), classification. Each phase either hands its point to the next or ends
+// the solve with a status (finish()).
+class LogDetRun {
+ public:
+  LogDetRun(const IpoptLogDetSolver::Options& options, const SdpProblem& user)
+      : o_(options), user_(user), start_(Clock::now()) {
+    res_.details = details_;
+  }
+
+  SdpResult run(const Eigen::VectorXd& hint) {
+    if (!validate() || !presolve_and_scale()) return res_;
+    Eigen::VectorXd x = start_point(hint);
+    if (!phase1(x)) return res_;
+    return classify(phase2(x));
+  }
+
+ private:
+  const SdpResult& finish(SolutionStatus s, std::string msg) {
+    res_.status = s;
+    res_.message = std::move(msg);
+    res_.seconds = seconds_since(start_);
+    return res_;
+  }
+  Eigen::VectorXd to_user(const Eigen::VectorXd& xs) const {
+    return pre_.to_original(sc_.s.cwiseProduct(xs));
+  }
+  internal::BarrierOptions barrier_options() const {
+    return {o_.sparse_threshold, o_.sparse_density, o_.variable_bound};
+  }
+  PathContext context(LogDetBarrier& bar, IpoptCentering& cen, int phase) {
+    return {bar, cen, o_, start_, res_, details_->history, phase, &steps_, phase == 2};
+  }
+  double gap_target(double obj_scaled) const {
+    return o_.abs_gap_tol + o_.rel_gap_tol * std::abs(obj_scaled / sc_.sigma + user_.c0);
+  }
+
+  bool validate();
+  bool presolve_and_scale();
+  Eigen::VectorXd start_point(const Eigen::VectorXd& hint) const;
+  bool phase1(Eigen::VectorXd& x);
+  Path follow_phase1(LogDetBarrier& bar, PathContext& ctx, const SdpProblem& p1,
+                     const Eigen::VectorXd& x1, int* zero_growths);
+  bool phase1_verdict(const Path& ph1, int zero_growths);
+  Path phase2(const Eigen::VectorXd& x);
+  bool phase2_at_centre(const Path& p, bool certified, double t);
+  void endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop);
+  Eigen::VectorXd last_clear_centre(const Path& ph2) const;
+  bool verified_recession_ray(const Path& ph2) const;
+  SdpResult classify(Path ph2);
+  SdpResult classify_certified(const Path& ph2);
+
+  const IpoptLogDetSolver::Options& o_;
+  const SdpProblem& user_;
+  Clock::time_point start_;
+  SdpResult res_;
+  std::shared_ptr<IpoptLogDetDetails> details_ = std::make_shared<IpoptLogDetDetails>();
+  Presolved pre_;
+  internal::Scaling sc_;
+  SdpProblem ps_;  // presolved and scaled: what the iterations see
+  int steps_ = 0;
+  double lambda0_ = 0.0;  // largest eigenvalue of F(start point), scaled
+  // Phase II state shared by its stopping rule and the endgame hand-over.
+  std::unique_ptr<LogDetBarrier> bar2_;
+  bool handover_ = false, gave_up_certificate_ = false;
+};
+
+bool LogDetRun::validate() {
+  std::string err;
+  if (!o_.is_valid(&err)) return finish(SolutionStatus::kInvalidInput, "options: " + err), false;
+  try {
+    user_.validate();
+  } catch (const std::invalid_argument& e) {
+    return finish(SolutionStatus::kInvalidInput, e.what()), false;
+  }
+  return true;
+}
+
+bool LogDetRun::presolve_and_scale() {
+  pre_ = presolve(user_);
+  res_.presolve = pre_.report;
+  if (!pre_.unbounded.empty()) return finish(SolutionStatus::kUnbounded, pre_.unbounded), false;
+  sc_ = o_.scale ? internal::equilibrate(pre_.problem, o_.scaling_passes)
+                 : internal::identity_scaling(pre_.problem);
+  ps_ = internal::apply_scaling(pre_.problem, sc_);
+  return true;
+}
+
+// 0, or the hint in scaled variables when it is usable.
+Eigen::VectorXd LogDetRun::start_point(const Eigen::VectorXd& hint) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(ps_.num_variables());
+  const Eigen::VectorXd h = hint.allFinite() ? pre_.to_reduced(hint) : Eigen::VectorXd();
+  if (h.size() == x.size()) x = h.cwiseQuotient(sc_.s);
+  if (x.norm() > o_.max_variable_bound) x.setZero();
+  return x;
+}
+
+// Phase I: minimise s subject to F_j(x) - s I <= 0 (variable s appended), from x, s = lambda0+1.
+SdpProblem phase1_problem(const SdpProblem& ps) {
+  const int mr = ps.num_variables();
+  SdpProblem p1 = ps;
+  p1.c = Eigen::VectorXd::Zero(mr + 1);
+  p1.c[mr] = 1.0;
+  p1.variable_names.clear();
+  for (auto& b : p1.blocks) {
+    std::vector<Eigen::Triplet<double>> t;
+    for (int k = 0; k <= mr; ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it)
+        t.emplace_back(int(it.row()), k == mr ? mr + 1 : k, it.value());
+    for (int a = 0; a < b.size; ++a) t.emplace_back(int(SdpBlock::packed_index(a, a)), mr, -1.0);
+    b.data.resize(b.data.rows(), mr + 2);
+    b.data.setFromTriplets(t.begin(), t.end());
+  }
+  return p1;
+}
+
+// Phase I. A warm start skips it only when it is clear of the boundary (phase I's own target);
+// one closer in is pushed inside from there. false: the solve ended (infeasible, limits, error).
+bool LogDetRun::phase1(Eigen::VectorXd& x) {
+  lambda0_ = -std::numeric_limits<double>::infinity();
+  for (const auto& mg : compute_margins(ps_, x)) lambda0_ = std::max(lambda0_, mg.max_eigenvalue);
+  const double skip_below = x.squaredNorm() > 0.0 ? -kPhase1Target : 0.0;
+  if (lambda0_ < skip_below) return true;
+  const int mr = ps_.num_variables();
+  const SdpProblem p1 = phase1_problem(ps_);
+  Eigen::VectorXd x1 = Eigen::VectorXd::Zero(mr + 1);
+  x1.head(mr) = x;
+  x1[mr] = std::max(lambda0_, 0.0) + 1.0;
+  // A small ball keeps the phase-I point moderate (phase I is often unbounded below: scaling a
+  // homogeneous LMI up improves its margin); it grows tenfold while a centre presses against it.
+  internal::BarrierOptions bopt1 = barrier_options();
+  bopt1.radius =
+      std::min(o_.max_variable_bound, std::max(o_.phase1_bound, kBallGrowth * (1.0 + x1.norm())));
+  LogDetBarrier bar1(p1, bopt1);
+  IpoptCentering cen1(bar1, o_.verbosity);
+  PathContext ctx = context(bar1, cen1, 1);
+  int zero_growths = 0;
+  const Path ph1 = follow_phase1(bar1, ctx, p1, x1, &zero_growths);
+  if (!phase1_verdict(ph1, zero_growths)) return false;
+  x = ph1.x.head(mr);
+  return true;
+}
+
+// Phase I's path: stops at the first point with margin below -kPhase1Target, or at a certified
+// verdict. As in phase II, the path hands over to the primal-dual endgame at its first certified
+// centre that is not yet feasible; if the endgame does not reach a feasible point (an infeasible
+// or marginal problem), the Ipopt path resumes from the hand-over centre and decides, with its
+// infeasibility tests, as without the endgame.
+Path LogDetRun::follow_phase1(LogDetBarrier& bar1, PathContext& ctx, const SdpProblem& p1,
+                              const Eigen::VectorXd& x1, int* zero_growths) {
+  const int mr = ps_.num_variables();
+  auto feasible_enough = [mr](const Eigen::VectorXd& xv) { return xv[mr] < -kPhase1Target; };
+  auto at_centre = [&](const Path& p, bool certified, double) {
+    if (p.objective < 0.0) return true;  // strictly feasible
+    // Infeasibility needs a bound clear of rounding; a gap at rounding level around 0 means the
+    // best margin is 0 to working accuracy.
+    const bool positive = certified && p.bound > 10.0 * p.floor;
+    const bool zero = certified && p.objective - p.bound <= kPhase1Zero + 10.0 * p.floor &&
+                      p.objective <= kPhase1Zero;
+    if (!positive && !zero) return false;
+    if (!p.pressed || p.at_ball) return true;  // certified, or nothing within the largest ball
+    // A margin of 0 along an unbounded ray (weak infeasibility) presses the ball however large it
+    // is: a few growths tell it apart from a feasible point further out.
+    if (zero && !positive && (*zero_growths)++ >= kPhase1ZeroGrowths) return true;
+    bar1.set_radius(std::min(o_.max_variable_bound, kBallGrowth * bar1.radius()));
+    return false;
+  };
+  bool handed_over = false;
+  double t_stop = 0.0;
+  Path ph1 = follow(ctx, p1.c, x1, initial_t(bar1, p1.c, x1), feasible_enough,
+                    [&](const Path& p, bool certified, double t) {
+                      t_stop = t;
+                      handed_over = o_.primal_dual_endgame && certified && !p.dual.empty() &&
+                                    !(p.objective < 0.0) && !p.pressed;
+                      return handed_over || at_centre(p, certified, t);
+                    });
+  if (!handed_over) return ph1;
+  internal::EndgameOptions eo;
+  eo.gap_target = [](double) { return kPhase1Zero; };
+  eo.stop = feasible_enough;
+  const internal::EndgameResult eg = run_endgame(ctx, eo, p1.c, ph1, t_stop);
+  record_endgame(details_->history, 1, eg, ph1.bound);
+  if (!eg.stopped) return follow(ctx, p1.c, ph1.x, t_stop * o_.mu, feasible_enough, at_centre);
+  ph1.x = eg.x;
+  ph1.objective = eg.objective;
+  ph1.kind = Path::kStopped;
+  return ph1;
+}
+
+// Ends the solve unless phase I found a strictly feasible point.
+bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
+  const int mr = ps_.num_variables();
+  const double s_best = ph1.x[mr];
+  if (ph1.kind == Path::kIterationLimit || ph1.kind == Path::kTimeLimit) {
+    res_.x = to_user(ph1.x.head(mr));
+    finish(SolutionStatus::kIterationLimit,
+           std::string(ph1.kind == Path::kTimeLimit ? "time" : "iteration") +
+               " limit in phase I (best max-eigenvalue margin " + std::to_string(s_best) +
+               ", scaled units)");
+    return false;
+  }
+  if (ph1.kind == Path::kFailed)
+    return finish(SolutionStatus::kNumericalError, "phase I: " + ph1.detail), false;
+  if (ph1.at_ball && !(s_best < 0.0) && zero_growths <= kPhase1ZeroGrowths) {
+    // Not a proof of infeasibility: the margin might need a point beyond the largest ball.
+    finish(SolutionStatus::kNumericalError,
+           "phase I found no strictly feasible point with ||x_scaled|| <= max_variable_bound; the "
+           "problem is infeasible or too badly scaled (best max-eigenvalue margin " +
+               std::to_string(s_best) + ", scaled)");
+    return false;
+  }
+  if (s_best < 0.0) return true;
+  // Infeasible: the best margin in the user's units, computed independently.
+  res_.margins = compute_margins(user_, to_user(ph1.x.head(mr)));
+  const auto worst = std::max_element(
+      res_.margins.begin(), res_.margins.end(),
+      [](const LmiMargin& a, const LmiMargin& b) { return a.max_eigenvalue < b.max_eigenvalue; });
+  const double lmax = worst == res_.margins.end() ? 0.0 : worst->max_eigenvalue;
+  const char* where = worst == res_.margins.end() ? "" : worst->name.c_str();
+  char buf[320];
+  if (ph1.at_ball) {
+    std::snprintf(buf, sizeof buf,
+                  "infeasible: no strictly feasible point with ||x_scaled|| <= %.1e "
+                  "(max_variable_bound); best point has lambda_max %.3e in block '%s'",
+                  o_.max_variable_bound, lmax, where);
+  } else if (ph1.bound > 0.0) {
+    std::snprintf(buf, sizeof buf,
+                  "infeasible: phase I certifies lambda_max >= %.3e (scaled) everywhere; best "
+                  "point has lambda_max %.3e in block '%s'",
+                  ph1.bound, lmax, where);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "infeasible: no strictly feasible point (the largest margin is 0 to within "
+                  "%.1e, scaled); best point has lambda_max %.3e in block '%s'",
+                  ph1.objective - ph1.bound, lmax, where);
+  }
+  finish(SolutionStatus::kInfeasible, buf);
+  return false;
+}
+
+// Phase II: the central path of min c'x from the strictly feasible x. With the endgame on, the
+// path hands over at its first certified centre (docs/solver.md, "Primal-dual endgame").
+Path LogDetRun::phase2(const Eigen::VectorXd& x) {
+  details_->interior = to_user(x);
+  internal::BarrierOptions bopt2 = barrier_options();
+  bopt2.radius =
+      std::min(o_.max_variable_bound, std::max(o_.variable_bound, kBallGrowth * x.norm()));
+  if (o_.verbosity >= 1)
+    std::fprintf(stderr, "phase 2 start: ||x_scaled|| %.3e, ball radius %.3e\n", x.norm(),
+                 bopt2.radius);
+  bar2_ = std::make_unique<LogDetBarrier>(ps_, bopt2);
+  IpoptCentering cen(*bar2_, o_.verbosity);
+  PathContext ctx = context(*bar2_, cen, 2);
+  Path ph2;
+  if (ps_.c.lpNorm<Eigen::Infinity>() == 0.0) {
+    // Pure feasibility: any strictly feasible point is optimal.
+    ph2.kind = Path::kCentre;
+    ph2.x = x;
+    ph2.objective = ph2.bound = 0.0;
+    ph2.certified = true;
+    return ph2;
+  }
+  handover_ = o_.primal_dual_endgame;
+  double t_stop = 0.0;
+  ph2 = follow(
+      ctx, ps_.c, x, initial_t(*bar2_, ps_.c, x), [](const Eigen::VectorXd&) { return false; },
+      [&](const Path& p, bool certified, double t) {
+        t_stop = t;
+        return phase2_at_centre(p, certified, t);
+      });
+  const bool short_of_target =
+      ph2.certified && (ph2.objective - ph2.bound) / sc_.sigma > gap_target(ph2.objective);
+  if (handover_ && ph2.kind == Path::kCentre && short_of_target && !ph2.at_ball &&
+      !ph2.dual.empty())
+    endgame_then_resume(ctx, ph2, t_stop);
+  return ph2;
+}
+
+// Phase II's stopping rule at a centre reached at weight t.
+bool LogDetRun::phase2_at_centre(const Path& p, bool certified, double t) {
+  const double sigma = sc_.sigma, theta = bar2_->theta();
+  if (p.at_ball) return true;  // pressed against the largest ball
+  if (certified) {
+    const double gap = (p.objective - p.bound) / sigma, target = gap_target(p.objective);
+    if (gap <= target) return true;
+    if (handover_ && !p.dual.empty()) return true;
+    // Rounding-limited: accept only once the central-path gap theta/t is below the floor too
+    // (early centres near a nearly singular slack have a large floor and a large gap).
+    const double obj = std::abs(p.objective / sigma);
+    return gap <= p.floor / sigma && gap <= 1e-3 * std::max(1.0, obj) &&
+           theta / t / sigma <= std::max(target, p.floor / sigma);
+  }
+  // Without a certificate the central-path estimate theta/t is all we have.
+  if (theta / t / sigma <= 1e-2 * gap_target(p.objective)) {
+    gave_up_certificate_ = true;
+    return true;
+  }
+  return false;
+}
+
+// The endgame from the hand-over centre; if it stops short of the tolerance, or its last point
+// presses against the ball (beyond kBallActive R: it then answers the ball-restricted problem
+// only, and its bound is not taken), the barrier path resumes from its last point (or from the
+// hand-over centre) at the weight its gap corresponds to. Every certificate found is kept.
+void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) {
+  const double sigma = sc_.sigma;
+  internal::EndgameOptions eo;
+  eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
+  eo.min_radius = o_.variable_bound;
+  const internal::EndgameResult eg = run_endgame(ctx, eo, ps_.c, ph2, t_stop);
+  const bool pressed = eg.iterates.empty() || eg.x.norm() > kBallActive * bar2_->radius();
+  if (eg.certified && eg.bound > ph2.bound && !pressed) {
+    ph2.bound = eg.bound;
+    ph2.floor = eg.floor;
+  }
+  record_endgame(details_->history, 2, eg, ph2.bound);
+  if (!pressed && eg.objective <= ph2.objective) {
+    ph2.centres.insert(ph2.centres.end(), eg.iterates.begin(), eg.iterates.end());
+    ph2.x = eg.x;
+    ph2.objective = eg.objective;
+  }
+  if (eg.converged && !pressed) return;
+  handover_ = false;
+  const double t_resume =
+      std::max(t_stop * o_.mu, bar2_->theta() / std::max(ph2.objective - ph2.bound, 1e-300));
+  Path more = follow(
+      ctx, ps_.c, ph2.x, t_resume, [](const Eigen::VectorXd&) { return false; },
+      [&](const Path& p, bool certified, double t) { return phase2_at_centre(p, certified, t); });
+  more.centres.insert(more.centres.begin(), ph2.centres.begin(), ph2.centres.end());
+  if (ph2.certified && (!more.certified || ph2.bound > more.bound)) {
+    more.bound = ph2.bound;
+    more.floor = ph2.floor;
+    more.certified = true;
+  }
+  // A failed resumption does not void the certificate the endgame already holds.
+  if (more.kind == Path::kFailed && more.certified) more.kind = Path::kCentre;
+  ph2 = std::move(more);
+}
+
+// The last centre whose margins pass the independent check with room above rounding; near the
+// optimum of a problem whose solution lies on the boundary, the very last centre can be within
+// rounding of it. Dual bounds from later centres stay valid lower bounds.
+Eigen::VectorXd LogDetRun::last_clear_centre(const Path& ph2) const {
+  for (auto it = ph2.centres.rbegin(); it != ph2.centres.rend(); ++it) {
+    const auto margins = compute_margins(user_, to_user(*it));
+    if (std::all_of(margins.begin(), margins.end(),
+                    [](const LmiMargin& mg) { return mg.strictly_satisfied(); }))
+      return *it;
+  }
+  return ph2.x;
+}
+
+// Iterates that ran to the artificial ball: either a recession direction (unbounded), or a
+// solution larger than the bound allows. Candidate rays: the far-out point's direction with its
+// negligible components dropped, and the difference of the last two centres.
+bool LogDetRun::verified_recession_ray(const Path& ph2) const {
+  std::vector<Eigen::VectorXd> rays;
+  Eigen::VectorXd dir = ph2.x / ph2.x.norm();
+  for (Eigen::Index i = 0; i < dir.size(); ++i)
+    if (std::abs(dir[i]) < 1e-9) dir[i] = 0.0;
+  rays.push_back(dir);
+  const size_t nc = ph2.centres.size();
+  if (nc >= 2) rays.push_back(ph2.centres[nc - 1] - ph2.centres[nc - 2]);
+  return std::any_of(rays.begin(), rays.end(), [&](const Eigen::VectorXd& d) {
+    return ps_.c.dot(d) < 0.0 && bar2_->ray_max_eigenvalue(d) <= 1.0;
+  });
+}
+
+// Classification: the point, its certified bound, and the status the independent check allows.
+SdpResult LogDetRun::classify(Path ph2) {
+  const Eigen::VectorXd chosen = last_clear_centre(ph2);
+  ph2.objective = ps_.c.dot(chosen);
+  res_.x = to_user(chosen);
+  res_.objective = user_.c.dot(res_.x) + user_.c0;
+  if (ph2.certified) {
+    res_.dual_bound = ph2.bound / sc_.sigma + user_.c0;
+    res_.suboptimality = std::max(0.0, res_.objective - res_.dual_bound);
+  }
+  if (ph2.at_ball && verified_recession_ray(ph2))
+    return finish(SolutionStatus::kUnbounded,
+                  "unbounded: the objective decreases along a verified recession direction d "
+                  "(lambda_max of sum d_i F_i is at rounding level)");
+  res_.margins = compute_margins(user_, res_.x);
+  if (ph2.kind == Path::kIterationLimit || ph2.kind == Path::kTimeLimit)
+    return finish(
+        SolutionStatus::kIterationLimit,
+        std::string(ph2.kind == Path::kTimeLimit ? "time" : "iteration") + " limit in phase II");
+  if (ph2.kind == Path::kFailed)
+    return finish(SolutionStatus::kNumericalError, "phase II: " + ph2.detail);
+  return classify_certified(ph2);
+}
+
+// Independent verification (every block strictly negative definite in the user's data) and the
+// optimality verdict from the certified gap.
+SdpResult LogDetRun::classify_certified(const Path& ph2) {
+  bool near_zero = false;
+  for (const auto& mg : res_.margins) {
+    if (mg.max_eigenvalue > mg.rounding && !mg.strictly_satisfied())
+      return finish(SolutionStatus::kNumericalError,
+                    "independent check failed: block '" + mg.name + "' has lambda_max " +
+                        std::to_string(mg.max_eigenvalue) + " > 0");
+    near_zero = near_zero || !mg.strictly_satisfied();
+  }
+  const bool gap_ok =
+      ph2.certified && res_.suboptimality <= gap_target(ph2.objective) * (1.0 + kGapSlack);
+  if (!ph2.certified || res_.suboptimality > kLooseGap * std::max(1.0, std::abs(res_.objective)))
+    return finish(
+        SolutionStatus::kNumericalError,
+        "no dual certificate: the suboptimality of the returned point is unknown (best bound " +
+            std::to_string(res_.dual_bound) + ")");
+  if (gap_ok && !near_zero && !gave_up_certificate_ && !ph2.at_ball)
+    return finish(SolutionStatus::kSolved, "solved");
+  std::string why =
+      near_zero ? "a margin is within rounding of 0" : "the suboptimality bound is above tolerance";
+  if (!gap_ok && res_.suboptimality <= 10.0 * ph2.floor / sc_.sigma)
+    why = "the dual certificate is limited by rounding";
+  if (gave_up_certificate_) why = "no dual certificate reached the tolerance";
+  if (ph2.at_ball)
+    why = "the solution lies at the artificial bound ||x_scaled|| <= max_variable_bound (raise it)";
+  return finish(SolutionStatus::kSolvedInaccurate, "solved inaccurately: " + why);
+}
+
+}  // namespace
+
 SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
   return solve_from(user, Eigen::VectorXd());
 }
 
 SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::VectorXd& hint) const {
-  const Clock::time_point start = Clock::now();
-  SdpResult res;
-  auto finish = [&](SolutionStatus s, std::string msg) {
-    res.status = s;
-    res.message = std::move(msg);
-    res.seconds = seconds_since(start);
-    return res;
-  };
-  std::string err;
-  if (!options_.is_valid(&err)) return finish(SolutionStatus::kInvalidInput, "options: " + err);
-  try {
-    user.validate();
-  } catch (const std::invalid_argument& e) {
-    return finish(SolutionStatus::kInvalidInput, e.what());
-  }
-  const int m = user.num_variables();
-
-  // Variables that enter no block: a cost on one makes the problem unbounded; otherwise it is 0.
-  std::vector<int> keep;
-  for (int i = 0; i < m; ++i) {
-    bool used = false;
-    for (const auto& b : user.blocks) used = used || b.data.col(i).nonZeros() > 0;
-    if (used) {
-      keep.push_back(i);
-    } else if (user.c[i] != 0.0) {
-      const std::string who =
-          user.variable_names.empty() ? "x_" + std::to_string(i + 1) : user.variable_names[i];
-      return finish(SolutionStatus::kUnbounded,
-                    "variable " + who + " has cost " + std::to_string(user.c[i]) +
-                        " and enters no constraint: the objective is unbounded below");
-    }
-  }
-  SdpProblem reduced;
-  const SdpProblem* pr = &user;
-  if (int(keep.size()) != m) {
-    reduced.c.resize(Eigen::Index(keep.size()));
-    for (size_t k = 0; k < keep.size(); ++k) reduced.c[Eigen::Index(k)] = user.c[keep[k]];
-    for (const auto& b : user.blocks) {
-      SdpBlock nb = b;
-      Eigen::SparseMatrix<double> d(b.data.rows(), Eigen::Index(keep.size() + 1));
-      std::vector<Eigen::Triplet<double>> t;
-      for (size_t k = 0; k <= keep.size(); ++k) {
-        const int src = k < keep.size() ? keep[k] : m;
-        for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, src); it; ++it)
-          t.emplace_back(int(it.row()), int(k), it.value());
-      }
-      d.setFromTriplets(t.begin(), t.end());
-      nb.data = std::move(d);
-      reduced.blocks.push_back(std::move(nb));
-    }
-    pr = &reduced;
-  }
-  const int mr = pr->num_variables();
-  const internal::Scaling sc = options_.scale ? internal::equilibrate(*pr, options_.scaling_passes)
-                                              : internal::identity_scaling(*pr);
-  const SdpProblem ps = internal::apply_scaling(*pr, sc);
-  const internal::BarrierOptions bopt{options_.sparse_threshold, options_.sparse_density,
-                                      options_.variable_bound};
-
-  auto to_user = [&](const Eigen::VectorXd& xs) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(m);
-    for (int k = 0; k < mr; ++k) x[keep[k]] = sc.s[k] * xs[k];
-    return x;
-  };
-  int steps = 0;
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(mr);
-  if (hint.size() == m && hint.allFinite())
-    for (int k = 0; k < mr; ++k) x[k] = hint[keep[k]] / sc.s[k];
-  if (x.norm() > options_.max_variable_bound) x.setZero();
-  double lambda0 = -std::numeric_limits<double>::infinity();
-  for (const auto& mg : compute_margins(ps, x)) lambda0 = std::max(lambda0, mg.max_eigenvalue);
-  // ---- Phase I: minimise s subject to F_j(x) - s I <= 0. A warm start skips it only when it is
-  // clear of the boundary (phase I's own target); one closer in is pushed inside from there.
-  const double skip_below = x.squaredNorm() > 0.0 ? -1e-3 : 0.0;
-  if (!(lambda0 < skip_below)) {
-    SdpProblem p1 = ps;
-    p1.c = Eigen::VectorXd::Zero(mr + 1);
-    p1.c[mr] = 1.0;
-    p1.variable_names.clear();
-    for (auto& b : p1.blocks) {
-      std::vector<Eigen::Triplet<double>> t;
-      for (int k = 0; k <= mr; ++k)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it)
-          t.emplace_back(int(it.row()), k == mr ? mr + 1 : k, it.value());
-      for (int a = 0; a < b.size; ++a) t.emplace_back(int(SdpBlock::packed_index(a, a)), mr, -1.0);
-      b.data.resize(b.data.rows(), mr + 2);
-      b.data.setFromTriplets(t.begin(), t.end());
-    }
-    // A small ball keeps the phase-I point moderate (phase I is often unbounded below: scaling a
-    // homogeneous LMI up improves its margin); it grows tenfold while a centre presses against it.
-    Eigen::VectorXd x1 = Eigen::VectorXd::Zero(mr + 1);
-    x1.head(mr) = x;  // 0, or the warm start
-    x1[mr] = std::max(lambda0, 0.0) + 1.0;
-    internal::BarrierOptions bopt1 = bopt;
-    bopt1.radius = std::min(options_.max_variable_bound,
-                            std::max(options_.phase1_bound, kBallGrowth * (1.0 + x1.norm())));
-    LogDetBarrier bar1(p1, bopt1);
-    IpoptCentering cen1(bar1, options_.verbosity);
-    PathContext ctx{bar1, cen1, options_, start, res, 1, &steps, false};
-    const double t1 = initial_t(bar1, p1.c, x1);
-    const double target = 1e-3;  // stop Phase I once every block is below -1e-3 I (scaled units)
-    int zero_growths = 0, feasible_growths = 0;
-    auto feasible_enough = [&](const Eigen::VectorXd& xv) { return xv[mr] < -target; };
-    auto phase1_at_centre = [&](const Path& p, bool certified, double) {
-      if (p.objective < 0.0) {
-        // Strictly feasible. A margin far below the target with the ball pressed means the
-        // margin grows with the ball (badly scaled LMIs whose natural solution is large):
-        // grow it a few times, so that phase II starts clear of the boundary.
-        if (p.pressed && !p.at_ball && p.objective > -target &&
-            feasible_growths++ < kPhase1FeasibleGrowths) {
-          bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
-          return false;
-        }
-        return true;
-      }
-      // Infeasibility needs a bound clear of rounding; a gap at rounding level around 0 means
-      // the best margin is 0 to working accuracy.
-      const bool positive = certified && p.bound > 10.0 * p.floor;
-      const bool zero = certified && p.objective - p.bound <= kPhase1Zero + 10.0 * p.floor &&
-                        p.objective <= kPhase1Zero;
-      if (!positive && !zero) return false;
-      if (!p.pressed) return true;  // certified infeasible: the ball is inactive
-      if (p.at_ball) return true;   // nothing feasible within the largest ball
-      // A margin of 0 along an unbounded ray (weak infeasibility) presses the ball however
-      // large it is: a few growths tell it apart from a feasible point further out.
-      if (zero && !positive && zero_growths++ >= 6) return true;
-      // Phase I is usually unbounded below (scaling a homogeneous LMI improves its margin), so
-      // its centres press against the ball; only when no feasible point fits does it grow.
-      bar1.set_radius(std::min(options_.max_variable_bound, kBallGrowth * bar1.radius()));
-      return false;
-    };
-    // As in phase II, the path hands over to the primal-dual endgame at its first certified centre
-    // that is not yet feasible; the endgame stops at its first iterate with margin below -target.
-    // If it does not get there (an infeasible or marginal problem), the Ipopt path resumes from
-    // the hand-over centre and decides, with its infeasibility tests, as without the endgame.
-    const bool handover1 = options_.primal_dual_endgame;
-    bool handed_over = false;
-    double t1_stop = 0.0;
-    Path ph1 =
-        follow(ctx, p1.c, x1, t1, feasible_enough, [&](const Path& p, bool certified, double t) {
-          t1_stop = t;
-          if (handover1 && certified && !p.dual.empty() && !(p.objective < 0.0) && !p.pressed) {
-            handed_over = true;
-            return true;
-          }
-          return phase1_at_centre(p, certified, t);
-        });
-    if (handed_over) {
-      internal::EndgameOptions eo;
-      eo.gap_target = [](double) { return kPhase1Zero; };
-      eo.stop = feasible_enough;
-      const internal::EndgameResult eg = run_endgame(ctx, eo, p1.c, ph1, t1_stop);
-      record_endgame(res, 1, eg, ph1.bound);
-      if (eg.stopped) {
-        ph1.x = eg.x;
-        ph1.objective = eg.objective;
-        ph1.kind = Path::kStopped;
-      } else {
-        ph1 = follow(ctx, p1.c, ph1.x, t1_stop * options_.mu, feasible_enough, phase1_at_centre);
-      }
-    }
-    const double s_best = ph1.x[mr];
-    if (ph1.kind == Path::kIterationLimit || ph1.kind == Path::kTimeLimit) {
-      res.x = to_user(ph1.x.head(mr));
-      return finish(SolutionStatus::kIterationLimit,
-                    std::string(ph1.kind == Path::kTimeLimit ? "time" : "iteration") +
-                        " limit in phase I (best max-eigenvalue margin " + std::to_string(s_best) +
-                        ", scaled units)");
-    }
-    if (ph1.kind == Path::kFailed)
-      return finish(SolutionStatus::kNumericalError, "phase I: " + ph1.detail);
-    if (ph1.at_ball && !(ph1.x[mr] < 0.0) && zero_growths <= 6) {
-      // Not a proof of infeasibility: the margin might need a point beyond the largest ball.
-      return finish(SolutionStatus::kNumericalError,
-                    "phase I found no strictly feasible point with ||x_scaled|| <= "
-                    "max_variable_bound; the problem "
-                    "is infeasible or too badly scaled (best max-eigenvalue margin " +
-                        std::to_string(ph1.x[mr]) + ", scaled)");
-    }
-    if (!(s_best < 0.0)) {
-      // Best margin in the user's units, computed independently.
-      res.margins = compute_margins(user, to_user(ph1.x.head(mr)));
-      double worst = -std::numeric_limits<double>::infinity();
-      std::string where;
-      for (const auto& mg : res.margins)
-        if (mg.max_eigenvalue > worst) {
-          worst = mg.max_eigenvalue;
-          where = mg.name;
-        }
-      char buf[256];
-      if (ph1.at_ball) {
-        std::snprintf(buf, sizeof buf,
-                      "infeasible: no strictly feasible point with ||x_scaled|| <= %.1e "
-                      "(max_variable_bound); "
-                      "best point has lambda_max %.3e in block '%s'",
-                      options_.max_variable_bound, worst, where.c_str());
-      } else if (ph1.bound > 0.0) {
-        std::snprintf(
-            buf, sizeof buf,
-            "infeasible: phase I certifies lambda_max >= %.3e (scaled) everywhere; best point has "
-            "lambda_max %.3e in block '%s'",
-            ph1.bound, worst, where.c_str());
-      } else {
-        std::snprintf(buf, sizeof buf,
-                      "infeasible: no strictly feasible point (the largest margin is 0 to within "
-                      "%.1e, scaled); best "
-                      "point has lambda_max %.3e in block '%s'",
-                      ph1.objective - ph1.bound, worst, where.c_str());
-      }
-      return finish(SolutionStatus::kInfeasible, buf);
-    }
-    x = ph1.x.head(mr);
-  }
-
-  // ---- Phase II.
-  res.interior = to_user(x);
-  internal::BarrierOptions bopt2 = bopt;
-  bopt2.radius = std::min(options_.max_variable_bound,
-                          std::max(options_.variable_bound, kBallGrowth * x.norm()));
-  if (options_.verbosity >= 1)
-    std::fprintf(stderr, "phase 2 start: ||x_scaled|| %.3e, ball radius %.3e\n", x.norm(),
-                 bopt2.radius);
-  LogDetBarrier bar(ps, bopt2);
-  IpoptCentering cen(bar, options_.verbosity);
-  PathContext ctx{bar, cen, options_, start, res, 2, &steps, true};
-  const double sigma = sc.sigma;
-  auto gap_target = [&](double obj_scaled) {
-    const double obj = obj_scaled / sigma + user.c0;
-    return options_.abs_gap_tol + options_.rel_gap_tol * std::abs(obj);
-  };
-  const double theta = bar.theta();
-  bool gave_up_certificate = false;
-  Path ph2;
-  if (ps.c.lpNorm<Eigen::Infinity>() == 0.0) {
-    // Pure feasibility: any strictly feasible point is optimal; centre once for a robust point.
-    ph2.kind = Path::kCentre;
-    ph2.x = x;
-    ph2.objective = 0.0;
-    ph2.bound = 0.0;
-    ph2.certified = true;
-  } else {
-    // With the endgame on, the path hands over at its first certified centre (docs/solver.md,
-    // "Primal-dual endgame"); if the endgame stops short, path following resumes where it ended.
-    bool handover = options_.primal_dual_endgame;
-    double t_stop = 0.0;
-    auto at_centre = [&](const Path& p, bool certified, double t) {
-      t_stop = t;
-      if (p.at_ball) return true;  // pressed against the largest ball
-      if (certified) {
-        const double gap = (p.objective - p.bound) / sigma, target = gap_target(p.objective);
-        if (gap <= target) return true;
-        if (handover && !p.dual.empty()) return true;
-        // Rounding-limited: accept only once the central-path gap theta/t is below the floor
-        // too (early centres near a nearly singular slack have a large floor and a large gap).
-        const double obj = std::abs(p.objective / sigma);
-        return gap <= p.floor / sigma && gap <= 1e-3 * std::max(1.0, obj) &&
-               theta / t / sigma <= std::max(target, p.floor / sigma);
-      }
-      // Without a certificate the central-path estimate theta/t is all we have.
-      if (theta / t / sigma <= 1e-2 * gap_target(p.objective)) {
-        gave_up_certificate = true;
-        return true;
-      }
-      return false;
-    };
-    ph2 = follow(
-        ctx, ps.c, x, initial_t(bar, ps.c, x), [](const Eigen::VectorXd&) { return false; },
-        at_centre);
-    const bool short_of_target =
-        ph2.certified && (ph2.objective - ph2.bound) / sigma > gap_target(ph2.objective);
-    if (handover && ph2.kind == Path::kCentre && short_of_target && !ph2.at_ball &&
-        !ph2.dual.empty()) {
-      internal::EndgameOptions eo;
-      eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
-      eo.min_radius = options_.variable_bound;
-      const internal::EndgameResult eg = run_endgame(ctx, eo, ps.c, ph2, t_stop);
-      // A last point pressed against the ball (beyond kBallActive R) answers the ball-restricted
-      // problem only: its bound is not taken and the barrier path resumes, which grows the ball
-      // when its centres press against it (see follow()).
-      const bool pressed = eg.iterates.empty() || eg.x.norm() > kBallActive * bar.radius();
-      if (eg.certified && eg.bound > ph2.bound && !pressed) {
-        ph2.bound = eg.bound;
-        ph2.floor = eg.floor;
-      }
-      record_endgame(res, 2, eg, ph2.bound);
-      if (!pressed && eg.objective <= ph2.objective) {
-        ph2.centres.insert(ph2.centres.end(), eg.iterates.begin(), eg.iterates.end());
-        ph2.x = eg.x;
-        ph2.objective = eg.objective;
-      }
-      if (!eg.converged || pressed) {
-        // Resume the barrier path from that point (or the hand-over centre), at the weight its
-        // gap corresponds to.
-        handover = false;
-        const double t_resume =
-            std::max(t_stop * options_.mu, theta / std::max(ph2.objective - ph2.bound, 1e-300));
-        Path more = follow(
-            ctx, ps.c, ph2.x, t_resume, [](const Eigen::VectorXd&) { return false; }, at_centre);
-        more.centres.insert(more.centres.begin(), ph2.centres.begin(), ph2.centres.end());
-        if (ph2.certified && (!more.certified || ph2.bound > more.bound)) {
-          more.bound = ph2.bound;
-          more.floor = ph2.floor;
-          more.certified = true;
-        }
-        // A failed resumption does not void the certificate the endgame already holds.
-        if (more.kind == Path::kFailed && more.certified) more.kind = Path::kCentre;
-        ph2 = std::move(more);
-      }
-    }
-  }
-  // The last centre whose margins pass the independent check with room above rounding; near the
-  // optimum of a problem whose solution lies on the boundary, the very last centre can be within
-  // rounding of it. Dual bounds from later centres stay valid lower bounds.
-  Eigen::VectorXd chosen = ph2.x;
-  for (auto it = ph2.centres.rbegin(); it != ph2.centres.rend(); ++it) {
-    bool clear = true;
-    for (const auto& mg : compute_margins(user, to_user(*it)))
-      clear = clear && mg.strictly_satisfied();
-    if (clear) {
-      chosen = *it;
-      break;
-    }
-  }
-  ph2.objective = ps.c.dot(chosen);
-  res.x = to_user(chosen);
-  res.objective = user.c.dot(res.x) + user.c0;
-  if (ph2.certified) {
-    res.dual_bound = ph2.bound / sigma + user.c0;
-    res.suboptimality = std::max(0.0, res.objective - res.dual_bound);
-  }
-  const bool at_ball = ph2.at_ball;
-  if (at_ball) {
-    // The iterates ran to the artificial ball: either a recession direction (unbounded), or the
-    // solution is larger than the bound allows.
-    // Candidate rays: the direction of the far-out point with its negligible components dropped
-    // (x = x_start + k d with k near the ball radius), and the difference of the last two centres.
-    std::vector<Eigen::VectorXd> rays;
-    Eigen::VectorXd dir = ph2.x / ph2.x.norm();
-    for (Eigen::Index i = 0; i < dir.size(); ++i)
-      if (std::abs(dir[i]) < 1e-9) dir[i] = 0.0;
-    rays.push_back(dir);
-    const size_t nc = ph2.centres.size();
-    if (nc >= 2) rays.push_back(ph2.centres[nc - 1] - ph2.centres[nc - 2]);
-    for (const auto& d : rays) {
-      if (ps.c.dot(d) < 0.0 && bar.ray_max_eigenvalue(d) <= 1.0) {
-        return finish(SolutionStatus::kUnbounded,
-                      "unbounded: the objective decreases along a verified recession direction d "
-                      "(lambda_max of sum d_i F_i is at rounding level)");
-      }
-    }
-  }
-  res.margins = compute_margins(user, res.x);
-  if (ph2.kind == Path::kIterationLimit || ph2.kind == Path::kTimeLimit) {
-    return finish(
-        SolutionStatus::kIterationLimit,
-        std::string(ph2.kind == Path::kTimeLimit ? "time" : "iteration") + " limit in phase II");
-  }
-  if (ph2.kind == Path::kFailed)
-    return finish(SolutionStatus::kNumericalError, "phase II: " + ph2.detail);
-
-  // Independent verification: every block strictly negative definite in the user's data.
-  bool near_zero = false;
-  for (const auto& mg : res.margins) {
-    if (mg.max_eigenvalue > mg.rounding && !mg.strictly_satisfied()) {
-      return finish(SolutionStatus::kNumericalError,
-                    "independent check failed: block '" + mg.name + "' has lambda_max " +
-                        std::to_string(mg.max_eigenvalue) + " > 0");
-    }
-    near_zero = near_zero || !mg.strictly_satisfied();
-  }
-  const bool gap_ok = ph2.certified && res.suboptimality <= gap_target(ph2.objective) * 1.0000001;
-  if (!ph2.certified || res.suboptimality > kLooseGap * std::max(1.0, std::abs(res.objective))) {
-    return finish(
-        SolutionStatus::kNumericalError,
-        "no dual certificate: the suboptimality of the returned point is unknown (best bound " +
-            std::to_string(res.dual_bound) + ")");
-  }
-  if (!gap_ok || near_zero || gave_up_certificate || at_ball) {
-    std::string why = near_zero ? "a margin is within rounding of 0"
-                                : "the suboptimality bound is above tolerance";
-    if (!gap_ok && res.suboptimality <= 10.0 * ph2.floor / sigma)
-      why = "the dual certificate is limited by rounding";
-    if (gave_up_certificate) why = "no dual certificate reached the tolerance";
-    if (at_ball)
-      why =
-          "the solution lies at the artificial bound ||x_scaled|| <= max_variable_bound (raise it)";
-    return finish(SolutionStatus::kSolvedInaccurate, "solved inaccurately: " + why);
-  }
-  return finish(SolutionStatus::kSolved, "solved");
+  return LogDetRun(options_, user).run(hint);
 }
 
 }  // namespace filtersynth::synthesis

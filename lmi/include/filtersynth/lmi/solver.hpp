@@ -55,32 +55,42 @@ struct LmiMargin {
   }
 };
 
-/// One centering step of the barrier method (history).
-struct IterationRecord {
-  int phase = 2;             ///< 1: feasibility, 2: optimisation.
-  double t = 0.0;            ///< Barrier weight on the objective; 0 marks a run of the primal-dual
-                             ///< endgame (inner_iterations = its iterations, see docs/solver.md).
-  double objective = 0.0;    ///< c'x + c0 (phase 2) or the max-eigenvalue bound s (phase 1).
-  double gap_bound = 0.0;    ///< Objective minus the certified dual bound (inf if uncertified).
-  int inner_iterations = 0;  ///< Ipopt iterations of this centering.
+/// What only one back-end produces (its iteration log, its native status codes), kept out of
+/// the generic result the way Drake keeps CsdpSolverDetails: each back-end derives its own
+/// struct, and a caller that knows the back-end reads it with SdpResult::details_as<T>().
+struct SolverDetails {
+  virtual ~SolverDetails() = default;
+  /// A strictly feasible point well inside the LMIs (user's units), if the back-end found one
+  /// that a nearby problem's solve can start from (SdpSolver::solve_from); empty otherwise. A
+  /// solution sits on the boundary, where a barrier path starts slower than from scratch.
+  virtual Eigen::VectorXd warm_start_point() const { return {}; }
 };
 
 /// What every back-end returns.
 struct SdpResult {
   SolutionStatus status = SolutionStatus::kNotSolved;
   std::string message;
-  Eigen::VectorXd x;  ///< Solution (user's units), when solved.
-  /// A strictly feasible point well inside the LMIs (user's units; empty if none was found): where
-  /// the central path started. The warm start for a nearby problem (solve_from): a solution sits
-  /// on the boundary, and a path started there is slower than one started from scratch.
-  Eigen::VectorXd interior;
+  Eigen::VectorXd x;             ///< Solution (user's units), when solved.
   double objective = 0.0;        ///< c'x + c0 at x.
   double dual_bound = -1e300;    ///< Certified lower bound on the optimum (-1e300 if none).
   double suboptimality = 1e300;  ///< objective - dual_bound.
   std::vector<LmiMargin> margins;
   int iterations = 0;    ///< Inner (Newton) iterations in total.
   double seconds = 0.0;  ///< Wall time of the solve.
-  std::vector<IterationRecord> history;
+  /// What presolve did before the back-end saw the problem (empty: nothing).
+  std::string presolve;
+  /// Back-end specific details (may be null).
+  std::shared_ptr<const SolverDetails> details;
+
+  /// The details as the back-end's own type, or nullptr if they are of another type.
+  template <class T>
+  [[nodiscard]] const T* details_as() const {
+    return dynamic_cast<const T*>(details.get());
+  }
+  /// details->warm_start_point(), or empty.
+  [[nodiscard]] Eigen::VectorXd warm_start_point() const {
+    return details ? details->warm_start_point() : Eigen::VectorXd();
+  }
 
   [[nodiscard]] bool is_success() const {
     return status == SolutionStatus::kSolved || status == SolutionStatus::kSolvedInaccurate;
@@ -132,7 +142,7 @@ struct ProgramResult {
 /// at the solution; a disagreement with the back-end downgrades the status to kNumericalError.
 ProgramResult solve(const Program& program, const SdpSolver& solver);
 /// The same, started from `hint` (the program's scalar layout, e.g. a previous result's
-/// sdp.interior):
+/// sdp.warm_start_point()):
 /// SdpSolver::solve_from. A hint of the wrong size is ignored.
 ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen::VectorXd& hint);
 

@@ -14,7 +14,28 @@
 
 #include "filtersynth/lmi/solver.hpp"
 
+#include <vector>
+
 namespace filtersynth::synthesis {
+
+/// One centering step of the barrier method (IpoptLogDetDetails::history).
+struct IterationRecord {
+  int phase = 2;             ///< 1: feasibility, 2: optimisation.
+  double t = 0.0;            ///< Barrier weight on the objective; 0 marks a run of the primal-dual
+                             ///< endgame (inner_iterations = its iterations, see docs/solver.md).
+  double objective = 0.0;    ///< c'x + c0 (phase 2) or the max-eigenvalue bound s (phase 1).
+  double gap_bound = 0.0;    ///< Objective minus the certified dual bound (inf if uncertified).
+  int inner_iterations = 0;  ///< Ipopt iterations of this centering.
+};
+
+/// What the log-det back-end adds to SdpResult (SdpResult::details_as<IpoptLogDetDetails>()).
+struct IpoptLogDetDetails final : SolverDetails {
+  /// Every centering and every endgame run, in order.
+  std::vector<IterationRecord> history;
+  /// Where the phase-II central path started (user's units; empty if phase I found nothing).
+  Eigen::VectorXd interior;
+  Eigen::VectorXd warm_start_point() const override { return interior; }
+};
 
 /// Log-det barrier SDP solver on top of Ipopt.
 class IpoptLogDetSolver final : public SdpSolver {
