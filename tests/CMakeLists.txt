@@ -33,6 +33,7 @@ target_compile_definitions(sweep_test PRIVATE FILTERSYNTH_CLI_PATH="$<TARGET_FIL
 add_dependencies(sweep_test filtersynth)
 filtersynth_test(models_test LIBS filtersynth::models)
 filtersynth_test(theorem1_test)
+filtersynth_test(regions_h2_test LIBS filtersynth::models)
 filtersynth_test(certificates_test)
 filtersynth_test(design_test LIBS filtersynth::models)
 filtersynth_test(ins_test LIBS filtersynth_ins_experiment)

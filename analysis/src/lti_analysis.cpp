@@ -198,6 +198,19 @@ double guaranteed_cost(const Matrix& A, const Matrix& C2, const Vector& x0) {
   return x0.dot(W * x0);
 }
 
+double h2_norm_squared(const Matrix& A, const Matrix& B, const Matrix& C) {
+  const auto n = A.rows();
+  if (A.cols() != n || B.rows() != n || C.cols() != n)
+    throw std::invalid_argument("h2_norm_squared: A must be n x n, B n x m and C p x n");
+  for (auto l : poles(A))
+    if (!(l.real() < 0)) return kInf;
+  // Wc of (A, B) is the observability Gramian of (A', B'): one guaranteed_cost solve per row of C.
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < C.rows(); ++i)
+    total += guaranteed_cost(A.transpose(), B.transpose(), Vector(C.row(i).transpose()));
+  return total;
+}
+
 double lipschitz_ratio(const std::function<Vector(const Vector&)>& f, const Matrix& U,
                        const Vector& lower, const Vector& upper, int samples, unsigned seed) {
   if (lower.size() != upper.size() || U.cols() != lower.size())

@@ -45,7 +45,7 @@ double settling_time(const Matrix& A, const Vector& x0, const std::vector<int>& 
 
 Certificates certify(const AugmentedSystem& sys, const DesignOptions& opt, const SupplyRate& supply,
                      const Matrix& Lbar, const Matrix& P1, const Matrix& P2, const Matrix& R1,
-                     double gamma, double lambda1, double lambda2) {
+                     double gamma, double lambda1, double lambda2, double h2_claimed) {
   Certificates c;
   // Work in the scaled units: the same transfer functions, better conditioned arithmetic.
   const Units units = opt.units.state.size()
@@ -81,12 +81,28 @@ Certificates certify(const AugmentedSystem& sys, const DesignOptions& opt, const
     c.hinf.stable = false;
     c.hinf.value = c.hinf_squared = std::numeric_limits<double>::infinity();
   }
-  const Theorem1Matrices m = theorem1_matrices(sys, supply, opt.decay_rate);
+  const ObservabilityReport obs = observability_report(s.Abar, s.Cbar, {}, opt.observability);
+  c.regions = check_regions(ev, opt.regions,
+                            opt.observable_part_only ? obs.unobservable_eigenvalues
+                                                     : std::vector<std::complex<double>>{});
+  if (opt.h2.enabled()) {
+    const H2Channel h = scale_h2(resolve_h2(opt.h2, sys), units, 1.0);
+    c.h2.enabled = true, c.h2.claimed = h2_claimed, c.h2.imposed = h.bound;
+    c.h2.squared = closed_loop_h2_squared(s, Ls, h);
+    c.h2.passed = std::isfinite(c.h2.squared) &&
+                  c.h2.squared <= (h2_claimed > 0 ? h2_claimed : c.h2.squared) * (1.0 + 1e-6) &&
+                  (h.bound <= 0 || c.h2.squared < h.bound * (1.0 + 1e-6));
+  }
+  // (29) in the user's units, with the decay shift of the design (T S T^-1 of the scaled one).
+  Theorem1Matrices m = theorem1_matrices(sys, supply, 0.0);
+  m.Abar += units.state.asDiagonal() *
+            decay_shift(obs, int(s.Abar.rows()), opt.decay_rate, opt.observable_part_only) *
+            units.state.cwiseInverse().asDiagonal();
   const JacobiScaledSpectrum lmi =
       jacobi_scaled_spectrum(evaluate_lmi29(m, P1, P2, R1, gamma, opt.alpha, lambda1, lambda2));
   c.lmi_max_eigenvalue = lmi.max_eigenvalue, c.lmi_condition = lmi.condition();
   c.passed = c.stable && c.dissipativity.passed && c.j2_within_bound && strictly_negative(lmi) &&
-             (supply.setting != "hinf" || c.hinf_within_gamma);
+             (supply.setting != "hinf" || c.hinf_within_gamma) && c.regions.passed && c.h2.passed;
   return c;
 }
 

@@ -17,7 +17,8 @@ Objective parse_objective(const std::string& s) {
   if (s == "gamma") return Objective::kGamma;
   if (s == "cost") return Objective::kCost;
   if (s == "weighted") return Objective::kWeighted;
-  throw std::invalid_argument("objective must be gamma, cost or weighted, found '" + s + "'");
+  if (s == "h2") return Objective::kH2;
+  throw std::invalid_argument("objective must be gamma, cost, weighted or h2, found '" + s + "'");
 }
 
 std::string to_string(Objective o) {
@@ -28,6 +29,8 @@ std::string to_string(Objective o) {
       return "cost";
     case Objective::kWeighted:
       return "weighted";
+    case Objective::kH2:
+      return "h2";
   }
   return "?";
 }
@@ -44,6 +47,14 @@ void DesignOptions::validate() const {
   require(std::isfinite(weight_gamma) && weight_gamma >= 0 && std::isfinite(weight_cost) &&
               weight_cost >= 0,
           "weights must be finite and >= 0");
+  require(std::isfinite(weight_h2) && weight_h2 >= 0, "weight_h2 must be finite and >= 0");
+  require(std::isfinite(region_epsilon) && region_epsilon >= 0,
+          "region_epsilon must be finite and >= 0, found " + std::to_string(region_epsilon));
+  for (const auto& r : regions) {
+    r.validate();
+    require(std::isfinite(r.epsilon) && r.epsilon >= 0,
+            "a region's epsilon must be finite and >= 0");
+  }
   require(settle_fraction > 0 && settle_fraction < 1, "settle_fraction must be in (0, 1)");
   require(settle_horizon > 0 && std::isfinite(settle_horizon),
           "settle_horizon must be finite and > 0");

@@ -55,6 +55,11 @@ DissipativityCheck check_dissipativity(const Matrix& A, const Matrix& B, const M
 /// A' Wo + Wo A + C2'C2 = 0 (Kronecker form, A Hurwitz). Returns +inf if A is not Hurwitz.
 double guaranteed_cost(const Matrix& A, const Matrix& C2, const Vector& x0);
 
+/// ||G||_2^2 of G(s) = C (sI - A)^{-1} B: tr(C Wc C') with A Wc + Wc A' + B B' = 0 (Kronecker
+/// form, A Hurwitz), the steady-state variance of C x for x' = A x + B w with unit white noise w.
+/// Returns +inf if A is not Hurwitz. @throws std::invalid_argument on inconsistent sizes.
+double h2_norm_squared(const Matrix& A, const Matrix& B, const Matrix& C);
+
 /// Largest ratio ||f(x1) - f(x2)|| / ||U (x1 - x2)|| over `samples` random pairs in the box
 /// [lower, upper] (uniform, seeded). A value <= 1 means the Lipschitz bound (18)/(19) held on
 /// every sample; +inf means f changed where U (x1 - x2) = 0.

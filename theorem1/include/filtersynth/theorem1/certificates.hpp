@@ -27,14 +27,19 @@ struct Certificates {
   double gain_norm = 0.0;           ///< ||Lbar||_2 (user's units).
   double lmi_condition = 0.0;       ///< cond of -(29) at the solution after Jacobi scaling.
   double lmi_max_eigenvalue = 0.0;  ///< Largest eigenvalue of Jacobi-scaled (29) (< 0 passes).
-  bool passed = false;              ///< stable && dissipativity && J2 && LMI check.
+  RegionCheck regions;              ///< Every closed-loop pole against DesignOptions::regions.
+  H2Check h2;                       ///< Exact ||T_h||_2^2 of the H2 channel against its bounds.
+  bool passed = false;  ///< stable && dissipativity && J2 && LMI && regions && H2 checks.
 };
 
-/// Certificates of an arbitrary gain for sys (user's units) against the supply rate and gamma.
+/// Certificates of an arbitrary gain for sys (user's units) against the supply rate and gamma,
+/// the options' regions (every pole; unobservable modes exempt when observable_part_only) and
+/// H2 channel (exact norm against `h2_claimed`, the solve's tr Z, when > 0, and the channel's
+/// bound).
 Certificates certify(const AugmentedSystem& sys, const DesignOptions& options,
                      const SupplyRate& supply, const Matrix& Lbar, const Matrix& P1,
                      const Matrix& P2, const Matrix& R1, double gamma, double lambda1,
-                     double lambda2);
+                     double lambda2, double h2_claimed = 0.0);
 
 /// Time after which ||x_idx(t)|| <= fraction ||x_idx(0)|| for the rest of [0, horizon], for
 /// x' = A x, x(0) = x0 (exact steps by the matrix exponential, dt = horizon / 6000); -1 if never.

@@ -8,6 +8,7 @@
 #include "filtersynth/theorem1/lmi29.hpp"
 #include "filtersynth/theorem1/plant.hpp"
 
+#include <optional>
 #include <string>
 
 namespace filtersynth::synthesis {
@@ -18,6 +19,10 @@ struct Design {
   std::string message;
   double gamma = 0.0, objective = 0.0, lambda1 = 0.0, lambda2 = 0.0;
   Matrix P1, P2, R1, Lbar, L, K1, K2;
+  double h2_bound = 0.0;  ///< tr Z: the solve's bound on ||T_h||_2^2 (0 without an H2 channel).
+  /// PBH report of (Abar, Cbar) in solver units, computed before the solve, with the notes on
+  /// what the regions and the decay rate left to the unobservable modes.
+  ObservabilityReport observability;
   SupplyRate supply;
   Certificates certificates;
   int iterations = 0;
@@ -47,6 +52,8 @@ struct DesignProgram {
   DesignOptions options;  ///< With defaults filled in (supply rate, units).
   double kappa = 1.0;     ///< The supply scaling used.
   std::unique_ptr<Theorem1Program> theorem;
+  ObservabilityReport observability;  ///< See Design::observability.
+  std::optional<H2Variables> h2;      ///< The H2 channel's variables, if any.
 };
 /// Builds the program synthesize solves (for export-sdpa and tests). @throws std::invalid_argument.
 DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptions& options);

@@ -2,8 +2,11 @@
 // What selects one Theorem-1 design besides the plant: tuning scalars, supply rate, objective,
 // decay rate, units and the certificate settings.
 
+#include "filtersynth/theorem1/h2.hpp"
 #include "filtersynth/theorem1/lmi29.hpp"
+#include "filtersynth/theorem1/observability.hpp"
 #include "filtersynth/theorem1/plant.hpp"
+#include "filtersynth/theorem1/regions.hpp"
 #include "filtersynth/theorem1/supply_rates.hpp"
 
 #include <string>
@@ -15,10 +18,11 @@ namespace filtersynth::synthesis {
 enum class Objective {
   kGamma,     ///< gamma (the paper's Section 4).
   kCost,      ///< X(0)' P1 X(0), the guaranteed cost bound (28).
-  kWeighted,  ///< w_gamma gamma + w_cost X(0)' P1 X(0).
+  kWeighted,  ///< w_gamma gamma + w_cost X(0)' P1 X(0) + w_h2 tr Z (the H2 bound, if any).
+  kH2,        ///< tr Z, the bound on ||T_h||_2^2 of the H2 channel (docs/regions_h2.md).
 };
 
-/// "gamma", "cost", "weighted". @throws std::invalid_argument otherwise.
+/// "gamma", "cost", "weighted", "h2". @throws std::invalid_argument otherwise.
 Objective parse_objective(const std::string& s);
 std::string to_string(Objective o);
 
@@ -28,6 +32,17 @@ struct DesignOptions {
   SupplyRate supply;  ///< Empty Q means make_supply_rate("hinf", ...) for the plant's sizes.
   Objective objective = Objective::kGamma;
   double weight_gamma = 1.0, weight_cost = 1.0;
+  double weight_h2 = 1.0;  ///< Weight of tr Z in kWeighted (used with an H2 channel only).
+  /// LMI regions for the closed-loop error poles, LMI (RD) of docs/regions_h2.md; a region's own
+  /// epsilon, else region_epsilon, else alpha, is its dilation scalar.
+  std::vector<LmiRegion> regions;
+  double region_epsilon = 0.0;  ///< Default dilation scalar of the regions (0: alpha).
+  H2Channel h2;                 ///< The noise channel (user units); no output rows: none.
+  /// Regions and the decay rate apply to the observable part when the PBH test finds
+  /// unobservable modes they would exclude (docs/regions_h2.md, section 4); false: to all modes.
+  bool observable_part_only = true;
+  ObservabilityThresholds observability;  ///< Of the PBH test (in the solver's units).
+  std::vector<std::string> state_labels;  ///< Names of the N augmented states (reports).
   /// sigma >= 0 (1/s): LMI (29) is written for Abar + sigma I, which certifies every closed-loop
   /// error pole left of -sigma (the linear part decays at least like exp(-sigma t)).
   double decay_rate = 0.0;
