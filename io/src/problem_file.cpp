@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -125,6 +126,113 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
   return M;
 }
 
+// One LMI region from a mapping {type: ..., ...} (docs/problem_files.md, `region`).
+LmiRegion region_of(const YAML::Node& n, const std::string& key, const Ctx& c) {
+  if (!n.IsMap() || !n["type"])
+    c.fail(key, "a mapping with `type: half_plane | disk | sector | strip | custom` expected");
+  const std::string type = n["type"].as<std::string>();
+  auto num = [&](const char* k) {
+    if (!n[k]) c.fail(key + "." + k, std::string("required for type ") + type);
+    return scalar(n[k], key + "." + k, c);
+  };
+  static const std::map<std::string, std::vector<std::string>> keys = {
+      {"half_plane", {"h"}},
+      {"disk", {"center", "radius"}},
+      {"sector", {"angle"}},
+      {"strip", {"h1", "h2"}},
+      {"custom", {"L", "M", "interior"}}};
+  const auto it = keys.find(type);
+  if (it == keys.end())
+    c.fail(key + ".type",
+           "'" + type + "' is not a region type (half_plane, disk, sector, strip, custom)");
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>();
+    if (k != "type" && k != "epsilon" &&
+        std::find(it->second.begin(), it->second.end(), k) == it->second.end())
+      c.fail(key + "." + k, "unknown key for type " + type);
+  }
+  LmiRegion r;
+  try {
+    if (type == "half_plane")
+      r = half_plane_region(num("h"));
+    else if (type == "disk")
+      r = disk_region(num("center"), num("radius"));
+    else if (type == "sector")
+      r = sector_region(num("angle"));
+    else if (type == "strip")
+      r = strip_region(num("h1"), num("h2"));
+    else
+      r = custom_region(matrix(n["L"], key + ".L", c), matrix(n["M"], key + ".M", c),
+                        num("interior"));
+  } catch (const std::invalid_argument& e) {
+    c.fail(key, e.what());
+  }
+  if (n["epsilon"]) r.epsilon = scalar(n["epsilon"], key + ".epsilon", c);
+  return r;
+}
+
+// The `h2` mapping: output (Cz), noise inputs (E with e_intensity, plus state_noise), the
+// measurement noise intensity, bound, lyapunov, epsilon.
+H2Channel h2_of(const YAML::Node& n, const Plant& p, const Ctx& c) {
+  if (!n.IsMap() || !n["output"])
+    c.fail("h2", "a mapping with at least `output` (the rows of Cz) expected");
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>();
+    static const char* known[] = {"output", "e_intensity", "state_noise", "measurement_noise",
+                                  "bound",  "lyapunov",    "epsilon"};
+    if (std::find(std::begin(known), std::end(known), k) == std::end(known))
+      c.fail("h2." + k,
+             "unknown key (output, e_intensity, state_noise, measurement_noise, bound, lyapunov, "
+             "epsilon)");
+  }
+  const AugmentedSystem s = augment(p);
+  const Eigen::Index N = s.Abar.rows(), ne = s.Ebar.cols();
+  H2Channel h;
+  h.output = matrix(n["output"], "h2.output", c);
+  Vector we = Vector::Ones(ne), ws = Vector::Zero(N);
+  if (n["e_intensity"]) {
+    we = vector_of(n["e_intensity"], "h2.e_intensity", c);
+    if (we.size() == 1 && ne != 1) we = Vector::Constant(ne, we[0]);
+    if (we.size() != ne)
+      c.fail("h2.e_intensity", std::to_string(ne) + " entries (columns of E) or one expected");
+  }
+  if (n["state_noise"]) {
+    ws = vector_of(n["state_noise"], "h2.state_noise", c);
+    if (ws.size() != N)
+      c.fail("h2.state_noise",
+             std::to_string(N) + " intensities expected (one per augmented state)");
+  }
+  std::vector<Eigen::Index> extra;
+  for (Eigen::Index i = 0; i < N; ++i)
+    if (ws[i] != 0.0) extra.push_back(i);
+  h.noise_input = Matrix::Zero(N, ne + Eigen::Index(extra.size()));
+  h.noise_input.leftCols(ne) = s.Ebar;
+  Vector w(ne + Eigen::Index(extra.size()));
+  w.head(ne) = we;
+  for (size_t k = 0; k < extra.size(); ++k)
+    h.noise_input(extra[k], ne + Eigen::Index(k)) = 1.0, w[ne + Eigen::Index(k)] = ws[extra[k]];
+  h.noise_intensity = w.asDiagonal();
+  if (n["measurement_noise"]) {
+    const Matrix v = matrix(n["measurement_noise"], "h2.measurement_noise", c);
+    h.measurement_intensity =
+        (v.cols() == 1 && v.rows() == p.p()) ? Matrix(v.col(0).asDiagonal()) : v;
+  }
+  if (n["bound"]) h.bound = scalar(n["bound"], "h2.bound", c);
+  if (n["epsilon"]) h.epsilon = scalar(n["epsilon"], "h2.epsilon", c);
+  if (n["lyapunov"]) {
+    const std::string l = n["lyapunov"].as<std::string>();
+    if (l != "separate" && l != "common")
+      c.fail("h2.lyapunov", "separate or common expected, found '" + l + "'");
+    h.common_lyapunov = l == "common";
+  }
+  try {
+    resolve_h2(h, s);
+  } catch (const std::invalid_argument& e) {
+    c.fail("h2", e.what());
+  }
+  return h;
+}
+
 std::string sha256_hex(const std::string& data);
 
 }  // namespace
@@ -150,15 +258,16 @@ ProblemFile read_problem_file(const std::string& path) {
   Ctx c{path, &pf.constants};
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
-    static const char* known[] = {"constants",    "plant",       "supply",     "tuning",
-                                  "objective",    "decay_rate",  "gain_bound", "units",
-                                  "nonlinearity", "description", "labels"};
+    static const char* known[] = {"constants",    "plant",        "supply",     "tuning",
+                                  "objective",    "decay_rate",   "gain_bound", "units",
+                                  "nonlinearity", "description",  "labels",     "region",
+                                  "h2",           "observability"};
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
     if (!ok)
       c.fail(k,
              "unknown key (known: constants, plant, supply, tuning, objective, decay_rate, "
-             "gain_bound, units, nonlinearity, labels)");
+             "gain_bound, units, nonlinearity, labels, region, h2, observability)");
   }
   // Constants are evaluated in file order, each may use the earlier ones.
   if (root["constants"]) {
@@ -263,6 +372,30 @@ ProblemFile read_problem_file(const std::string& path) {
     if (ob["weight_gamma"])
       o.weight_gamma = scalar(ob["weight_gamma"], "objective.weight_gamma", c);
     if (ob["weight_cost"]) o.weight_cost = scalar(ob["weight_cost"], "objective.weight_cost", c);
+    if (ob["weight_h2"]) o.weight_h2 = scalar(ob["weight_h2"], "objective.weight_h2", c);
+  }
+  if (const YAML::Node rg = root["region"]) {
+    if (rg.IsSequence())
+      for (size_t i = 0; i < rg.size(); ++i)
+        o.regions.push_back(region_of(rg[i], "region[" + std::to_string(i) + "]", c));
+    else
+      o.regions.push_back(region_of(rg, "region", c));
+  }
+  if (const YAML::Node h = root["h2"]) o.h2 = h2_of(h, p, c);
+  if (const YAML::Node ob = root["observability"]) {
+    if (!ob.IsMap())
+      c.fail("observability", "a mapping {unobservable, weak, observable_part_only} expected");
+    for (const auto& kv : ob) {
+      const std::string k = kv.first.as<std::string>();
+      if (k == "unobservable")
+        o.observability.unobservable = scalar(kv.second, "observability.unobservable", c);
+      else if (k == "weak")
+        o.observability.weak = scalar(kv.second, "observability.weak", c);
+      else if (k == "observable_part_only")
+        o.observable_part_only = kv.second.as<bool>();
+      else
+        c.fail("observability." + k, "unknown key (unobservable, weak, observable_part_only)");
+    }
   }
   if (root["decay_rate"]) o.decay_rate = scalar(root["decay_rate"], "decay_rate", c);
   if (root["gain_bound"]) o.theorem.gain_bound = scalar(root["gain_bound"], "gain_bound", c);
@@ -329,6 +462,7 @@ ProblemFile read_problem_file(const std::string& path) {
     block("disturbance", p.nw(), &pf.labels.disturbance_block, &pf.labels.disturbance);
     block("fault", p.nf(), &pf.labels.fault_block, &pf.labels.fault);
   }
+  o.state_labels = augmented_state_labels(pf.labels, p.nx(), p.nw(), p.nf());
   try {
     o.validate();
   } catch (const std::invalid_argument& e) {

@@ -1,5 +1,7 @@
 #include "filtersynth/io/result_json.hpp"
 
+#include "filtersynth/io/regions_h2_json.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -185,7 +187,9 @@ json design_to_json(const synthesis::Design& d, const synthesis::AugmentedSystem
     j["P2"] = to_json(d.P2);
     j["R1"] = to_json(d.R1);
     j["certificates"] = certificates_json(d.certificates);
+    if (d.certificates.h2.enabled) j["h2_bound"] = d.h2_bound;
   }
+  add_regions_h2_json(j, d, o);
   return j;
 }
 
