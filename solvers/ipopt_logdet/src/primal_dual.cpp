@@ -28,6 +28,8 @@ constexpr double kStaticDelta = 1e-10;
 constexpr int kRefinements = 8;
 // The certificate's ball: ||x|| <= R with R = kRadiusFactor ||x|| (at least min_radius).
 constexpr double kRadiusFactor = 10.0;
+// Halvings of a primal step whose slack fails its Cholesky factorisation, at most.
+constexpr int kStepHalvings = 30;
 
 // NT scaling of one block at (S, Y): W S W = Y, W = G G', G' S G = G^-1 Y G^-T = diag(v).
 struct Scaling {
@@ -211,336 +213,395 @@ struct SchurSolver {
   }
 };
 
+// One run of the endgame: the current pair (x, S, Y) with the ball's (u, z), the NT scalings,
+// the Schur complement and the Gram matrix, and the named steps of one iteration.
+class Endgame {
+ public:
+  Endgame(const LogDetBarrier& op, const Eigen::VectorXd& c, const Eigen::VectorXd& x0, Blocks Y,
+          const EndgameOptions& o)
+      : op_(op), c_(c), o_(o), nb_(op.num_blocks()), m_(int(c.size())), x_(x0), Y_(std::move(Y)) {
+    const size_t nbs = size_t(nb_);
+    S_.resize(nbs), dS_.resize(nbs), dY_.resize(nbs), Rc_.resize(nbs), sc_.resize(nbs);
+    for (int j = 0; j < nb_; ++j) {
+      n_ += op.block_size(j);
+      S_[size_t(j)] = op.slack(j, x_);
+    }
+    res_.x = x_;
+    res_.objective = c.dot(x_);
+    has_ball_ = o.ball_radius > 0.0 && o.ball_dual.size() == m_ + 1;
+    if (has_ball_) {
+      ball_.R = o.ball_radius;
+      ball_.z = o.ball_dual;
+    }
+    factor_gram();
+  }
+
+  EndgameResult run() {
+    for (;; ++res_.iterations) {
+      const double ys = certify_current();
+      if (finished()) break;
+      const double mu = ys / (n_ + (has_ball_ ? 1 : 0));
+      double lo = 0.0;
+      if (!scale(mu, &lo)) break;
+      const Eigen::VectorXd rD = -residual(Y_);
+      const double sigma = predictor(rD, ys, lo);
+      corrector_rhs(sigma, mu);
+      const Eigen::VectorXd dx = direction(rD);
+      if (!take_step(dx)) break;
+      if (o_.stop && o_.stop(x_)) {
+        res_.stopped = true;
+        res_.detail = "stop predicate";
+        ++res_.iterations;
+        break;
+      }
+    }
+    return res_;
+  }
+
+ private:
+  Eigen::VectorXd tail(const Eigen::VectorXd& v) const { return v.tail(m_); }
+  Eigen::VectorXd lift(const Eigen::VectorXd& v) const {
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(m_ + 1);
+    u.tail(m_) = v;
+    return u;
+  }
+  Eigen::VectorXd adjoint(const Blocks& Ys) const {
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(m_);
+    for (int j = 0; j < nb_; ++j) op_.add_adjoint(j, Ys[size_t(j)], &a);
+    return a;
+  }
+  // r = c + A*(Y) - z_bar of a dual point.
+  Eigen::VectorXd residual(const Blocks& Yc) const {
+    Eigen::VectorXd rr = c_ + adjoint(Yc);
+    if (has_ball_) rr -= tail(ball_.z);
+    return rr;
+  }
+  // tr(Y S) + z'u of a dual point.
+  double complementarity(const Blocks& Yc) const {
+    double v = has_ball_ ? ball_.z.dot(ball_.u(x_)) : 0.0;
+    for (int j = 0; j < nb_; ++j)
+      v += inner(op_.block_is_diagonal(j), Yc[size_t(j)], S_[size_t(j)]);
+    return v;
+  }
+
+  void factor_gram();
+  void certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c);
+  double certify_current();
+  bool finished();
+  bool scale(double mu, double* lo);
+  void form_dY(const Eigen::VectorXd& dx);
+  Eigen::VectorXd defect_of(const Eigen::VectorXd& rD) const;
+  Eigen::VectorXd direction(const Eigen::VectorXd& rD);
+  void steps(double* ap, double* ad) const;
+  double predictor(const Eigen::VectorXd& rD, double ys, double lo);
+  void corrector_rhs(double sigma, double mu);
+  bool take_step(const Eigen::VectorXd& dx);
+
+  const LogDetBarrier& op_;
+  const Eigen::VectorXd& c_;
+  const EndgameOptions& o_;
+  const Clock::time_point start_ = Clock::now();
+  const int nb_, m_;
+  int n_ = 0;
+  EndgameResult res_;
+  Eigen::VectorXd x_;
+  Blocks Y_, S_, dS_, dY_, Rc_;
+  std::vector<Scaling> sc_;
+  std::vector<double> gaps_;
+  SchurSolver schur_, gram_;
+  Eigen::MatrixXd M_;
+  BallCone ball_;
+  bool has_ball_ = false;
+  Eigen::VectorXd rc_ball_, dz_;  // the ball's right-hand side and dual step
+  Eigen::VectorXd dS_x_;          // the last primal direction dx (the ball's du = (0, dx))
+};
+
+// Gram matrix [tr(F_i F_k)] of the constraint map, for the dual projection of the certificate.
+void Endgame::factor_gram() {
+  Blocks I(static_cast<size_t>(nb_));
+  for (int j = 0; j < nb_; ++j) {
+    const int N = op_.block_size(j);
+    I[size_t(j)] = op_.block_is_diagonal(j) ? Eigen::MatrixXd(Eigen::MatrixXd::Ones(N, 1))
+                                            : Eigen::MatrixXd(Eigen::MatrixXd::Identity(N, N));
+  }
+  Eigen::MatrixXd Gm;
+  op_.scaled_hessian(I, &Gm);
+  gram_.factor(Gm);
+}
+
+// The bound c'x - (tr(Y S) + z'u + x'r + R ||r||) of a dual point, kept if it is the best.
+void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) {
+  if (has_ball_ && ball_.z[0] < ball_.z.tail(m_).norm()) return;  // z outside the dual cone
+  const double radius = has_ball_ ? ball_.R : std::max(o_.min_radius, kRadiusFactor * x_.norm());
+  double fl = 0.0;
+  for (int j = 0; j < nb_; ++j) fl += Yc[size_t(j)].norm() * op_.block_scale(j, x_);
+  const double bound = c_.dot(x_) - (ys_c + x_.dot(rr) + radius * rr.norm());
+  if (std::isfinite(bound) && bound > res_.bound) {
+    res_.bound = bound;
+    res_.floor = double(n_) * std::numeric_limits<double>::epsilon() * fl;
+    res_.certified = true;
+  }
+}
+
+// Certificates of the current pair: Y itself, and Y + A(z) with (A*A) z = -r, the nearest
+// (Frobenius) point on the dual affine set, which removes the residual that the Newton steps
+// leave (their Schur complement loses accuracy like 1/mu) when it keeps Y positive
+// semidefinite. Returns tr(Y S) + z'u of the current pair.
+double Endgame::certify_current() {
+  const Eigen::VectorXd r = residual(Y_);
+  const double ys = complementarity(Y_);
+  certify(Y_, r, ys);
+  Blocks Yp = Y_;
+  for (int round = 0; round < 2; ++round) {
+    const Eigen::VectorXd g = gram_.solve(-residual(Yp));
+    if (!g.allFinite()) break;
+    for (int j = 0; j < nb_; ++j) Yp[size_t(j)] += op_.apply(j, g);
+  }
+  bool psd = true;
+  for (int j = 0; j < nb_ && psd; ++j) {
+    const Eigen::MatrixXd& y = Yp[size_t(j)];
+    psd = op_.block_is_diagonal(j) ? (y.col(0).array() >= 0.0).all()
+                                   : Eigen::LLT<Eigen::MatrixXd>(y).info() == Eigen::Success;
+  }
+  if (psd) certify(Yp, residual(Yp), complementarity(Yp));
+  gaps_.push_back(res_.objective - res_.bound);
+  if (o_.verbosity >= 1) {
+    double ynorm = 0.0;
+    for (const auto& y : Y_) ynorm = std::max(ynorm, y.norm());
+    std::fprintf(stderr,
+                 "endgame %2d  obj %+.12e  gap %.3e  mu %.3e  dual-res %.2e  |x| %.2e  |Y| %.2e\n",
+                 res_.iterations, c_.dot(x_), gaps_.back(), ys / (n_ + (has_ball_ ? 1 : 0)),
+                 r.norm(), x_.norm(), ynorm);
+  }
+  return ys;
+}
+
+// The stopping rule: gap target, rounding floor, limits, stall.
+bool Endgame::finished() {
+  const double best_gap = gaps_.back();
+  if (best_gap <= o_.gap_target(res_.objective)) {
+    res_.converged = true;
+    res_.detail = "gap target reached";
+  } else if (best_gap <= res_.floor) {
+    res_.detail = "gap at rounding level";
+  } else if (res_.iterations >= o_.max_iterations) {
+    res_.detail = "iteration limit";
+  } else if (std::chrono::duration<double>(Clock::now() - start_).count() > o_.time_limit) {
+    res_.detail = "time limit";
+  } else if (int(gaps_.size()) > kStallWindow &&
+             best_gap > kStallFactor * gaps_[gaps_.size() - 1 - kStallWindow]) {
+    res_.detail = "stalled";
+  } else {
+    return false;
+  }
+  return true;
+}
+
+// NT scalings of every block (and the ball), the Schur complement and its factorisation. *lo is
+// the centrality min eig(Y S) / mu: far from the central path the Newton system loses accuracy
+// first, and the step then leans on centering.
+bool Endgame::scale(double mu, double* lo) {
+  bool ok = !has_ball_ || ball_.scale(x_);
+  for (int j = 0; j < nb_ && ok; ++j)
+    ok = nt_scaling(op_.block_is_diagonal(j), S_[size_t(j)], Y_[size_t(j)], &sc_[size_t(j)]);
+  if (!ok) {
+    res_.detail = "scaling failed (S or Y not positive definite to working accuracy)";
+    return false;
+  }
+  double l = kInf, hi = 0.0;
+  for (const auto& q : sc_) {
+    l = std::min(l, q.v.minCoeff());
+    hi = std::max(hi, q.v.maxCoeff());
+  }
+  *lo = l * l / mu;
+  if (o_.verbosity >= 2)
+    std::fprintf(stderr, "   centrality: eig(YS)/mu in [%.3e, %.3e]\n", *lo, hi * hi / mu);
+  Blocks W(static_cast<size_t>(nb_));
+  for (int j = 0; j < nb_; ++j) W[size_t(j)] = sc_[size_t(j)].W;
+  op_.scaled_hessian(W, &M_);
+  if (has_ball_) ball_.add_schur(&M_);
+  if (!schur_.factor(M_)) {
+    res_.detail = "Schur complement factorisation failed";
+    return false;
+  }
+  return true;
+}
+
+// dS, dY (and dz for the ball) from dx and the right-hand side R_c.
+void Endgame::form_dY(const Eigen::VectorXd& dx) {
+  if (has_ball_) dz_ = rc_ball_ - ball_.apply_W2(lift(dx));
+  for (int j = 0; j < nb_; ++j) {
+    const size_t k = size_t(j);
+    dS_[k] = -op_.apply(j, dx);
+    if (sc_[k].diagonal) {
+      dY_[k] = Rc_[k].array() - sc_[k].W.array().square() * dS_[k].array();
+    } else {
+      dY_[k] = Rc_[k] - sc_[k].W * dS_[k] * sc_[k].W;
+      dY_[k] = (0.5 * (dY_[k] + dY_[k].transpose())).eval();
+    }
+  }
+}
+
+// Dual equation residual of a direction: r_D - (A*(dY) - dz_bar).
+Eigen::VectorXd Endgame::defect_of(const Eigen::VectorXd& rD) const {
+  Eigen::VectorXd d = rD - adjoint(dY_);
+  if (has_ball_) d += tail(dz_);
+  return d;
+}
+
+// dx for the right-hand side R_c, then dS, dY. The dual equation A*(dY) - dz_bar = r_D decides
+// the dual residual of every later iterate, and M's smallest eigenvalue falls like mu on
+// degenerate LMIs: iterative refinement with A* applied to the dY actually formed, then the Gram
+// projection, keep that residual at rounding level.
+Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
+  Eigen::VectorXd rhs = rD - adjoint(Rc_);
+  if (has_ball_) rhs += tail(rc_ball_);
+  Eigen::VectorXd dx = schur_.solve(rhs);
+  form_dY(dx);
+  double last = kInf;  // refinement rounds until the defect stops shrinking by half
+  for (int round = 0; round < kRefinements; ++round) {
+    const Eigen::VectorXd defect = defect_of(rD);
+    const double size = defect.norm();
+    if (o_.verbosity >= 2)
+      std::fprintf(stderr, "   refine %d  |defect| %.3e  |rD| %.3e\n", round, size, rD.norm());
+    if (!(size < 0.5 * last)) break;
+    last = size;
+    const Eigen::VectorXd before = dx;
+    dx += schur_.solve(defect);
+    form_dY(dx);
+    if (!dx.allFinite()) {
+      dx = before;
+      form_dY(dx);
+      break;
+    }
+  }
+  // What refinement could not remove (the regularisation acts on directions along which M is
+  // singular) is projected out in the Frobenius metric, with the constant Gram matrix.
+  const Eigen::VectorXd z = gram_.solve(defect_of(rD));
+  if (z.allFinite())
+    for (int j = 0; j < nb_; ++j) dY_[size_t(j)] += op_.apply(j, z);
+  dS_x_ = dx;
+  return dx;
+}
+
+// Step lengths to the boundary for S and Y along dS, dY.
+void Endgame::steps(double* ap, double* ad) const {
+  *ap = kInf;
+  *ad = kInf;
+  for (int j = 0; j < nb_; ++j) {
+    const size_t k = size_t(j);
+    if (sc_[k].diagonal) {
+      *ap = std::min(*ap, max_step_diagonal(S_[k].col(0), dS_[k].col(0)));
+      *ad = std::min(*ad, max_step_diagonal(Y_[k].col(0), dY_[k].col(0)));
+    } else {
+      *ap = std::min(*ap, max_step_dense(sc_[k].L, dS_[k]));
+      *ad = std::min(*ad, sc_[k].LY.size() > 0 ? max_step_dense(sc_[k].LY, dY_[k]) : 0.0);
+    }
+  }
+  if (has_ball_) {
+    *ap = std::min(*ap, BallCone::max_step(ball_.u(x_), lift(dS_x_)));
+    *ad = std::min(*ad, BallCone::max_step(ball_.z, dz_));
+  }
+}
+
+// The affine-scaling (predictor) direction and Mehrotra's centering weight sigma from it.
+double Endgame::predictor(const Eigen::VectorXd& rD, double ys, double lo) {
+  for (int j = 0; j < nb_; ++j) Rc_[size_t(j)] = -Y_[size_t(j)];
+  if (has_ball_) rc_ball_ = -ball_.z;
+  direction(rD);
+  double ap = 0.0, ad = 0.0;
+  steps(&ap, &ad);
+  ap = std::min(1.0, ap);
+  ad = std::min(1.0, ad);
+  double ys_aff = 0.0;
+  for (int j = 0; j < nb_; ++j) {
+    const size_t k = size_t(j);
+    ys_aff += inner(sc_[k].diagonal, Y_[k] + ad * dY_[k], S_[k] + ap * dS_[k]);
+  }
+  if (has_ball_) ys_aff += (ball_.z + ad * dz_).dot(ball_.u(x_ + ap * dS_x_));
+  double sigma = std::clamp(std::pow(std::max(ys_aff, 0.0) / ys, 3.0), 0.0, 1.0);
+  if (lo < kPoorCentrality) sigma = std::max(sigma, kRecentre);
+  return sigma;
+}
+
+// Corrector right-hand side: R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^) with the predictor's
+// directions, H_ab = R_ab / (v_a + v_b), R_c = G H G'; for the ball
+// v = sigma mu e - lambda o lambda - (W du) o (W^-1 dz), W^-1 dz = -lambda - W du.
+void Endgame::corrector_rhs(double sigma, double mu) {
+  for (int j = 0; j < nb_; ++j) {
+    const size_t k = size_t(j);
+    const Scaling& s = sc_[k];
+    if (s.diagonal) {
+      const Eigen::ArrayXd v = s.v.array(), g2 = s.W.col(0).array();
+      const Eigen::ArrayXd dSh = g2 * dS_[k].col(0).array();  // G' dS G = w dS
+      const Eigen::ArrayXd dYh = -v - dSh;
+      const Eigen::ArrayXd R = 2.0 * sigma * mu - 2.0 * v * v - 2.0 * dYh * dSh;
+      Rc_[k] = (g2 * R / (2.0 * v)).matrix();
+    } else {
+      const Eigen::MatrixXd dSh = s.G.transpose() * dS_[k] * s.G;
+      Eigen::MatrixXd dYh = -dSh;
+      dYh.diagonal() -= s.v;
+      Eigen::MatrixXd R = -(dYh * dSh + dSh * dYh);
+      R.diagonal().array() += 2.0 * sigma * mu - 2.0 * s.v.array().square();
+      for (Eigen::Index a = 0; a < R.rows(); ++a)
+        for (Eigen::Index b = 0; b < R.cols(); ++b) R(a, b) /= s.v[a] + s.v[b];
+      Rc_[k] = s.G * R * s.G.transpose();
+      Rc_[k] = (0.5 * (Rc_[k] + Rc_[k].transpose())).eval();
+    }
+  }
+  if (has_ball_) {
+    const Eigen::VectorXd Wdu = ball_.apply_W(lift(dS_x_));
+    Eigen::VectorXd v = -BallCone::jordan(ball_.lambda, ball_.lambda) -
+                        BallCone::jordan(Wdu, Eigen::VectorXd(-ball_.lambda - Wdu));
+    v[0] += sigma * mu;
+    rc_ball_ = ball_.apply_W(ball_.jordan_solve(v));
+  }
+}
+
+// Steps kStepFraction of the way to the boundary. S is recomputed from x (so S = -F(x) holds
+// exactly); a primal step whose recomputed slack fails its Cholesky factorisation (rounding at
+// the boundary) is halved. false: no step was possible.
+bool Endgame::take_step(const Eigen::VectorXd& dx) {
+  double ap = 0.0, ad = 0.0;
+  steps(&ap, &ad);
+  if (o_.verbosity >= 2)
+    std::fprintf(stderr, "   steps %.3e %.3e  delta %.1e\n", ap, ad, schur_.delta);
+  ap = std::min(1.0, kStepFraction * ap);
+  ad = std::min(1.0, kStepFraction * ad);
+  bool moved = false;
+  for (int tries = 0; tries < kStepHalvings && !moved; ++tries, ap *= 0.5) {
+    const Eigen::VectorXd xn = x_ + ap * dx;
+    Blocks Sn(static_cast<size_t>(nb_));
+    bool pd = !has_ball_ || xn.norm() < ball_.R;
+    for (int j = 0; j < nb_ && pd; ++j) {
+      Sn[size_t(j)] = op_.slack(j, xn);
+      pd = op_.block_is_diagonal(j)
+               ? (Sn[size_t(j)].col(0).array() > 0.0).all()
+               : Eigen::LLT<Eigen::MatrixXd>(Sn[size_t(j)]).info() == Eigen::Success;
+    }
+    if (pd) {
+      x_ = xn;
+      S_ = std::move(Sn);
+      moved = true;
+    }
+  }
+  for (int j = 0; j < nb_; ++j) Y_[size_t(j)] += ad * dY_[size_t(j)];
+  if (has_ball_) ball_.z += ad * dz_;
+  if (!moved && !(ad > 0.0)) {
+    res_.detail = "no step possible";
+    return false;
+  }
+  res_.iterates.push_back(x_);
+  res_.x = x_;
+  res_.objective = c_.dot(x_);
+  return true;
+}
+
 }  // namespace
 
 EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd& c,
                                   const Eigen::VectorXd& x0, Blocks Y, const EndgameOptions& o) {
-  const Clock::time_point start = Clock::now();
-  const int nb = op.num_blocks(), m = int(c.size());
-  int n = 0;
-  for (int j = 0; j < nb; ++j) n += op.block_size(j);
-  EndgameResult res;
-  Eigen::VectorXd x = x0;
-  const size_t nbs = size_t(nb);
-  Blocks S(nbs), dS(nbs), dY(nbs), Rc(nbs);
-  for (int j = 0; j < nb; ++j) S[size_t(j)] = op.slack(j, x);
-  std::vector<Scaling> sc(nbs);
-  std::vector<double> gaps;
-  SchurSolver schur;
-  Eigen::MatrixXd M;
-  res.x = x;
-  res.objective = c.dot(x);
-  BallCone ball;
-  const bool has_ball = o.ball_radius > 0.0 && o.ball_dual.size() == m + 1;
-  if (has_ball) {
-    ball.R = o.ball_radius;
-    ball.z = o.ball_dual;
-  }
-  Eigen::VectorXd rc_ball, dz;  // the ball's right-hand side and dual step
-  Eigen::VectorXd dS_x;         // the last primal direction dx (the ball's du = (0, dx))
-  auto tail = [m](const Eigen::VectorXd& v) { return Eigen::VectorXd(v.tail(m)); };
-  auto lift = [m](const Eigen::VectorXd& v) {
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(m + 1);
-    u.tail(m) = v;
-    return u;
-  };
-
-  // Gram matrix [tr(F_i F_k)] of the constraint map, for the dual projection of the certificate.
-  SchurSolver gram;
-  {
-    Blocks I(nbs);
-    for (int j = 0; j < nb; ++j) {
-      const int N = op.block_size(j);
-      I[size_t(j)] = op.block_is_diagonal(j) ? Eigen::MatrixXd(Eigen::MatrixXd::Ones(N, 1))
-                                             : Eigen::MatrixXd(Eigen::MatrixXd::Identity(N, N));
-    }
-    Eigen::MatrixXd Gm;
-    op.scaled_hessian(I, &Gm);
-    gram.factor(Gm);
-  }
-  // dx for the right-hand side R_c, then dS, dY (and dz for the ball). The dual equation
-  // A*(dY) - dz_bar = r_D decides the dual residual of every later iterate, and M's smallest
-  // eigenvalue falls like mu on degenerate LMIs: iterative refinement with A* applied to the dY
-  // actually formed, then the Gram projection, keep that residual at rounding level.
-  auto form_dY = [&](const Eigen::VectorXd& dx) {
-    if (has_ball) dz = rc_ball - ball.apply_W2(lift(dx));
-    for (int j = 0; j < nb; ++j) {
-      const size_t k = size_t(j);
-      dS[k] = -op.apply(j, dx);
-      if (sc[k].diagonal) {
-        dY[k] = Rc[k].array() - sc[k].W.array().square() * dS[k].array();
-      } else {
-        dY[k] = Rc[k] - sc[k].W * dS[k] * sc[k].W;
-        dY[k] = (0.5 * (dY[k] + dY[k].transpose())).eval();
-      }
-    }
-  };
-  auto adjoint = [&](const Blocks& Ys) {
-    Eigen::VectorXd a = Eigen::VectorXd::Zero(m);
-    for (int j = 0; j < nb; ++j) op.add_adjoint(j, Ys[size_t(j)], &a);
-    return a;
-  };
-  // Dual equation residual of a direction: r_D - (A*(dY) - dz_bar).
-  auto defect_of = [&](const Eigen::VectorXd& rD) {
-    Eigen::VectorXd d = rD - adjoint(dY);
-    if (has_ball) d += tail(dz);
-    return d;
-  };
-  auto direction = [&](const Eigen::VectorXd& rD) {
-    Eigen::VectorXd rhs = rD - adjoint(Rc);
-    if (has_ball) rhs += tail(rc_ball);
-    Eigen::VectorXd dx = schur.solve(rhs);
-    form_dY(dx);
-    // Refinement rounds until the defect stops shrinking by half (at most kRefinements).
-    double last = kInf;
-    for (int round = 0; round < kRefinements; ++round) {
-      const Eigen::VectorXd defect = defect_of(rD);
-      const double size = defect.norm();
-      if (o.verbosity >= 2)
-        std::fprintf(stderr, "   refine %d  |defect| %.3e  |rD| %.3e\n", round, size, rD.norm());
-      if (!(size < 0.5 * last)) break;
-      last = size;
-      const Eigen::VectorXd before = dx;
-      dx += schur.solve(defect);
-      form_dY(dx);
-      if (!dx.allFinite()) {
-        dx = before;
-        form_dY(dx);
-        break;
-      }
-    }
-    // What refinement could not remove (the regularisation acts on directions along which
-    // M is singular) is projected out in the Frobenius metric, with the constant Gram matrix.
-    {
-      const Eigen::VectorXd defect = defect_of(rD);
-      const Eigen::VectorXd z = gram.solve(defect);
-      if (z.allFinite())
-        for (int j = 0; j < nb; ++j) dY[size_t(j)] += op.apply(j, z);
-    }
-    dS_x = dx;
-    return dx;
-  };
-  // Step lengths to the boundary for S and Y along dS, dY.
-  auto steps = [&](double* ap, double* ad) {
-    *ap = kInf;
-    *ad = kInf;
-    for (int j = 0; j < nb; ++j) {
-      const size_t k = size_t(j);
-      if (sc[k].diagonal) {
-        *ap = std::min(*ap, max_step_diagonal(S[k].col(0), dS[k].col(0)));
-        *ad = std::min(*ad, max_step_diagonal(Y[k].col(0), dY[k].col(0)));
-      } else {
-        *ap = std::min(*ap, max_step_dense(sc[k].L, dS[k]));
-        *ad = std::min(*ad, sc[k].LY.size() > 0 ? max_step_dense(sc[k].LY, dY[k]) : 0.0);
-      }
-    }
-    if (has_ball) {
-      *ap = std::min(*ap, BallCone::max_step(ball.u(x), lift(dS_x)));
-      *ad = std::min(*ad, BallCone::max_step(ball.z, dz));
-    }
-  };
-
-  for (;; ++res.iterations) {
-    // Certificates of the current pair: Y itself, and Y + A(z) with (A*A) z = -r, the nearest
-    // (Frobenius) point on the dual affine set, which removes the residual that the Newton steps
-    // leave (their Schur complement loses accuracy like 1/mu) when it keeps Y positive
-    // semidefinite.
-    const double radius = has_ball ? ball.R : std::max(o.min_radius, kRadiusFactor * x.norm());
-    const double zu = has_ball ? ball.z.dot(ball.u(x)) : 0.0;  // z'u, the ball's complementarity
-    // r = c + A*(Y) - z_bar and tr(Y S) + z'u of a dual point.
-    auto residual = [&](const Blocks& Yc) {
-      Eigen::VectorXd rr = c + adjoint(Yc);
-      if (has_ball) rr -= tail(ball.z);
-      return rr;
-    };
-    auto complementarity = [&](const Blocks& Yc) {
-      double v = zu;
-      for (int j = 0; j < nb; ++j) v += inner(op.block_is_diagonal(j), Yc[size_t(j)], S[size_t(j)]);
-      return v;
-    };
-    auto certify = [&](const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) {
-      if (has_ball && ball.z[0] < ball.z.tail(m).norm()) return;  // z outside the dual cone
-      double fl = 0.0;
-      for (int j = 0; j < nb; ++j) fl += Yc[size_t(j)].norm() * op.block_scale(j, x);
-      const double bound = c.dot(x) - (ys_c + x.dot(rr) + radius * rr.norm());
-      if (std::isfinite(bound) && bound > res.bound) {
-        res.bound = bound;
-        res.floor = double(n) * std::numeric_limits<double>::epsilon() * fl;
-        res.certified = true;
-      }
-    };
-    const Eigen::VectorXd r = residual(Y);
-    const double ys = complementarity(Y);
-    certify(Y, r, ys);
-    {
-      Blocks Yp = Y;
-      for (int round = 0; round < 2; ++round) {
-        const Eigen::VectorXd g = gram.solve(-residual(Yp));
-        if (!g.allFinite()) break;
-        for (int j = 0; j < nb; ++j) Yp[size_t(j)] += op.apply(j, g);
-      }
-      bool psd = true;
-      for (int j = 0; j < nb && psd; ++j) {
-        const Eigen::MatrixXd& y = Yp[size_t(j)];
-        psd = op.block_is_diagonal(j) ? (y.col(0).array() >= 0.0).all()
-                                      : Eigen::LLT<Eigen::MatrixXd>(y).info() == Eigen::Success;
-      }
-      if (psd) certify(Yp, residual(Yp), complementarity(Yp));
-    }
-    const double best_gap = res.objective - res.bound;
-    gaps.push_back(best_gap);
-    if (o.verbosity >= 1) {
-      double ynorm = 0.0;
-      for (const auto& y : Y) ynorm = std::max(ynorm, y.norm());
-      std::fprintf(
-          stderr,
-          "endgame %2d  obj %+.12e  gap %.3e  mu %.3e  dual-res %.2e  |x| %.2e  |Y| %.2e  R %.2e\n",
-          res.iterations, c.dot(x), best_gap, ys / (n + (has_ball ? 1 : 0)), r.norm(), x.norm(),
-          ynorm, radius);
-    }
-    if (best_gap <= o.gap_target(res.objective)) {
-      res.converged = true;
-      res.detail = "gap target reached";
-      break;
-    }
-    if (best_gap <= res.floor) {
-      res.detail = "gap at rounding level";
-      break;
-    }
-    if (res.iterations >= o.max_iterations) {
-      res.detail = "iteration limit";
-      break;
-    }
-    if (std::chrono::duration<double>(Clock::now() - start).count() > o.time_limit) {
-      res.detail = "time limit";
-      break;
-    }
-    if (int(gaps.size()) > kStallWindow &&
-        best_gap > kStallFactor * gaps[gaps.size() - 1 - kStallWindow]) {
-      res.detail = "stalled";
-      break;
-    }
-    const double mu = ys / (n + (has_ball ? 1 : 0));
-    bool ok = !has_ball || ball.scale(x);
-    for (int j = 0; j < nb && ok; ++j)
-      ok = nt_scaling(op.block_is_diagonal(j), S[size_t(j)], Y[size_t(j)], &sc[size_t(j)]);
-    if (!ok) {
-      res.detail = "scaling failed (S or Y not positive definite to working accuracy)";
-      break;
-    }
-    // Centrality: the spread of eig(Y S) / mu. Far from the central path the Newton system loses
-    // accuracy first; the step then leans on centering (sigma >= kRecentre).
-    double lo = kInf, hi = 0.0;
-    for (const auto& q : sc) {
-      lo = std::min(lo, q.v.minCoeff());
-      hi = std::max(hi, q.v.maxCoeff());
-    }
-    lo = lo * lo / mu;
-    hi = hi * hi / mu;
-    if (o.verbosity >= 2)
-      std::fprintf(stderr, "   centrality: eig(YS)/mu in [%.3e, %.3e]\n", lo, hi);
-    Blocks W(nbs);
-    for (int j = 0; j < nb; ++j) W[size_t(j)] = sc[size_t(j)].W;
-    op.scaled_hessian(W, &M);
-    if (has_ball) ball.add_schur(&M);
-    if (!schur.factor(M)) {
-      res.detail = "Schur complement factorisation failed";
-      break;
-    }
-    const Eigen::VectorXd rD = -r;
-    // Predictor.
-    for (int j = 0; j < nb; ++j) Rc[size_t(j)] = -Y[size_t(j)];
-    if (has_ball) rc_ball = -ball.z;
-    direction(rD);
-    double ap = 0.0, ad = 0.0;
-    steps(&ap, &ad);
-    ap = std::min(1.0, ap);
-    ad = std::min(1.0, ad);
-    double ys_aff = 0.0;
-    for (int j = 0; j < nb; ++j) {
-      const size_t k = size_t(j);
-      ys_aff += inner(sc[k].diagonal, Y[k] + ad * dY[k], S[k] + ap * dS[k]);
-    }
-    if (has_ball) ys_aff += (ball.z + ad * dz).dot(ball.u(x + ap * dS_x));
-    double sigma = std::clamp(std::pow(std::max(ys_aff, 0.0) / ys, 3.0), 0.0, 1.0);
-    if (lo < kPoorCentrality) sigma = std::max(sigma, kRecentre);
-    // Corrector: R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^), H_ab = R_ab / (v_a + v_b), R_c = G
-    // H G'.
-    for (int j = 0; j < nb; ++j) {
-      const size_t k = size_t(j);
-      const Scaling& s = sc[k];
-      if (s.diagonal) {
-        const Eigen::ArrayXd v = s.v.array(), g2 = s.W.col(0).array();
-        const Eigen::ArrayXd dSh = g2 * dS[k].col(0).array();  // G' dS G = w dS
-        const Eigen::ArrayXd dYh = -v - dSh;
-        const Eigen::ArrayXd R = 2.0 * sigma * mu - 2.0 * v * v - 2.0 * dYh * dSh;
-        Rc[k] = (g2 * R / (2.0 * v)).matrix();
-      } else {
-        const Eigen::MatrixXd dSh = s.G.transpose() * dS[k] * s.G;
-        Eigen::MatrixXd dYh = -dSh;
-        dYh.diagonal() -= s.v;
-        Eigen::MatrixXd R = -(dYh * dSh + dSh * dYh);
-        R.diagonal().array() += 2.0 * sigma * mu - 2.0 * s.v.array().square();
-        for (Eigen::Index a = 0; a < R.rows(); ++a)
-          for (Eigen::Index b = 0; b < R.cols(); ++b) R(a, b) /= s.v[a] + s.v[b];
-        Rc[k] = s.G * R * s.G.transpose();
-        Rc[k] = (0.5 * (Rc[k] + Rc[k].transpose())).eval();
-      }
-    }
-    if (has_ball) {
-      // v = sigma mu e - lambda o lambda - (W du) o (W^-1 dz), W^-1 dz = -lambda - W du
-      // (predictor).
-      const Eigen::VectorXd Wdu = ball.apply_W(lift(dS_x));
-      Eigen::VectorXd v = -BallCone::jordan(ball.lambda, ball.lambda) -
-                          BallCone::jordan(Wdu, Eigen::VectorXd(-ball.lambda - Wdu));
-      v[0] += sigma * mu;
-      rc_ball = ball.apply_W(ball.jordan_solve(v));
-    }
-    const Eigen::VectorXd dx = direction(rD);
-    steps(&ap, &ad);
-    if (o.verbosity >= 2)
-      std::fprintf(stderr, "   sigma %.3e  steps %.3e %.3e  delta %.1e\n", sigma, ap, ad,
-                   schur.delta);
-    ap = std::min(1.0, kStepFraction * ap);
-    ad = std::min(1.0, kStepFraction * ad);
-    // Primal step: S is recomputed from x (so S = -F(x) holds exactly); a step whose recomputed
-    // slack fails its Cholesky factorisation (rounding at the boundary) is halved.
-    bool moved = false;
-    for (int tries = 0; tries < 30 && !moved; ++tries, ap *= 0.5) {
-      const Eigen::VectorXd xn = x + ap * dx;
-      Blocks Sn(nbs);
-      bool pd = !has_ball || xn.norm() < ball.R;
-      for (int j = 0; j < nb && pd; ++j) {
-        Sn[size_t(j)] = op.slack(j, xn);
-        if (op.block_is_diagonal(j)) {
-          pd = (Sn[size_t(j)].col(0).array() > 0.0).all();
-        } else {
-          pd = Eigen::LLT<Eigen::MatrixXd>(Sn[size_t(j)]).info() == Eigen::Success;
-        }
-      }
-      if (pd) {
-        x = xn;
-        S = std::move(Sn);
-        moved = true;
-      }
-    }
-    for (int j = 0; j < nb; ++j) Y[size_t(j)] += ad * dY[size_t(j)];
-    if (has_ball) ball.z += ad * dz;
-    if (!moved && !(ad > 0.0)) {
-      res.detail = "no step possible";
-      break;
-    }
-    res.iterates.push_back(x);
-    res.x = x;
-    res.objective = c.dot(x);
-    if (o.stop && o.stop(x)) {
-      res.stopped = true;
-      res.detail = "stop predicate";
-      ++res.iterations;
-      break;
-    }
-  }
-  return res;
+  return Endgame(op, c, x0, std::move(Y), o).run();
 }
 
 }  // namespace filtersynth::synthesis::internal
