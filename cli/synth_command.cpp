@@ -2,6 +2,7 @@
 
 #include "atomic_file.hpp"
 #include "exit_status.hpp"
+#include "filtersynth/io/regions_h2_json.hpp"
 #include "filtersynth/io/result_json.hpp"
 
 #include "filtersynth/io/problem_file.hpp"
@@ -28,6 +29,24 @@ synthesis::IpoptLogDetSolver make_solver(int verbosity, double time_limit) {
   return synthesis::IpoptLogDetSolver(o);
 }
 
+// The region and H2 certificate lines of synth and certify.
+void print_regions_h2(const synthesis::Certificates& c) {
+  const auto& r = c.regions;
+  if (r.regions > 0) {
+    std::printf("regions: %d region(s), %d poles, worst normalised f_D %.3e (%s)\n", r.regions,
+                r.poles, r.worst_value, r.passed ? "all inside" : "OUTSIDE");
+    for (const auto& v : r.outside)
+      std::printf("  pole %.6e%+.6ej outside %s%s\n", v.pole.real(), v.pole.imag(),
+                  v.region.c_str(),
+                  v.unobservable ? " (unobservable mode, fixed by the plant)" : "");
+  }
+  if (c.h2.enabled)
+    std::printf("H2: ||T_h||_2^2 %.6e (Lyapunov equation) vs tr Z %.6e%s (%s)\n", c.h2.squared,
+                c.h2.claimed,
+                c.h2.imposed > 0 ? (", bound " + std::to_string(c.h2.imposed)).c_str() : "",
+                c.h2.passed ? "within" : "ABOVE");
+}
+
 }  // namespace
 
 void add_synth_commands(CLI::App& app, int* exit_code) {
@@ -35,6 +54,8 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     std::string problem, json, out, setting, result;
     double theta = -1, alpha = 0, lambda1 = 0, lambda2 = 0, time_limit = 600;
     int verbosity = 0;
+    std::vector<std::string> regions;  // --region, added to the problem file's
+    double region_epsilon = 0, h2_bound = 0;
   };
   auto args = std::make_shared<Args>();
   CLI::App* synth = app.add_subcommand(
@@ -52,6 +73,18 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
   synth->add_option("--time-limit", args->time_limit, "Solver time limit, s")
       ->check(CLI::PositiveNumber);
   synth->add_option("-v,--verbosity", args->verbosity, "Solver log level");
+  synth->add_option("--region", args->regions,
+                    "LMI region for the error poles, repeatable: half_plane:H (Re z < -H), "
+                    "disk:C,R, sector:THETA_DEG, strip:H1,H2 (-H2 < Re z < -H1); added to the "
+                    "problem file's (docs/regions_h2.md)");
+  synth
+      ->add_option("--region-epsilon", args->region_epsilon,
+                   "Dilation scalar of the region LMIs (default: alpha)")
+      ->check(CLI::PositiveNumber);
+  synth
+      ->add_option("--h2-bound", args->h2_bound,
+                   "Impose ||T_h||_2^2 < BOUND on the problem file's H2 channel")
+      ->check(CLI::PositiveNumber);
   synth->callback([args, exit_code] {
     synthesis::ProblemFile pf = synthesis::read_problem_file(args->problem);
     auto& o = pf.options;
@@ -64,6 +97,14 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     if (args->alpha > 0) o.alpha = args->alpha;
     if (args->lambda1 > 0) o.lambda1 = args->lambda1;
     if (args->lambda2 > 0) o.lambda2 = args->lambda2;
+    for (const auto& r : args->regions) o.regions.push_back(synthesis::parse_region(r));
+    if (args->region_epsilon > 0) o.region_epsilon = args->region_epsilon;
+    if (args->h2_bound > 0) {
+      if (!o.h2.enabled())
+        throw std::invalid_argument("--h2-bound: " + args->problem +
+                                    " has no h2 channel (h2.output)");
+      o.h2.bound = args->h2_bound;
+    }
     const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
     synthesis::Design d =
         synthesis::synthesize(sys, o, make_solver(args->verbosity, args->time_limit));
@@ -87,7 +128,10 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
           "gamma: %.9e\nobjective: %.9e\ncertificates: %s\nslowest closed-loop pole: %.6e 1/s\n",
           d.gamma, d.objective, d.certificates.passed ? "passed" : "FAILED",
           d.certificates.slowest_pole);
+      print_regions_h2(d.certificates);
     }
+    std::printf("observability (PBH, solver units):\n%s",
+                synthesis::to_text(d.observability).c_str());
     *exit_code = d.is_usable() ? 0 : exit_status(d.status);
   });
 
@@ -213,10 +257,11 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     synthesis::DesignOptions o;
     o.alpha = io::get_number(j, "alpha");
     o.decay_rate = io::get_number(j, "decay_rate");
+    const double h2_claimed = io::read_regions_h2_json(j, s, &o);
     const synthesis::Certificates c = synthesis::certify(
         s, o, sr, io::get_matrix(j, "Lbar"), io::get_matrix(j, "P1"), io::get_matrix(j, "P2"),
         io::get_matrix(j, "R1"), io::get_number(j, "gamma"), io::get_number(j, "lambda1"),
-        io::get_number(j, "lambda2"));
+        io::get_number(j, "lambda2"), h2_claimed);
     std::printf("closed loop: %s (slowest pole %.6e 1/s)\n", c.stable ? "stable" : "NOT stable",
                 c.slowest_pole);
     std::printf("LMI (29): Jacobi-scaled lambda_max %.3e (%s)\n", c.lmi_max_eigenvalue,
@@ -228,6 +273,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
                 c.dissipativity.passed ? "passed" : "FAILED");
     std::printf("guaranteed cost: J2 %.6e <= %.6e (%s)\n", c.j2, c.cost_bound,
                 c.j2_within_bound ? "yes" : "NO");
+    print_regions_h2(c);
     std::printf("certificates: %s\n", c.passed ? "passed" : "FAILED");
     *exit_code = c.passed ? 0 : 1;
   });

@@ -4,6 +4,8 @@
 
 #include "ins_experiment.hpp"
 
+#include "filtersynth/io/problem_file.hpp"
+
 #include "atomic_file.hpp"
 #include "filtersynth/models/earth.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
@@ -83,6 +85,26 @@ void plot_scenario(const std::string& csv, const std::string& png, const std::st
   cli::plot_with_gnuplot(gp.str(), tmp, png);
 }
 
+// Over [t0, t1] of one run: the mean of filter state `idx`, the mean squared azimuth error and
+// the mean east gyro drift in the model's sign (eps = -dw^n, docs/ins.md; body axes = NED).
+struct WindowStats {
+  double state_mean = 0.0, azimuth_ms = 0.0, eps_east = 0.0;
+};
+WindowStats window_stats(filters::Estimator& f, const models::InsRecord& rec, int idx, double t0,
+                         double t1) {
+  f.reset(Eigen::VectorXd::Zero(f.num_states()));
+  WindowStats w;
+  long n = 0;
+  for (size_t k = 0; k < rec.t.size(); ++k) {
+    f.step(rec.y[k], rec.dt);
+    if (rec.t[k] < t0 || rec.t[k] > t1) continue;
+    const double e = rec.phi[k][2] - f.state()[2];
+    w.state_mean += f.state()[idx], w.azimuth_ms += e * e, w.eps_east -= rec.gyro_error[k][1], ++n;
+  }
+  if (n) w.state_mean /= double(n), w.azimuth_ms /= double(n), w.eps_east /= double(n);
+  return w;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,10 +112,14 @@ int main(int argc, char** argv) {
   std::string out;
   int seeds = 20;
   double duration = 300.0, rate = 100.0;
+  std::string problem = FILTERSYNTH_INS_PROBLEM;
   app.add_option("--out", out, "output directory")->required();
   app.add_option("--seeds", seeds, "Monte Carlo runs per scenario")->check(CLI::Range(1, 10000));
   app.add_option("--duration", duration, "simulated seconds")->check(CLI::Range(31.0, 1e5));
   app.add_option("--rate", rate, "IMU rate, Hz")->check(CLI::Range(1.0, 1e4));
+  app.add_option("--problem", problem,
+                 "problem file of the shipped ADFT design (default examples/ins_alignment/"
+                 "paper.yaml: H2 channel, docs/regions_h2.md)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -136,6 +162,20 @@ int main(int argc, char** argv) {
         {"slowest_pole", thm1.certificates.slowest_pole},
         {"settling_time_5pct", thm1.certificates.settling_time},
         {"lmi_max_eigenvalue_jacobi_scaled", thm1.certificates.lmi_max_eigenvalue}};
+    // The shipped design (issue 12): the problem file's H2 channel and regions. The paper-literal
+    // design above stays beside it as adft_paper_literal.
+    const synthesis::ProblemFile pf = synthesis::read_problem_file(problem);
+    const synthesis::AugmentedSystem psys = synthesis::augment(pf.plant);
+    const synthesis::Design tuned =
+        synthesis::synthesize(psys, pf.options, synthesis::IpoptLogDetSolver(sopt));
+    design["problem_file"] = {{"path", problem},
+                              {"status", synthesis::to_string(tuned.status)},
+                              {"usable", tuned.is_usable()},
+                              {"h2_squared", tuned.certificates.h2.squared},
+                              {"h2_bound_trace_Z", tuned.h2_bound},
+                              {"gamma", tuned.gamma},
+                              {"slowest_pole", tuned.certificates.slowest_pole},
+                              {"observability_notes", tuned.observability.notes}};
     Eigen::MatrixXd gain;
     std::string gain_source;
     int standin_iterations = 0;
@@ -155,6 +195,16 @@ int main(int argc, char** argv) {
       adft_plant = fd.plant, gain = fd.Lbar, gain_source = "theorem1";
     } else {
       gain = standin, gain_source = "kalman-standin";
+    }
+    // The paper-literal gain (or its stand-in) is kept; the shipped one replaces it when usable.
+    const Eigen::MatrixXd literal_gain = gain;
+    const synthesis::Plant literal_plant = adft_plant;
+    const std::string literal_source = gain_source;
+    if (tuned.is_usable()) {
+      const nlohmann::json result = io::design_to_json(tuned, psys, pf.options, pf.path, pf.sha256);
+      cli::write_file_atomically(out + "/design_shipped.json", result.dump(2) + "\n");
+      const io::FilterData fd = io::filter_data_from_result(nlohmann::json::parse(result.dump()));
+      adft_plant = fd.plant, gain = fd.Lbar, gain_source = "theorem1+h2 (" + problem + ")";
     }
     design["used"] = {{"source", gain_source},
                       {"Lbar", io::to_json(gain)},
@@ -197,7 +247,8 @@ int main(int argc, char** argv) {
           "Carlo mean over "
        << seeds << " seeds (+- the spread over seeds). Paper: Tables 2-5.\n\n";
     for (const auto& sc : examples::paper_scenarios(g)) {
-      Accum acc_adft, acc_ukf, acc_std;
+      Accum acc_adft, acc_ukf, acc_std, acc_lit;
+      double fault_sum = 0.0, az_ms = 0.0, static_ms = 0.0;
       examples::Curve c_adft, c_ukf;
       json per_seed_adft = json::array(), per_seed_ukf = json::array(),
            per_seed_std = json::array();
@@ -212,6 +263,16 @@ int main(int argc, char** argv) {
         const auto ea = examples::run_filter(adft, rec, 30.0, every, s == 0 ? &c_adft : nullptr);
         const auto eu = examples::run_filter(ukf, rec, 30.0, every, s == 0 ? &c_ukf : nullptr);
         const auto es = examples::run_filter(adft_std, rec, 30.0, every, nullptr);
+        filters::AdftFilter adft_lit(literal_plant, literal_gain, gfun, hfun);
+        acc_lit.runs.push_back(examples::run_filter(adft_lit, rec, 30.0, every, nullptr));
+        // Fault estimate (state wf) after it settles, and the fault-free final azimuth against
+        // the static limit eps_E / (Omega cos L) of this seed.
+        const WindowStats ws =
+            window_stats(adft, rec, 8, sc.name == "gyro_z" ? 250.0 : duration - 60.0,
+                         sc.name == "gyro_z" ? 300.0 : duration);
+        const double om = 7.292115e-5 * std::cos(scfg.latitude_deg * models::kDeg);
+        fault_sum += ws.state_mean / double(seeds), az_ms += ws.azimuth_ms / double(seeds);
+        static_ms += std::pow(ws.eps_east / om, 2) / double(seeds);
         acc_adft.runs.push_back(ea), acc_ukf.runs.push_back(eu), acc_std.runs.push_back(es);
         per_seed_std.push_back({{"seed", scfg.seed},
                                 {"std", arr(es.std)},
@@ -240,13 +301,34 @@ int main(int argc, char** argv) {
       };
       tables[sc.name] = {{"adft", obj(acc_adft, per_seed_adft)},
                          {"ukf", obj(acc_ukf, per_seed_ukf)},
-                         {"adft_kalman_standin", obj(acc_std, per_seed_std)}};
+                         {"adft_kalman_standin", obj(acc_std, per_seed_std)},
+                         {"adft_paper_literal", obj(acc_lit, json::array())}};
       tables[sc.name]["adft"]["gain"] = gain_source;
+      tables[sc.name]["adft_paper_literal"]["gain"] = literal_source;
+      if (sc.name == "gyro_z") {
+        // Table 1's fault, +1 deg/h on the down gyro, is eps_D = -1 deg/h in the model's sign.
+        const double injected = -1.0 * models::kDegPerHour;
+        tables[sc.name]["adft"]["fault_estimate"] = {{"window_s", {250, 300}},
+                                                     {"estimate", fault_sum},
+                                                     {"injected", injected},
+                                                     {"ratio", fault_sum / injected}};
+        md << "Fault estimate (ADFT state wf, mean over 250-300 s and seeds): "
+           << fault_sum / models::kDegPerHour << " deg/h against " << injected / models::kDegPerHour
+           << " deg/h injected (ratio " << fault_sum / injected << ").\n\n";
+      }
+      if (sc.name == "fault_free") {
+        tables[sc.name]["adft"]["final_azimuth_rms"] = std::sqrt(az_ms);
+        tables[sc.name]["adft"]["static_limit_rms"] = std::sqrt(static_ms);
+        md << "Final azimuth RMS (last 60 s, over seeds): " << std::sqrt(az_ms) * 1e5
+           << "e-5 rad; static limit eps_E / (Omega cos L) RMS: " << std::sqrt(static_ms) * 1e5
+           << "e-5 rad (ratio " << std::sqrt(az_ms / static_ms) << ").\n\n";
+      }
       md << "## " << sc.name
          << "\n\n| filter | metric | level x | level y | azimuth |\n|---|---|---|---|---|\n";
       char buf[256];
       for (auto [fname, acc] : {std::pair{"ADFT", &acc_adft}, std::pair{"UKF", &acc_ukf},
-                                std::pair{"ADFT (Kalman stand-in gain)", &acc_std}}) {
+                                std::pair{"ADFT (Kalman stand-in gain)", &acc_std},
+                                std::pair{"ADFT (paper-literal design)", &acc_lit}}) {
         for (auto [mname, f] : {std::pair{"std", &ES::std}, std::pair{"mean", &ES::mean},
                                 std::pair{"rms", &ES::rms}}) {
           const auto m = acc->mean_of(f), sp = acc->spread_of(f);
