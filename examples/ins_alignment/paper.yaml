@@ -45,15 +45,49 @@ plant:
 supply:
   setting: hinf                  # Q = -I, S = 0, R = 2 gamma I (Remark 2)
 
+# alpha: the paper's 20 makes the H2 channel infeasible. Its LMIs share Theorem 1's slack P2, and
+# the covariance LMI (H2) needs P2 + P2' - Xh > 0 with Xh close to P2 - alpha A_c' P2', that is
+# alpha |lambda| < 1 for the filter's fastest poles (about 1 1/s): measured, phase I stalls at
+# +0.87 with alpha 20 (docs/regions_h2.md, sections 1 and 3). The paper-literal design (alpha 20,
+# min X(0)'P1 X(0)) is what ins_alignment shows as adft_paper_literal.
 tuning:
-  alpha: 20
+  alpha: 0.05
   lambda1: 0.013211
   lambda2: 0.013211
 
 # min gamma pushes every solution onto the boundary of (29) (its infimum is about 0, notes
-# section 4); the guaranteed cost X(0)'P1 X(0) of (28) gives a usable filter.
+# section 4), and the guaranteed cost X(0)'P1 X(0) of (28) says nothing about noise: its design
+# follows per-sample accelerometer noise with a pole at -790 1/s. The shipped design minimises the
+# steady-state angle-error variance of the H2 channel below (issue 12) subject to (29). The weight
+# 1e6 only scales the objective for the solver (with 1 it stops at a bound 1e5 times the exact
+# norm; gamma and X(0)'P1 X(0) carry weight 0 and are certified as they come out).
 objective:
-  type: cost
+  type: weighted
+  weight_gamma: 0
+  weight_cost: 0
+  weight_h2: 1e6
+
+# The H2 channel (docs/regions_h2.md, section 3): the noise the simulator actually injects.
+# - E delta drives the gyro Gauss-Markov drifts with intensity 2 sigma^2 / tau / E^2, which
+#   reproduces 0.05 deg/h (3600 s): the filter estimates the observable drift combinations
+#   instead of leaving them open-loop. The level accelerometer biases get none: the PBH report
+#   calls them weakly observable (sigma 1e-12; tilt and bias are indistinguishable at a
+#   stationary base), and their physical intensity 2 (50 ug)^2 / 1800 moved tilt error into
+#   the bias estimates (level x STD 2.7e-5 rad against 1.5e-5 without, SEEDS=5).
+# - state_noise: level process noise (0.6 deg/h)^2 (rad/s)^2 s, azimuth (20 deg/h)^2, and the
+#   fault state a random walk of (1 deg/h)^2 / 10 per s; chosen over (1, 1, 1) deg/h and
+#   (1, 1, 5) deg/h by ins_alignment --seeds 5 (notes/h4.md has the tables).
+# - measurement_noise: the per-sample white noise (50 ug, 0.05 deg/h at 100 Hz) as densities.
+# - output: the three angle errors, weighted 0.001 (1000 made phase I fail: the Lyapunov matrix
+#   then leaves the solver's range). The Kalman-optimal gain does not depend on this weight.
+# - epsilon: the dilation scalar, equal to alpha (docs/regions_h2.md: then (H1) holds wherever
+#   (29) does).
+h2:
+  output: [[0.001, 0, 0, 0, 0, 0, 0, 0, 0], [0, 0.001, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0.001, 0, 0, 0, 0, 0, 0]]
+  e_intensity: [2*(0.05*deg/h)^2/tg/(0.0001*arcsec)^2, 2*(0.05*deg/h)^2/tg/(0.0001*arcsec)^2, 2*(0.05*deg/h)^2/tg/(0.0001*arcsec)^2, 0, 0]
+  state_noise: [(0.6*deg/h)^2, (0.6*deg/h)^2, (20*deg/h)^2, 0, 0, 0, 0, 0, (1*deg/h)^2/10]
+  measurement_noise: [(50*ug)^2/100, (50*ug)^2/100, (0.05*deg/h)^2/100]
+  epsilon: 0.05
 
 # Typical sizes of the error states and outputs: the solve runs in these units (an exact
 # congruence of (29)); results are reported in rad, rad/s, m/s^2.
