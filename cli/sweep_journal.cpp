@@ -147,9 +147,11 @@ void SweepJournal::check_indices(size_t points) const {
                                 " points (the journal is damaged)");
 }
 
-void SweepJournal::append(const json& row) {
-  write_all(fd_, row.dump() + "\n", path_);
-  rows_.emplace(row.at("index").get<size_t>(), row);
+void SweepJournal::append(const std::vector<json>& rows) {
+  std::string text;
+  for (const json& row : rows) text += row.dump() + "\n";
+  write_all(fd_, text, path_);
+  for (const json& row : rows) rows_.emplace(row.at("index").get<size_t>(), row);
 }
 
 }  // namespace filtersynth::cli

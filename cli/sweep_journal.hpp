@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace filtersynth::cli {
 
@@ -43,9 +44,10 @@ class SweepJournal {
   /// @throws std::invalid_argument naming the journal when one is not.
   void check_indices(size_t points) const;
 
-  /// Appends one row (an object with an unsigned "index") as one line, then fsyncs.
+  /// Appends rows (objects with an unsigned "index"), one line each, in one write, then fsyncs
+  /// once (a group commit: a burst of results costs one fsync).
   /// @throws std::runtime_error naming the journal when the write or the fsync fails.
-  void append(const nlohmann::json& row);
+  void append(const std::vector<nlohmann::json>& rows);
 
  private:
   SweepJournal(std::string path, int fd) : path_(std::move(path)), fd_(fd) {}

@@ -11,6 +11,9 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <vector>
+
+#include <time.h>
 
 namespace filtersynth::cli {
 namespace {
@@ -31,6 +34,23 @@ void send(const std::string& text, int dest, int tag) {
   MPI_Send(text.data(), int(text.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD);
 }
 
+Message take(const MPI_Status& st) {
+  int n = 0;
+  MPI_Get_count(&st, MPI_CHAR, &n);
+  Message m{st.MPI_SOURCE, st.MPI_TAG, std::string(size_t(n), '\0')};
+  MPI_Recv(m.text.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  return m;
+}
+
+// A message from anyone that has arrived already, or none.
+std::optional<Message> try_receive() {
+  MPI_Status st;
+  int flag = 0;
+  MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+  return flag ? std::optional<Message>(take(st)) : std::nullopt;
+}
+
 // Waits for the next message from `source` (MPI_ANY_SOURCE for all) by polling: a blocking
 // receive would spin at 100% of a core, which rank 0 and idle workers should leave to solves.
 Message receive(int source) {
@@ -39,16 +59,16 @@ Message receive(int source) {
   auto pause = std::chrono::microseconds(5);
   for (;;) {
     MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-    if (flag) break;
+    if (flag) return take(st);
     std::this_thread::sleep_for(pause);
     pause = std::min(pause * 2, std::chrono::microseconds(1000));
   }
-  int n = 0;
-  MPI_Get_count(&st, MPI_CHAR, &n);
-  Message m{st.MPI_SOURCE, st.MPI_TAG, std::string(size_t(n), '\0')};
-  MPI_Recv(m.text.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  return m;
+}
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 // MPI_Init for this scope; MPI_Finalize at its end, also when an exception leaves it.
@@ -93,45 +113,73 @@ int run_worker(int jobs) {
   return 0;
 }
 
+// What rank 0 spends, summed over the sweep.
+struct SchedulerCost {
+  // Wall time handling messages; of it, the journal's write + fsync and the MPI sends/probes.
+  Clock::duration busy{}, journal{}, mpi{};
+  double cpu = 0;  // CPU seconds of the scheduling thread (user + system)
+  size_t results = 0, batches = 0;
+
+  void print(int workers, int jobs, double wall) const {
+    const double n = results ? double(results) : 1.0;
+    std::fprintf(stderr,
+                 "sweep --mpi: %d worker ranks x %d jobs; rank 0 per point: busy %.1f us wall, "
+                 "%.1f us CPU; of the wall time journal write + fsync %.1f us (%.2f points per "
+                 "fsync), MPI send/probe %.1f us; busy %.2f%% of %.2f s; %zu points\n",
+                 workers, jobs, std::chrono::duration<double, std::micro>(busy).count() / n,
+                 1e6 * cpu / n, std::chrono::duration<double, std::micro>(journal).count() / n,
+                 batches ? double(results) / double(batches) : 0.0,
+                 std::chrono::duration<double, std::micro>(mpi).count() / n,
+                 wall > 0 ? 100.0 * std::chrono::duration<double>(busy).count() / wall : 0.0, wall,
+                 results);
+  }
+};
+
 // Rank 0 once the session is prepared: answers each ready or result message with the next
-// point or a stop, until every worker slot has been stopped.
+// point or a stop, until every worker slot has been stopped. Messages that arrived together are
+// handled together, their rows journaled with one fsync (a group commit), then answered.
 int schedule(SweepSession& session, int workers, int jobs) {
   const std::vector<size_t>& todo = session.todo();
-  size_t next = 0, results = 0;
+  size_t next = 0;
   const int slots = workers * jobs;
   int stopped = 0;
-  Clock::duration busy{}, journal{};
+  SchedulerCost cost;
   const Clock::time_point start = Clock::now();
+  std::vector<Message> batch;
+  std::vector<json> rows;
   while (stopped < slots) {
-    const Message m = receive(MPI_ANY_SOURCE);
+    batch.assign(1, receive(MPI_ANY_SOURCE));
     const Clock::time_point t0 = Clock::now();
-    if (m.tag == kResult) {
-      const json row = json::parse(m.text);
+    const double c0 = cpu_seconds();
+    Clock::time_point m0 = Clock::now();
+    while (batch.size() < 256)
+      if (auto m = try_receive())
+        batch.push_back(std::move(*m));
+      else
+        break;
+    cost.mpi += Clock::now() - m0;
+    rows.clear();
+    for (const Message& m : batch)
+      if (m.tag == kResult) rows.push_back(json::parse(m.text));
+    if (!rows.empty()) {
       const Clock::time_point j0 = Clock::now();
-      session.record(row);
-      journal += Clock::now() - j0;
-      ++results;
+      session.record(rows);
+      cost.journal += Clock::now() - j0;
+      cost.results += rows.size(), ++cost.batches;
     }
-    if (next < todo.size()) {
-      send(task_to_json(session.task(todo[next++])).dump(), m.source, kTask);
-    } else {
-      send("", m.source, kStop);
-      ++stopped;
+    std::vector<std::string> replies;
+    for (size_t i = 0; i < batch.size(); ++i)
+      replies.push_back(next < todo.size() ? task_to_json(session.task(todo[next++])).dump() : "");
+    m0 = Clock::now();
+    for (size_t i = 0; i < batch.size(); ++i) {
+      send(replies[i], batch[i].source, replies[i].empty() ? kStop : kTask);
+      stopped += replies[i].empty();
     }
-    busy += Clock::now() - t0;
+    cost.mpi += Clock::now() - m0;
+    cost.busy += Clock::now() - t0;
+    cost.cpu += cpu_seconds() - c0;
   }
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  const double per =
-      results ? std::chrono::duration<double, std::micro>(busy).count() / double(results) : 0.0;
-  const double per_journal =
-      results ? std::chrono::duration<double, std::micro>(journal).count() / double(results) : 0.0;
-  std::fprintf(stderr,
-               "sweep --mpi: %d worker ranks x %d jobs; rank 0 busy %.1f us per point (journal "
-               "write + fsync %.1f us), "
-               "%.2f%% of %.2f s; %zu points\n",
-               workers, jobs, per, per_journal,
-               wall > 0 ? 100.0 * std::chrono::duration<double>(busy).count() / wall : 0.0, wall,
-               results);
+  cost.print(workers, jobs, std::chrono::duration<double>(Clock::now() - start).count());
   return session.finish(false);
 }
 

@@ -22,9 +22,16 @@ void on_stop_signal(int) {
   g_stop = 1;
 }
 
+// Redrawn when the bar grows, at the end, and at most every 0.2 s otherwise: a fast sweep would
+// spend more on its progress bar (forwarded by mpirun under MPI) than on scheduling.
 void progress(size_t done, size_t total) {
+  static std::chrono::steady_clock::time_point last;
+  static int last_fill = -1;
   const int width = 40;
   const int fill = total ? int(width * done / total) : width;
+  const auto now = std::chrono::steady_clock::now();
+  if (fill == last_fill && done != total && now - last < std::chrono::milliseconds(200)) return;
+  last = now, last_fill = fill;
   std::fprintf(stderr, "\rsweep [%s%s] %zu/%zu", std::string(size_t(fill), '#').c_str(),
                std::string(size_t(width - fill), '.').c_str(), done, total);
   if (done == total) std::fprintf(stderr, "\n");
@@ -125,8 +132,8 @@ PointTask SweepSession::task(size_t index) const {
   return {index, synth_arguments(plan_, point_at(plan_, index), json_path), json_path};
 }
 
-void SweepSession::record(const json& row) {
-  journal_.append(row);
+void SweepSession::record(const std::vector<json>& rows) {
+  journal_.append(rows);
   progress(finished(), point_count(plan_));
 }
 
@@ -173,7 +180,7 @@ int run_local_sweep(SweepSession& session, int jobs) {
     if (row.is_null()) continue;
     // A child ended by the stop is interrupted, not finished: the resumed run solves it again.
     if (g_stop && row.value("exit_code", 0) > 128) continue;
-    session.record(row);
+    session.record({row});
   }
   return session.finish(g_stop != 0);
 }

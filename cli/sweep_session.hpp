@@ -49,8 +49,8 @@ class SweepSession {
   const std::vector<size_t>& todo() const { return todo_; }
   /// The child task of a point.
   PointTask task(size_t index) const;
-  /// Appends a finished point's row to the journal and advances the progress bar.
-  void record(const nlohmann::json& row);
+  /// Appends finished points' rows to the journal (one fsync) and advances the progress bar.
+  void record(const std::vector<nlohmann::json>& rows);
   /// Points finished so far (journal and this run).
   size_t finished() const { return journal_.rows().size(); }
   /// Writes sweep.csv, sweep.json and the plot from the finished points and prints a summary

@@ -11,6 +11,7 @@ packages=(
   coinor-libipopt-dev libnlopt-cxx-dev libsuitesparse-dev libeigen3-dev
   libgtest-dev libbenchmark-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libopenblas0-pthread
+  libopenmpi-dev openmpi-bin
   coinor-csdp sdpa dsdp gnuplot-nox clang-format-14
 )
 missing=()

@@ -34,6 +34,11 @@ const std::string kGrid =
     " --settings hinf,passive,dissipative:0.5 --alpha-min 0.2 --alpha-max 20 --alphas 5"
     " --lambda-min 0.01 --lambda-max 1 --lambdas 4";
 constexpr size_t kPoints = 60;
+// 2 x 5 x 3 = 30 points for the kill test, which runs the sweep twice.
+const std::string kKillGrid =
+    " --settings hinf,dissipative:0.5 --alpha-min 0.2 --alpha-max 20 --alphas 5"
+    " --lambda-min 0.01 --lambda-max 1 --lambdas 3";
+constexpr size_t kKillPoints = 30;
 
 std::string quoted(const std::string& s) {
   return "'" + s + "'";
@@ -112,7 +117,7 @@ TEST(Sweep, MpiRunMatchesTheLocalRunColumnByColumn) {
       run_command("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + quoted(kMpiexec) +
                   " --oversubscribe --bind-to none -np 3 " + sweep(kPlant, mpi, kGrid + " --mpi"));
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  EXPECT_THAT(b.output, HasSubstr("rank 0 busy"));
+  EXPECT_THAT(b.output, HasSubstr("rank 0 per point"));
   EXPECT_EQ(read_csv(local + "/sweep.csv").size(), kPoints + 1);
   EXPECT_TRUE(same_results(local + "/sweep.csv", mpi + "/sweep.csv"));
   EXPECT_EQ(slurp(local + "/gamma_vs_alpha.dat"), slurp(mpi + "/gamma_vs_alpha.dat"));
@@ -132,11 +137,11 @@ TEST(Sweep, MpiRunMatchesTheLocalRunColumnByColumn) {
 // points are in the journal, adds a torn line as a kill during a write would leave, resumes.
 TEST(Sweep, ResumeAfterSigkillEqualsAnUninterruptedRun) {
   const std::string whole = scratch("kill_whole"), killed = scratch("kill_killed");
-  const auto ref = run_command(sweep(kPlant, whole, kGrid + " --jobs 2"));
+  const auto ref = run_command(sweep(kPlant, whole, kKillGrid + " --jobs 2"));
   ASSERT_EQ(ref.exit_code, 0) << ref.output;
 
   const std::vector<std::string> args = {
-      "sh", "-c", "exec " + sweep(kPlant, killed, kGrid + " --jobs 2") + " >/dev/null 2>&1"};
+      "sh", "-c", "exec " + sweep(kPlant, killed, kKillGrid + " --jobs 2") + " >/dev/null 2>&1"};
   std::vector<char*> argv;
   for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
   argv.push_back(nullptr);
@@ -148,21 +153,21 @@ TEST(Sweep, ResumeAfterSigkillEqualsAnUninterruptedRun) {
   ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, &attr, argv.data(), environ), 0);
   posix_spawnattr_destroy(&attr);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (journal_rows(killed) < kPoints / 2 && std::chrono::steady_clock::now() < deadline)
+  while (journal_rows(killed) < kKillPoints / 2 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_EQ(kill(-pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status));
   const size_t before = journal_rows(killed);
-  ASSERT_GE(before, kPoints / 2);
-  ASSERT_LT(before, kPoints) << "the kill came too late to test anything";
+  ASSERT_GE(before, kKillPoints / 2);
+  ASSERT_LT(before, kKillPoints) << "the kill came too late to test anything";
   std::ofstream(killed + "/journal.jsonl", std::ios::app) << "{\"index\": 7, \"status\": \"sol";
 
   const auto res = run_command(quoted(kCli) + " sweep --resume " + quoted(killed) + " --jobs 2");
   ASSERT_EQ(res.exit_code, 0) << res.output;
   EXPECT_THAT(res.output, HasSubstr("cut a torn last line"));
-  EXPECT_THAT(res.output, HasSubstr(std::to_string(kPoints - before) + " solved in this run"));
+  EXPECT_THAT(res.output, HasSubstr(std::to_string(kKillPoints - before) + " solved in this run"));
   EXPECT_TRUE(same_results(whole + "/sweep.csv", killed + "/sweep.csv"));
   // Each point once in the journal: none lost, none solved twice.
   std::ifstream in(killed + "/journal.jsonl");
@@ -172,8 +177,8 @@ TEST(Sweep, ResumeAfterSigkillEqualsAnUninterruptedRun) {
   size_t lines = 0;
   while (std::getline(in, line))
     seen.insert(nlohmann::json::parse(line)["index"].get<size_t>()), ++lines;
-  EXPECT_EQ(lines, kPoints);
-  EXPECT_EQ(seen.size(), kPoints);
+  EXPECT_EQ(lines, kKillPoints);
+  EXPECT_EQ(seen.size(), kKillPoints);
   fs::remove_all(whole), fs::remove_all(killed);
 }
 
