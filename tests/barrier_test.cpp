@@ -98,10 +98,17 @@ TEST(Barrier, CholmodBlockDerivativesAndAgreementWithDense) {
 // The operator the primal-dual endgame uses, against dense assembly from SdpBlock (an independent
 // path through the packed data): S = -F(x), A(d) = sum d_i F_i, A*(Y)_i = tr(F_i Y), and
 // scaled_hessian(W)_ik = tr(F_i W F_k W) for a random symmetric positive definite W.
-void check_operator(const SdpProblem& p, unsigned seed) {
+enum class Formula { kEntryPair, kWFW, kDiagonal };
+void check_operator(const SdpProblem& p, unsigned seed, Formula formula) {
   LogDetBarrier bar(p, {});
   const SdpBlock& b = p.blocks[0];
   const int m = p.num_variables(), N = b.size;
+  // The test is about both Hessian formulas: make sure the one named is the one that runs.
+  const int wfw = bar.dense_formula_count(0), vars = bar.block_variable_count(0);
+  // Sparse data: the cost model picks the entry-pair formula for most variables (the densest
+  // few still take W F W).
+  if (formula == Formula::kEntryPair) EXPECT_LT(2 * wfw, vars) << wfw << " of " << vars;
+  if (formula == Formula::kWFW) EXPECT_EQ(wfw, vars);
   std::mt19937 rng(seed);
   std::normal_distribution<double> nd;
   Eigen::VectorXd x(m), d(m);
@@ -137,9 +144,9 @@ void check_operator(const SdpProblem& p, unsigned seed) {
 }
 
 TEST(Barrier, EndgameOperatorMatchesDenseAssembly) {
-  check_operator(random_problem(30, 12, false, 0.02, 7), 1);  // entry-pair formula
-  check_operator(random_problem(8, 12, false, 0.9, 8), 2);    // W F W formula
-  check_operator(random_problem(7, 10, true, 1.0, 9), 3);     // diagonal block
+  check_operator(random_problem(30, 12, false, 0.02, 7), 1, Formula::kEntryPair);
+  check_operator(random_problem(8, 12, false, 0.9, 8), 2, Formula::kWFW);
+  check_operator(random_problem(7, 10, true, 1.0, 9), 3, Formula::kDiagonal);
 }
 
 TEST(Barrier, OutsideTheDomainIsReportedNotThrown) {
@@ -147,7 +154,17 @@ TEST(Barrier, OutsideTheDomainIsReportedNotThrown) {
   LogDetBarrier bar(p, {});
   double f = 0;
   Eigen::VectorXd x = Eigen::VectorXd::Constant(3, 1e6);
-  EXPECT_FALSE(bar.value(x, &f) && bar.value(-x, &f));
+  // F is affine, so F(x) + F(-x) = 2 F0: at most one of x, -x can be far inside, and each is
+  // reported inside exactly when the dense eigenvalue test and the ball say so.
+  int inside = 0;
+  for (const Eigen::VectorXd& y : {Eigen::VectorXd(x), Eigen::VectorXd(-x)}) {
+    const bool expected =
+        p.blocks[0].value(y).selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff() < 0.0 &&
+        y.norm() < bar.radius();
+    EXPECT_EQ(bar.value(y, &f), expected);
+    inside += expected;
+  }
+  EXPECT_LE(inside, 1);
   x(0) = std::nan("");
   EXPECT_FALSE(bar.value(x, &f));
 }

@@ -83,6 +83,7 @@ TEST(Design, DecayRateIsRespected) {
 // The dissipative family runs from hinf (theta = 1) to passive (theta = 0); every setting that
 // solves passes its frequency-domain dissipativity check.
 TEST(Design, DissipativeFamilyPassesItsFrequencyCheck) {
+  int checked = 0;
   for (double theta : {1.0, 0.5, 0.0}) {
     DesignOptions o;
     o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
@@ -90,10 +91,13 @@ TEST(Design, DissipativeFamilyPassesItsFrequencyCheck) {
     const Design d = solve_small(o);
     if (!d.is_usable()) {
       EXPECT_NE(d.status, SolutionStatus::kNotSolved) << "theta " << theta;
+      EXPECT_NE(theta, 1.0) << "the H-infinity setting of the small stable plant must be usable";
       continue;
     }
     EXPECT_TRUE(d.certificates.dissipativity.passed) << "theta " << theta;
+    ++checked;
   }
+  EXPECT_GE(checked, 1) << "no setting of the family was usable: nothing was checked";
 }
 
 TEST(Design, BadInputsNameTheProblem) {

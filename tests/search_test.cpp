@@ -5,6 +5,7 @@
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/testing/small_plant.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,7 +42,12 @@ TEST(Search, ReachesTheDenseGridBestWithFewerSolves) {
   EXPECT_LE(r.best.objective, grid_best * 1.01)
       << "search " << r.best.objective << " vs grid " << grid_best;
   EXPECT_LT(int(r.log.size()), n);
-  EXPECT_FALSE(r.stop_reason.empty());
+  // 15 evaluations of a smooth one-dimensional objective: NLopt stops on its evaluation budget
+  // or on its x/f tolerances, and the reason says which (search.cpp, result_name).
+  EXPECT_THAT(r.stop_reason,
+              ::testing::AnyOf(::testing::HasSubstr("maxeval"), ::testing::HasSubstr("tol")))
+      << r.stop_reason;
+  EXPECT_LE(int(r.log.size()), so.max_evaluations);
 }
 
 TEST(Search, BadOptionsAreRejected) {

@@ -1,5 +1,6 @@
 // LMI (29) as built by build_theorem1, against the blocks written out by hand here from the
 // derivation in docs/theorem1.md (P2 in the (1,1) block), at random values of the variables.
+#include "filtersynth/lmi/sdp.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
 #include "filtersynth/theorem1/lmi29.hpp"
 
@@ -76,6 +77,41 @@ TEST(Theorem1, Lmi29MatchesTheBlocksWrittenOut) {
   t->alpha.set(2.0);
   const Matrix E2 = t->program.evaluate_lmi(0, x);
   EXPECT_TRUE(MatricesNear(E2.block(n, n, n, n), -2.0 * (P2 + P2.transpose()), 1e-12));
+}
+
+// The two writings of LMI (29) -- the builder's (build_theorem1, canonicalised) and the dense
+// formula the certificates and `filtersynth certify` use (evaluate_lmi29) -- agree at random
+// points, for a supply rate with S != 0 and for one without Q (no z_d row) and without C2.
+TEST(Theorem1, BuilderAndEvaluateLmi29AgreeAtRandomPoints) {
+  for (int variant = 0; variant < 2; ++variant) {
+    Theorem1Matrices m = small_plant();
+    if (variant == 1) {
+      m.Q = Matrix::Zero(1, 1);
+      m.C2 = Matrix(0, 4);
+      m.R0 = 0.3 * Matrix::Identity(2, 2);
+    }
+    const double alpha = 1.3, l1 = 0.4, l2 = 0.9;
+    auto t = build_theorem1(m, alpha, l1, l2);
+    const VariableLayout lay = t->program.layout();
+    const SdpProblem canonical = t->program.canonicalize();
+    for (int trial = 0; trial < 5; ++trial) {
+      const Vector x = Vector::Random(lay.num_scalars);
+      const Matrix built = canonical.blocks[0].value(x);
+      const Matrix formula =
+          evaluate_lmi29(m, lay.value(t->P1, x), lay.value(t->P2, x), lay.value(t->R1, x),
+                         lay.value(t->gamma, x)(0, 0), alpha, l1, l2);
+      ASSERT_EQ(built.rows(), formula.rows()) << "variant " << variant;
+      // The z_d row carries Q_-, whose sign is the eigensolver's choice: compare up to it by
+      // comparing the congruence-invariant Gram of that column block, and the rest exactly.
+      const Eigen::Index nq = t->Qminus.rows(), n2 = m.C2.rows(), N = built.rows();
+      const Eigen::Index oq = N - nq - n2;
+      EXPECT_TRUE(MatricesNear(built.topLeftCorner(oq, oq), formula.topLeftCorner(oq, oq), 1e-12));
+      EXPECT_TRUE(MatricesNear(built.middleCols(oq, nq) * built.middleCols(oq, nq).transpose(),
+                               formula.middleCols(oq, nq) * formula.middleCols(oq, nq).transpose(),
+                               1e-12));
+      EXPECT_TRUE(MatricesNear(built.rightCols(n2), formula.rightCols(n2), 1e-12));
+    }
+  }
 }
 
 TEST(Theorem1, BadDimensionsAndSupplyRatesAreNamed) {
