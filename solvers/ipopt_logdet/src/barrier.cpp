@@ -199,6 +199,11 @@ LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
 
 LogDetBarrier::~LogDetBarrier() = default;
 
+int LogDetBarrier::dense_formula_count(int j) const {
+  const auto& f = blocks_[size_t(j)].dense_formula;
+  return int(std::count(f.begin(), f.end(), char(1)));
+}
+
 int LogDetBarrier::num_sparse_blocks() const {
   int n = 0;
   for (const auto& b : blocks_) n += b.sparse ? 1 : 0;

@@ -48,6 +48,11 @@ class LogDetBarrier {
   }
   /// Number of blocks factorised by CHOLMOD.
   int num_sparse_blocks() const;
+  /// How many of block j's variables have their Hessian entries formed by the W = Z F_i Z
+  /// formula (the others use the entry-pair formula; SDPA's F1/F3 choice, see the file comment).
+  int dense_formula_count(int j) const;
+  /// Number of variables that enter block j.
+  int block_variable_count(int j) const { return int(blocks_[size_t(j)].vars.size()); }
 
   /// phi(x); false if some F_j(x) is not negative definite (x outside the domain).
   bool value(const Eigen::VectorXd& x, double* phi);
