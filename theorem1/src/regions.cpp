@@ -215,14 +215,26 @@ RegionCheck check_regions(const Eigen::VectorXcd& poles, const std::vector<LmiRe
   RegionCheck c;
   c.regions = int(regions.size()), c.poles = int(poles.size());
   if (regions.empty()) return c;
+  // Each fixed eigenvalue exempts its nearest pole, within 1e-6 (1 + |lambda|): a cluster of
+  // (near-)repeated eigenvalues, like the INS's triple -1/3600, is only computed to about
+  // sqrt(eps), so exact equality would miss it.
+  std::vector<bool> exempt(size_t(poles.size()), false);
+  for (auto f : fixed) {
+    Eigen::Index best = -1;
+    for (Eigen::Index i = 0; i < poles.size(); ++i)
+      if (!exempt[size_t(i)] && (best < 0 || std::abs(poles[i] - f) < std::abs(poles[best] - f)))
+        best = i;
+    if (best >= 0 && std::abs(poles[best] - f) <= 1e-6 * (1.0 + std::abs(f)))
+      exempt[size_t(best)] = true;
+  }
   for (const auto& r : regions) {
     Matrix LM(r.L.rows(), 2 * r.L.cols());
     LM << r.L, r.M;
     const double nrm = std::max(LM.norm(), 1e-300);
-    for (auto p : poles) {
+    for (Eigen::Index i = 0; i < poles.size(); ++i) {
+      const std::complex<double> p = poles[i];
       const double v = region_value(r, p);
-      bool is_fixed = false;
-      for (auto f : fixed) is_fixed = is_fixed || std::abs(p - f) <= 1e-8 * (1.0 + std::abs(p));
+      const bool is_fixed = exempt[size_t(i)];
       if (!is_fixed) c.worst_value = std::max(c.worst_value, v / nrm);
       if (v >= 0) {
         c.outside.push_back({p, r.describe(), v, is_fixed});

@@ -82,8 +82,8 @@ struct RegionCheck {
   bool passed = true;                    ///< No pole outside, except unobservable modes.
 };
 
-/// Checks `poles` against `regions`; a pole within 1e-8 (1 + |p|) of an entry of `fixed`
-/// (the unobservable eigenvalues) may lie outside and is reported as such.
+/// Checks `poles` against `regions`; each entry of `fixed` (the unobservable eigenvalues) exempts
+/// its nearest pole within 1e-6 (1 + |lambda|), which may lie outside and is reported as such.
 RegionCheck check_regions(const Eigen::VectorXcd& poles, const std::vector<LmiRegion>& regions,
                           const std::vector<std::complex<double>>& fixed);
 
