@@ -343,9 +343,63 @@ bool is_cpp_identifier(const std::string& name) {
   return cpp_keywords().count(name) == 0;
 }
 
-std::string generate_filter_header(const CodegenInput& in, const CodegenOptions& opt) {
+namespace {
+
+// kName: the pattern of the class's constants (kStates, kLbar, ...).
+bool looks_like_constant(const std::string& name) {
+  return name.size() > 1 && name[0] == 'k' && std::isupper(static_cast<unsigned char>(name[1]));
+}
+
+// Text safe inside a // comment line: control characters (a newline would end the comment and
+// let the rest be compiled) become \xNN, and a final backslash (which would splice the next line
+// into the comment) gets a space after it.
+std::string comment_text(const std::string& text) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  if (!out.empty() && out.back() == '\\') out += ' ';
+  return out;
+}
+
+// What the header is made of, checked and computed once: the continuous filter, its nominal
+// discretisation, the active nonlinear terms and the accessor blocks.
+struct HeaderParts {
+  int nx = 0, nw = 0, nf = 0, N = 0, ny = 0, m = 0;
+  std::vector<std::string> ns;
+  AdftContinuous cont;
+  AdftDiscretisation disc;
+  std::vector<Term> terms;
+  synthesis::AugmentedSystem sys;
+  MatrixXd Hu;  // y^ = Cbar s + Hu u: the active h terms through H
+};
+
+// One block of the state and the names it is reached by.
+struct Block {
+  std::string name;
+  int offset, size;
+  const std::vector<std::string>* entries;
+  const char* what;
+};
+
+// The generic block names (always accessors) of the state [x^; w^; wf^].
+std::vector<std::string> generic_block_names() {
+  const synthesis::StateLabels defaults;
+  return {defaults.state_block, defaults.disturbance_block, defaults.fault_block};
+}
+
+HeaderParts prepare_parts(const CodegenInput& in, const CodegenOptions& opt) {
+  HeaderParts hp;
   check_name(opt.class_name, "class name");
-  const std::vector<std::string> ns = split_namespace(opt.name_space);
+  hp.ns = split_namespace(opt.name_space);
   if (!(opt.nominal_dt > 0.0) || !std::isfinite(opt.nominal_dt))
     throw std::invalid_argument("codegen: the nominal step must be a finite number > 0 s, found " +
                                 std::to_string(opt.nominal_dt));
@@ -355,43 +409,42 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("codegen: plant: ") + e.what());
   }
-  const int nx = p.nx(), nw = p.nw(), nf = p.nf(), N = p.n_aug(), ny = p.p();
+  const int N = p.n_aug(), ny = p.p();
+  hp.nx = p.nx(), hp.nw = p.nw(), hp.nf = p.nf(), hp.N = N, hp.ny = ny;
   if (in.state_scale.size() && in.state_scale.size() != N)
     throw std::invalid_argument("codegen: units must have " + std::to_string(N) +
                                 " state entries, found " + std::to_string(in.state_scale.size()));
   if (in.state_scale.size() &&
       (!(in.state_scale.array() > 0.0).all() || !in.state_scale.allFinite()))
     throw std::invalid_argument("codegen: units must be finite and > 0");
-  AdftContinuous cont;
   try {
-    cont = adft_continuous(p, in.Lbar);
+    hp.cont = adft_continuous(p, in.Lbar);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("codegen: ") + e.what());
   }
-  const std::vector<Term> terms = active_terms(in);
-  const AdftDiscretisation disc = discretise(cont, opt.nominal_dt);
-  const int m = ny + int(terms.size());
-  const synthesis::AugmentedSystem sys = synthesis::augment(p);
-  MatrixXd Hu = MatrixXd::Zero(ny, m);  // y^ = Cbar s + Hu u: the active h terms through H
-  for (size_t k = 0; k < terms.size(); ++k)
-    if (terms[k].name[0] == 'h')
-      Hu.col(ny + Eigen::Index(k)) = p.H.col(terms[k].column - ny - p.G.cols());
+  hp.terms = active_terms(in);
+  hp.disc = discretise(hp.cont, opt.nominal_dt);
+  hp.m = ny + int(hp.terms.size());
+  hp.sys = synthesis::augment(p);
+  hp.Hu = MatrixXd::Zero(ny, hp.m);
+  for (size_t k = 0; k < hp.terms.size(); ++k)
+    if (hp.terms[k].name[0] == 'h')
+      hp.Hu.col(ny + Eigen::Index(k)) = p.H.col(hp.terms[k].column - ny - p.G.cols());
+  return hp;
+}
+
+// The accessor blocks, with every name checked against the class's members and each other.
+std::vector<Block> accessor_blocks(const CodegenInput& in, const CodegenOptions& opt,
+                                   const HeaderParts& hp) {
+  const int nx = hp.nx, nw = hp.nw, nf = hp.nf;
 
   // Accessor names: the blocks always under their generic names, plus the problem's labels.
   const synthesis::StateLabels& lb = in.labels;
-  struct Block {
-    std::string name;
-    int offset, size;
-    const std::vector<std::string>* entries;
-    const char* what;
-  };
   std::vector<Block> blocks = {
       {lb.state_block, 0, nx, &lb.state, "plant state x^"},
       {lb.disturbance_block, nx, nw, &lb.disturbance, "disturbance (sensor error) estimate w^"},
       {lb.fault_block, nx + nw, nf, &lb.fault, "fault estimate wf^"}};
-  const synthesis::StateLabels defaults;
-  const std::vector<std::string> generic = {defaults.state_block, defaults.disturbance_block,
-                                            defaults.fault_block};
+  const std::vector<std::string> generic = generic_block_names();
   std::set<std::string> used = {"reset",
                                 "step",
                                 "state",
@@ -428,13 +481,18 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
                                 "y",
                                 "dt",
                                 "out",
-                                "r",
-                                opt.class_name};
+                                "r"};
   for (const auto& g : generic) used.insert(g);
+  // A member named like the class would be taken for its constructor: the header would not
+  // compile. The constants are all kName.
+  if (used.count(opt.class_name) || looks_like_constant(opt.class_name))
+    throw std::invalid_argument("codegen: class name " + opt.class_name +
+                                ": a name that is none of the class's members (step, reset, "
+                                "state, kStates, ...) expected, a member's name found");
+  used.insert(opt.class_name);
   auto claim = [&](const std::string& name, const std::string& what) {
     check_name(name, what);
-    if (name.rfind('k', 0) == 0 && name.size() > 1 &&
-        std::isupper(static_cast<unsigned char>(name[1])))
+    if (looks_like_constant(name))
       throw std::invalid_argument("codegen: " + what + " '" + name +
                                   "' looks like a class constant (kName); choose another");
     if (!used.insert(name).second)
@@ -452,18 +510,28 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
       claim(e, std::string("label in the ") + blocks[b].what);
   }
 
+  return blocks;
+}
+
+// The header comment (provenance) up to the class's public constants.
+void emit_preamble(std::ostringstream& o, const CodegenInput& in, const CodegenOptions& opt,
+                   const HeaderParts& hp) {
+  const int nx = hp.nx, nw = hp.nw, nf = hp.nf, N = hp.N, ny = hp.ny, m = hp.m;
+  const auto& terms = hp.terms;
+  const auto& ns = hp.ns;
+  const auto& cont = hp.cont;
+  const auto& disc = hp.disc;
   double largest = 0.0;
   for (const MatrixXd* M :
        std::initializer_list<const MatrixXd*>{&in.Lbar, &cont.M, &cont.Gc, &disc.Phi, &disc.Gamma})
     largest = std::max(largest, M->cwiseAbs().maxCoeff());
 
-  std::ostringstream o;
   o << "// " << opt.class_name
     << ".hpp: an anti-disturbance fault-tolerant filter (eq. (21) of Cao, Guo & Chen) generated "
        "by\n"
-    << "// filtersynth " << opt.generator_version
+    << "// filtersynth " << comment_text(opt.generator_version)
     << " (`filtersynth codegen`). Do not edit: regenerate from the result JSON.\n//\n";
-  for (const auto& line : in.provenance) o << "// " << line << "\n";
+  for (const auto& line : in.provenance) o << "// " << comment_text(line) << "\n";
   o << "//\n// Dimensions: " << nx << " plant states, " << nw << " disturbance states, " << nf
     << " fault state" << (nf == 1 ? "" : "s") << ", " << ny << " outputs; " << terms.size()
     << " nonlinear terms";
@@ -512,6 +580,16 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
     << m << ";\n"
     << "  /// The step Phi and Gamma below belong to, s.\n  static constexpr Scalar kNominalDt = "
     << cpp_scalar_literal(opt.nominal_dt) << ";\n";
+}
+
+// The gains and model constants as static constexpr arrays.
+void emit_constants(std::ostringstream& o, const CodegenInput& in, const HeaderParts& hp) {
+  const int N = hp.N, ny = hp.ny;
+  const auto& terms = hp.terms;
+  const auto& cont = hp.cont;
+  const auto& disc = hp.disc;
+  const auto& sys = hp.sys;
+  const MatrixXd& Hu = hp.Hu;
   emit_array(o, "Lbar = [L; K1; K2] = P2^-1 R1 (Theorem 1), kStates x kOutputs, row-major.",
              "kLbar", in.Lbar, "kStates * kOutputs");
   emit_array(o, "M = Abar - Lbar Cbar (1/s), kStates x kStates.", "kM", cont.M,
@@ -537,6 +615,10 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
       o, "Powers of two nearest the problem's state units: the class runs in z = s / kStateScale.",
       "kStateScale", Ss.transpose(), "kStates");
   emit_array(o, "1 / kStateScale.", "kInverseStateScale", Ss.cwiseInverse().transpose(), "kStates");
+}
+
+// The body of step()'s state update (straight-line for small filters, loops otherwise).
+std::string update_code(int N, int m) {
   // dz = (Phi_z - I) z + Gamma_z v, then z <- z + dz with the rounding error of that addition
   // carried into the next step (compensated summation: the per-step change of a slow state is far
   // below its size, and in float each plain addition would drop part of it). Small filters get
@@ -575,7 +657,12 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
             "= Scalar(0);\n"
          << "      z_[i] = sum;\n"
          << "    }\n";
-  o << replace_all(replace_all(kBody, "@CLASS@", opt.class_name), "@UPDATE@", update.str());
+  return update.str();
+}
+
+// The block accessors (generic names, problem labels, per-entry labels).
+void emit_accessors(std::ostringstream& o, const std::vector<Block>& blocks) {
+  const std::vector<std::string> generic = generic_block_names();
   for (size_t b = 0; b < blocks.size(); ++b) {
     const Block& bl = blocks[b];
     std::vector<std::string> names = {generic[b]};
@@ -605,6 +692,13 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
         << "  Scalar " << (*bl.entries)[i] << "() const noexcept { return state()["
         << bl.offset + int(i) << "]; }\n";
   }
+}
+
+// The private part: the nonlinear terms and the state members.
+void emit_private(std::ostringstream& o, const HeaderParts& hp) {
+  const int ny = hp.ny;
+  const auto& terms = hp.terms;
+  const auto& ns = hp.ns;
   o << kPrivate;
   o << "\n  // u[kOutputs..] = the active nonlinear terms at x^ = the first kPlantStates entries "
        "of z * kStateScale.\n"
@@ -632,6 +726,20 @@ std::string generate_filter_header(const CodegenInput& in, const CodegenOptions&
     << "};\n";
   if (!ns.empty()) o << "\n";
   for (auto it = ns.rbegin(); it != ns.rend(); ++it) o << "}  // namespace " << *it << "\n";
+}
+
+}  // namespace
+
+std::string generate_filter_header(const CodegenInput& in, const CodegenOptions& opt) {
+  const HeaderParts hp = prepare_parts(in, opt);
+  const std::vector<Block> blocks = accessor_blocks(in, opt, hp);
+  std::ostringstream o;
+  emit_preamble(o, in, opt, hp);
+  emit_constants(o, in, hp);
+  o << replace_all(replace_all(kBody, "@CLASS@", opt.class_name), "@UPDATE@",
+                   update_code(hp.N, hp.m));
+  emit_accessors(o, blocks);
+  emit_private(o, hp);
   return o.str();
 }
 

@@ -22,7 +22,7 @@ struct CodegenInput {
   std::vector<std::string> g, h;
   std::map<std::string, double> constants;  ///< Names the expressions may use.
   synthesis::StateLabels labels;            ///< Accessor names.
-  std::vector<std::string> provenance;      ///< Lines for the header comment.
+  std::vector<std::string> provenance;  ///< Lines for the header comment (control bytes escaped).
   /// Typical sizes of the filter states (the problem's units; empty: all 1). The class
   /// runs internally in z = s / 2^round(log2 size): a power-of-two scaling is exact, so double
   /// results do not change, and in float it keeps small states (rad/s drifts of 1e-7) away from
@@ -40,7 +40,8 @@ struct CodegenOptions {
 
 /// The header text. @throws std::invalid_argument naming the input that is wrong: a class or
 /// namespace that is not a C++ identifier (or is a keyword or reserved), sizes that do not match,
-/// non-finite numbers, a missing or malformed nonlinearity, clashing accessor names, dt <= 0.
+/// non-finite numbers, a missing or malformed nonlinearity, clashing accessor names, a class name
+/// that is one of the class's members (step, reset, state, kStates, ...), dt <= 0.
 std::string generate_filter_header(const CodegenInput& input, const CodegenOptions& options);
 
 /// True for a C++ identifier that is neither a keyword nor reserved (leading underscore + capital,
