@@ -6,6 +6,7 @@
 
 #include "filtersynth/lmi/sdpa.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "solver_option.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -20,29 +21,34 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
     int verbosity = 0;
     bool no_scale = false;
     bool no_endgame = false;
+    std::string solver = synthesis::kDefaultSolver;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("sdp",
                                      "Solve an SDPA sparse file (min c'x s.t. sum x_i F_i - F_0 >= "
-                                     "0) with the Ipopt log-det barrier back-end");
+                                     "0) with the Ipopt log-det barrier back-end or CSDP");
   cmd->add_option("file", args->file, "SDPA sparse (.dat-s) file")->required();
   cmd->add_option("--json", args->json, "Write the full result as JSON to this file");
-  cmd->add_option("--rel-tol", args->rel_tol, "Relative suboptimality target")
-      ->check(CLI::PositiveNumber);
+  add_solver_option(cmd, &args->solver);
+  CLI::Option* rel_tol =
+      cmd->add_option("--rel-tol", args->rel_tol,
+                      "Relative suboptimality target (csdp: its objtol, default 1e-8)")
+          ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-scale", args->no_scale, "Disable automatic scaling");
   cmd->add_flag(
       "--no-endgame", args->no_endgame,
       "Barrier path only: no Nesterov-Todd primal-dual endgame (docs/solver.md), for cross-checks");
   cmd->add_option("-v,--verbosity", args->verbosity,
                   "0 quiet, 1 per centering step, 2 with Ipopt output");
-  cmd->callback([args, exit_code] {
+  cmd->callback([args, exit_code, rel_tol] {
     const synthesis::SdpProblem p = synthesis::read_sdpa_file(args->file);
-    synthesis::IpoptLogDetSolver::Options o;
-    o.rel_gap_tol = args->rel_tol;
-    o.verbosity = args->verbosity;
-    o.scale = !args->no_scale;
-    o.primal_dual_endgame = !args->no_endgame;
-    const synthesis::SdpResult r = synthesis::IpoptLogDetSolver(o).solve(p);
+    synthesis::SolverOptions so;
+    so.ipopt_logdet.rel_gap_tol = args->rel_tol;
+    so.ipopt_logdet.scale = !args->no_scale;
+    so.ipopt_logdet.primal_dual_endgame = !args->no_endgame;
+    if (rel_tol->count() > 0) so.csdp.objtol = args->rel_tol;
+    const synthesis::SdpResult r =
+        make_cli_solver(args->solver, so.ipopt_logdet.time_limit, args->verbosity, so)->solve(p);
     std::printf("status: %s\n", synthesis::to_string(r.status).c_str());
     std::printf("message: %s\n", r.message.c_str());
     if (r.is_success()) {

@@ -1,5 +1,6 @@
 #include "sweep_command.hpp"
 
+#include "solver_option.hpp"
 #include "sweep_mpi.hpp"
 #include "sweep_session.hpp"
 
@@ -54,6 +55,7 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
     double time_limit = 300;
     size_t max_points = 1000000;
     bool mpi = false;
+    std::string solver = synthesis::kDefaultSolver;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -74,7 +76,8 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       cmd->add_option("--lambdas", a->lambdas, "Number of lambda values (log-spaced)")
           ->check(CLI::PositiveNumber),
       cmd->add_option("--time-limit", a->time_limit, "Solver time limit per point, s")
-          ->check(CLI::PositiveNumber)};
+          ->check(CLI::PositiveNumber),
+      add_solver_option(cmd, &a->solver)};
   cmd->add_option(
       "--jobs", a->jobs,
       "Parallel solves (default: the number of cores; with --mpi: per worker rank, default 1)");
@@ -108,6 +111,8 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
     r.alphas = log_grid(a->alpha_min, a->alpha_max, a->alphas);
     r.lambdas = log_grid(a->lambda_min, a->lambda_max, a->lambdas);
     r.time_limit = a->time_limit;
+    // Passed through to every synth child; the default back-end adds nothing to the plan.
+    if (a->solver != synthesis::kDefaultSolver) r.synth_options = {"--solver", a->solver};
     r.plan_given = !a->problem.empty();
     r.resume = !a->resume.empty();
     r.dir = r.resume ? a->resume : a->out;

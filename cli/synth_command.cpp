@@ -4,6 +4,7 @@
 #include "exit_status.hpp"
 #include "filtersynth/io/regions_h2_json.hpp"
 #include "filtersynth/io/result_json.hpp"
+#include "solver_option.hpp"
 
 #include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/lmi/sdpa.hpp"
@@ -21,13 +22,6 @@ namespace {
 
 using nlohmann::json;
 using synthesis::Matrix;
-
-synthesis::IpoptLogDetSolver make_solver(int verbosity, double time_limit) {
-  synthesis::IpoptLogDetSolver::Options o;
-  o.verbosity = verbosity;
-  o.time_limit = time_limit;
-  return synthesis::IpoptLogDetSolver(o);
-}
 
 // The region and H2 certificate lines of synth and certify.
 void print_regions_h2(const synthesis::Certificates& c) {
@@ -54,6 +48,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     std::string problem, json, out, setting, result;
     double theta = -1, alpha = 0, lambda1 = 0, lambda2 = 0, time_limit = 600;
     int verbosity = 0;
+    std::string solver = synthesis::kDefaultSolver;
     std::vector<std::string> regions;  // --region, added to the problem file's
     double region_epsilon = 0, h2_bound = 0;
   };
@@ -72,6 +67,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
   synth->add_option("--lambda2", args->lambda2, "lambda2 (> 0)")->check(CLI::PositiveNumber);
   synth->add_option("--time-limit", args->time_limit, "Solver time limit, s")
       ->check(CLI::PositiveNumber);
+  add_solver_option(synth, &args->solver);
   synth->add_option("-v,--verbosity", args->verbosity, "Solver log level");
   synth->add_option("--region", args->regions,
                     "LMI region for the error poles, repeatable: half_plane:H (Re z < -H), "
@@ -106,8 +102,8 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
       o.h2.bound = args->h2_bound;
     }
     const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
-    synthesis::Design d =
-        synthesis::synthesize(sys, o, make_solver(args->verbosity, args->time_limit));
+    synthesis::Design d = synthesis::synthesize(
+        sys, o, *make_cli_solver(args->solver, args->time_limit, args->verbosity));
     json j = io::design_to_json(d, sys, o, pf.path, pf.sha256);
     io::add_problem_context(j, pf);
     if (d.P1.size() && pf.g && pf.region_lower.size()) {
@@ -140,6 +136,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     int max_evaluations = 60;
     double alpha_min = 1e-2, alpha_max = 1e2, lambda_min = 1e-4, lambda_max = 10, time_limit = 600;
     bool separate_lambdas = false, warm = false;
+    std::string solver = synthesis::kDefaultSolver;
   };
   auto sa = std::make_shared<SearchArgs>();
   CLI::App* search = app.add_subcommand(
@@ -167,6 +164,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
       "Start each solve from the last usable design's interior point (default: from scratch)");
   search->add_option("--time-limit", sa->time_limit, "Solver time limit per solve, s")
       ->check(CLI::PositiveNumber);
+  add_solver_option(search, &sa->solver);
   search->callback([sa, exit_code] {
     const synthesis::ProblemFile pf = synthesis::read_problem_file(sa->problem);
     synthesis::SearchOptions so;
@@ -176,8 +174,8 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     so.equal_lambdas = !sa->separate_lambdas;
     so.warm_start = sa->warm;
     const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
-    const synthesis::SearchResult r =
-        synthesis::search_design(sys, pf.options, so, make_solver(0, sa->time_limit));
+    const synthesis::SearchResult r = synthesis::search_design(
+        sys, pf.options, so, *make_cli_solver(sa->solver, sa->time_limit, 0));
     synthesis::DesignOptions o = pf.options;
     o.alpha = r.alpha, o.lambda1 = r.lambda1, o.lambda2 = r.lambda2;
     json j = r.found ? io::design_to_json(r.best, sys, o, pf.path, pf.sha256)

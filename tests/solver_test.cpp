@@ -1,6 +1,9 @@
-// Every problem of the shared set (support/sdp_examples.hpp) through the Ipopt log-det back-end.
-// Closed-form optima are checked here; reference-solver optima in reference_solvers_test.cpp.
-#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+// The shared conformance set: every problem of testing/sdp_examples.hpp, and the generic input
+// and re-solve checks, through every back-end of the registry (solver_names(); a new back-end
+// registered in solvers/registry gets the whole set). Closed-form optima are checked here;
+// reference-solver optima in reference_solvers_test.cpp. Back-end specific tests follow
+// (IpoptLogDet.*) or live in their own file (csdp_solver_test.cpp).
+#include "filtersynth/solvers/registry.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
 #include "filtersynth/testing/sdp_examples.hpp"
 
@@ -14,13 +17,23 @@ using filtersynth::testing::MaxEigenvalue;
 using filtersynth::testing::ScalarsNear;
 using ::testing::HasSubstr;
 
-class SharedExamples : public ::testing::TestWithParam<int> {};
+// "ipopt-logdet" -> "ipopt_logdet": test names allow letters, digits and '_' only.
+std::string test_name(std::string backend) {
+  for (char& ch : backend)
+    if (ch == '-') ch = '_';
+  return backend;
+}
 
-TEST_P(SharedExamples, IpoptLogDetSolvesOrClassifies) {
+class SharedExamples : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(SharedExamples, SolvesOrClassifies) {
+  const auto& [backend, index] = GetParam();
   auto examples = filtersynth::testing::all_examples();
-  const auto& ex = examples[GetParam()];
-  SCOPED_TRACE(ex.name + " (" + ex.source + ")");
-  const ProgramResult r = solve(*ex.program, IpoptLogDetSolver());
+  const auto& ex = examples[size_t(index)];
+  SCOPED_TRACE(backend + ": " + ex.name + " (" + ex.source + ")");
+  const auto t0 = std::chrono::steady_clock::now();
+  const ProgramResult r = solve(*ex.program, *make_solver(backend));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   switch (ex.expected) {
     case Expected::kOptimal:
     case Expected::kFeasible:
@@ -50,19 +63,30 @@ TEST_P(SharedExamples, IpoptLogDetSolvesOrClassifies) {
       EXPECT_EQ(r.sdp.status, SolutionStatus::kUnbounded) << r.sdp.message;
       break;
   }
+  // The reported time is the back-end's own wall time: positive, and within the call's.
   EXPECT_GT(r.sdp.seconds, 0.0);
+  EXPECT_LE(r.sdp.seconds, wall);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, SharedExamples,
-                         ::testing::Range(0, int(filtersynth::testing::all_examples().size())),
-                         [](const auto& param_info) {
-                           return filtersynth::testing::all_examples()[param_info.param].name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    EveryBackend, SharedExamples,
+    ::testing::Combine(::testing::ValuesIn(solver_names()),
+                       ::testing::Range(0, int(filtersynth::testing::all_examples().size()))),
+    [](const auto& info) {
+      return test_name(std::get<0>(info.param)) + "_" +
+             filtersynth::testing::all_examples()[size_t(std::get<1>(info.param))].name;
+    });
 
-TEST(IpoptLogDet, BadInputIsInvalidInputNotACrash) {
+class EveryBackend : public ::testing::TestWithParam<std::string> {};
+INSTANTIATE_TEST_SUITE_P(Registry, EveryBackend, ::testing::ValuesIn(solver_names()),
+                         [](const auto& info) { return test_name(info.param); });
+
+TEST_P(EveryBackend, BadInputIsInvalidInputNotACrash) {
+  const auto solver = make_solver(GetParam());
+  EXPECT_EQ(solver->name(), GetParam());
   SdpProblem p;
   p.c = Vector::Ones(1);
-  SdpResult r = IpoptLogDetSolver().solve(p);  // no blocks
+  SdpResult r = solver->solve(p);  // no blocks
   EXPECT_EQ(r.status, SolutionStatus::kInvalidInput);
   EXPECT_THAT(r.message, HasSubstr("at least one LMI block"));
   SdpBlock b;
@@ -71,13 +95,27 @@ TEST(IpoptLogDet, BadInputIsInvalidInputNotACrash) {
   b.data.resize(3, 2);
   b.data.insert(0, 1) = std::nan("");
   p.blocks.push_back(b);
-  r = IpoptLogDetSolver().solve(p);
+  r = solver->solve(p);
   EXPECT_EQ(r.status, SolutionStatus::kInvalidInput);
   EXPECT_THAT(r.message, HasSubstr("NaN"));
   p.blocks[0].data.resize(3, 3);  // wrong column count for 1 variable
-  r = IpoptLogDetSolver().solve(p);
+  r = solver->solve(p);
   EXPECT_EQ(r.status, SolutionStatus::kInvalidInput);
   EXPECT_THAT(r.message, HasSubstr("block 'b'"));
+}
+
+TEST(Registry, UnknownNameIsAnErrorNamingIt) {
+  EXPECT_EQ(solver_names().front(), kDefaultSolver);
+  try {
+    make_solver("sedumi");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'sedumi'"));
+    EXPECT_THAT(e.what(), HasSubstr("ipopt-logdet, csdp"));
+  }
+}
+
+TEST(IpoptLogDet, OptionsAreValidated) {
   IpoptLogDetSolver::Options o;
   o.mu = 0.5;
   std::string err;
@@ -148,13 +186,15 @@ struct ScaledEigenvalueProgram {
 };
 const double lmax = 1.0 + std::sqrt(2.0);
 
-TEST(IpoptLogDet, ParameterChangeResolvesWithoutRebuilding) {
+TEST_P(EveryBackend, ParameterChangeResolvesWithoutRebuilding) {
   ScaledEigenvalueProgram e;
   Program& p = e.p;
   Parameter& a = e.a;
-  EXPECT_TRUE(ScalarsNear(solve(p, IpoptLogDetSolver()).objective, lmax, 1e-8, 1e-8));
+  const auto solver = make_solver(GetParam());
+  // The shared set's tolerance: CSDP's default objtol (1e-8 of 1 + |pobj| + |dobj|) allows 6e-8.
+  EXPECT_TRUE(ScalarsNear(solve(p, *solver).objective, lmax, 1e-8, 1e-7));
   a.set(3.0);
-  EXPECT_TRUE(ScalarsNear(solve(p, IpoptLogDetSolver()).objective, 3.0 * lmax, 1e-8, 1e-8));
+  EXPECT_TRUE(ScalarsNear(solve(p, *solver).objective, 3.0 * lmax, 1e-8, 1e-7));
 }
 
 // Warm start: the interior point of the solve at a = 1 (where its central path began) is strictly

@@ -1,6 +1,7 @@
 #include "filtersynth/lmi/solver.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -85,6 +86,23 @@ std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorX
   return out;
 }
 
+MarginCheck check_margins(const std::vector<LmiMargin>& margins) {
+  MarginCheck out;
+  const LmiMargin* worst = nullptr;
+  for (const auto& mg : margins) {
+    out.violated = out.violated || (mg.max_eigenvalue > mg.rounding && !mg.strictly_satisfied());
+    out.near_zero = out.near_zero || !mg.strictly_satisfied();
+    if (!worst || mg.max_eigenvalue > worst->max_eigenvalue) worst = &mg;
+  }
+  if (worst) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "': lambda_max %.3e (rounding %.1e)", worst->max_eigenvalue,
+                  worst->rounding);
+    out.summary = "block '" + worst->name + buf;
+  }
+  return out;
+}
+
 Matrix ProgramResult::value(const Variable& v) const {
   if (!is_success()) {
     throw std::invalid_argument("variable '" + v.name() +
@@ -144,7 +162,7 @@ ProgramResult solve(const Program& program, const SdpSolver& solver, const Eigen
       if (b.name == mg.name) add_scaled_margin(b, out.sdp.x, &mg);
   if (out.sdp.is_success()) {
     for (const auto& mg : margins) {
-      if (!(mg.max_eigenvalue < 0.0) && !(mg.scaled_max_eigenvalue < -mg.scaled_rounding)) {
+      if (!mg.strictly_satisfied()) {
         out.sdp.status = SolutionStatus::kNumericalError;
         out.sdp.message = "independent check of LMI '" + mg.name + "' failed: lambda_max " +
                           std::to_string(mg.max_eigenvalue) + " >= 0 (block " +

@@ -21,6 +21,7 @@ struct Monitor {
   int iterations = 0;
   bool timed_out = false;
   std::vector<CsdpIterate> iterates;
+  std::vector<Eigen::VectorXd> y;  // the iterate's y, one per iteration
 };
 thread_local Monitor* active_monitor = nullptr;
 
@@ -252,6 +253,7 @@ CsdpRun run_csdp(const SdpProblem& p, const std::vector<int>& kept,
   run.iterations = monitor.iterations;
   run.timed_out = monitor.timed_out;
   run.iterates = std::move(monitor.iterates);
+  run.iterate_y = std::move(monitor.y);
   run.y = Eigen::Map<const Eigen::VectorXd>(q.y + 1, q.k);
   for (int j = 1; j <= q.C.nblocks; ++j) {
     run.X.push_back(to_dense(q.X.blocks[j]));
@@ -269,7 +271,7 @@ extern "C" int user_exit(int n, int k, struct blockmatrix C, double* a, double d
                          double constant_offset, struct constraintmatrix* constraints,
                          struct blockmatrix X, double* y, struct blockmatrix Z,
                          struct paramstruc params) {
-  static_cast<void>(n), static_cast<void>(k), static_cast<void>(C), static_cast<void>(a);
+  static_cast<void>(n), static_cast<void>(C), static_cast<void>(a);
   static_cast<void>(constant_offset), static_cast<void>(constraints), static_cast<void>(y),
       static_cast<void>(Z);
   static_cast<void>(params);
@@ -278,6 +280,7 @@ extern "C" int user_exit(int n, int k, struct blockmatrix C, double* a, double d
   if (!m || X.blocks != m->iterate_x) return 0;  // not ours, or the trial point of an affine step
   ++m->iterations;
   m->iterates.push_back({pobj, dobj});
+  m->y.emplace_back(Eigen::Map<const Eigen::VectorXd>(y + 1, k));
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - m->start).count();
   if (elapsed > m->time_limit) {

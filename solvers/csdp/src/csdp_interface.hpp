@@ -21,6 +21,7 @@ struct CsdpRun {
   int iterations = 0;                 ///< user_exit calls on the iterate (one per iteration).
   bool timed_out = false;             ///< user_exit stopped CSDP at the time limit.
   std::vector<CsdpIterate> iterates;
+  std::vector<Eigen::VectorXd> iterate_y;  ///< y of every iterate (kept variables), in order.
 };
 
 /// Solves p restricted to the variables `kept` (0-based, each with a non-zero coefficient in

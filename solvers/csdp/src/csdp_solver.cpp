@@ -166,10 +166,59 @@ Outcome classify_ray(const SdpProblem& p, const Eigen::VectorXd& d, const CsdpSo
       "CSDP reported primal infeasibility (return code 1), but its " + ray + " does not verify"};
 }
 
+// lambda_max and rounding level (64 eps ||F_j(x)||_F) of every block at x.
+std::vector<std::pair<double, double>> block_maxima(const SdpProblem& p, const Eigen::VectorXd& x) {
+  std::vector<std::pair<double, double>> out;
+  for (const auto& b : p.blocks) {
+    const Eigen::MatrixXd F = b.value(x);
+    const double lmax =
+        b.diagonal ? F.diagonal().maxCoeff()
+                   : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(F, Eigen::EigenvaluesOnly)
+                         .eigenvalues()
+                         .maxCoeff();
+    out.emplace_back(lmax, 64.0 * kEps * F.norm());
+  }
+  return out;
+}
+
+// Interior pull-back (header, "Interior pull-back"). CSDP's last point x lies on the boundary:
+// within rounding of it, or just outside by CSDP's dual residual. Every block is affine in x, so
+// on the segment to an earlier iterate x_k strictly inside, lambda_max F_j(x + t (x_k - x)) <=
+// (1 - t) lambda_max F_j(x) + t lambda_max F_j(x_k). The smallest t that puts every block below
+// -kPullBackRoom times its rounding level is taken, from the iterate where it costs the least
+// objective. Returns false (x unchanged) when no iterate is strictly inside.
+bool pull_into_interior(const SdpProblem& p, const std::vector<Eigen::VectorXd>& iterates,
+                        Eigen::VectorXd* x, CsdpSolverDetails* d) {
+  constexpr double kPullBackRoom = 4.0;
+  const auto at_x = block_maxima(p, *x);
+  double best_cost = std::numeric_limits<double>::infinity(), best_t = 0.0;
+  int best = -1;
+  for (int k = int(iterates.size()) - 1; k >= 0; --k) {
+    const auto at_k = block_maxima(p, iterates[size_t(k)]);
+    double t = 0.0;
+    bool inside = true;
+    for (size_t j = 0; j < at_x.size() && inside; ++j) {
+      const double room = kPullBackRoom * std::max(at_x[j].second, at_k[j].second);
+      const double e = at_x[j].first, lk = at_k[j].first;
+      inside = lk < -room;
+      if (inside && e > -room) t = std::max(t, (e + room) / (e - lk));
+    }
+    if (!inside) continue;
+    const double cost = t * p.c.dot(iterates[size_t(k)] - *x);
+    if (cost < best_cost) best_cost = cost, best_t = t, best = k;
+  }
+  if (best < 0) return false;
+  d->interior_point = iterates[size_t(best)];
+  *x += best_t * (d->interior_point - *x);
+  d->interior_step = best_t;
+  d->interior_iterate = best;
+  return true;
+}
+
 // The quantities of CsdpSolverDetails and SdpResult that are recomputed from p, x and CSDP's
-// X (in d) and Z.
-void evaluate(const SdpProblem& p, const Eigen::VectorXd& x, const std::vector<Eigen::MatrixXd>& Z,
-              CsdpSolverDetails* d, SdpResult* res) {
+// X (in d) and Z; the dual residual at CSDP's own point x_csdp (before the pull-back).
+void evaluate(const SdpProblem& p, const Eigen::VectorXd& x_csdp, const Eigen::VectorXd& x,
+              const std::vector<Eigen::MatrixXd>& Z, CsdpSolverDetails* d, SdpResult* res) {
   res->x = x;
   res->objective = p.c.dot(x) + p.c0;
   res->margins = compute_margins(p, x);
@@ -187,16 +236,72 @@ void evaluate(const SdpProblem& p, const Eigen::VectorXd& x, const std::vector<E
                     (1.0 + std::abs(res->objective) + std::abs(res->dual_bound));
   double dres = 0.0, f0 = 0.0;
   for (size_t j = 0; j < p.blocks.size(); ++j) {
-    dres += (p.blocks[j].value(x) + Z[j]).squaredNorm();
+    dres += (p.blocks[j].value(x_csdp) + Z[j]).squaredNorm();
     f0 += p.blocks[j].coefficient(m).squaredNorm();
   }
   d->relative_dual_infeasibility = std::sqrt(dres) / (1.0 + std::sqrt(f0));
 }
 
+// min s s.t. F_j(x) - s I <= 0: its optimum -s* is the largest margin any x achieves.
+SdpProblem phase1_problem(const SdpProblem& p) {
+  const int m = p.num_variables();
+  SdpProblem q;
+  q.c = Eigen::VectorXd::Zero(m + 1);
+  q.c[m] = 1.0;
+  for (const auto& b : p.blocks) {
+    SdpBlock nb;
+    nb.name = b.name;
+    nb.size = b.size;
+    nb.diagonal = b.diagonal;
+    std::vector<Eigen::Triplet<double>> t;
+    for (int col = 0; col <= m; ++col)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, col); it; ++it)
+        t.emplace_back(int(it.row()), col == m ? m + 1 : col, it.value());
+    for (int r = 0; r < b.size; ++r) t.emplace_back(int(SdpBlock::packed_index(r, r)), m, -1.0);
+    nb.data.resize(b.data.rows(), m + 2);
+    nb.data.setFromTriplets(t.begin(), t.end());
+    q.blocks.push_back(std::move(nb));
+  }
+  return q;
+}
+
+Outcome run_and_classify(const SdpProblem& p, const std::vector<int>& kept,
+                         const CsdpSolver::Options& o, Clock::time_point deadline,
+                         CsdpSolverDetails* d, SdpResult* res, bool allow_phase1);
+
+// A solution with no room left after the pull-back (every iterate on the boundary too): CSDP's
+// phase I either finds a strictly feasible point, which serves the pull-back, or certifies that
+// no x has a margin above kPhase1Zero (relative to the data): the problem has no strictly
+// feasible point, and strict LMIs are infeasible (as the barrier back-end reports it).
+Outcome phase1(const SdpProblem& p, const std::vector<int>& kept, const CsdpSolver::Options& o,
+               Clock::time_point deadline, Eigen::VectorXd* x, CsdpSolverDetails* d,
+               SdpResult* res) {
+  constexpr double kPhase1Zero = 1e-8;
+  const int m = p.num_variables();
+  std::vector<int> kept1 = kept;
+  kept1.push_back(m);
+  SdpResult r1;
+  CsdpSolverDetails d1;
+  const Outcome o1 = run_and_classify(phase1_problem(p), kept1, o, deadline, &d1, &r1, false);
+  res->iterations += r1.iterations;
+  if (r1.x.size() != m + 1) return {};
+  if (pull_into_interior(p, {Eigen::VectorXd(r1.x.head(m))}, x, d)) return {};
+  double scale = 1.0;
+  for (const auto& b : p.blocks) scale = std::max(scale, b.coefficient(m).norm());
+  const bool certified =
+      o1.status == SolutionStatus::kSolved || o1.status == SolutionStatus::kSolvedInaccurate;
+  if (!certified || r1.dual_bound < -kPhase1Zero * scale) return {};
+  return {SolutionStatus::kInfeasible,
+          fmt("infeasible: no strictly feasible point (CSDP's phase I bounds the largest margin "
+              "of any x by %.3e, below %.1e)",
+              -r1.dual_bound, kPhase1Zero * scale)};
+}
+
 // One CSDP run on the kept variables, classified by its return code (see the header).
-Outcome solve_with_csdp(const SdpProblem& p, const std::vector<int>& kept,
-                        const CsdpSolver::Options& o, double time_limit, CsdpSolverDetails* d,
-                        SdpResult* res) {
+Outcome run_and_classify(const SdpProblem& p, const std::vector<int>& kept,
+                         const CsdpSolver::Options& o, Clock::time_point deadline,
+                         CsdpSolverDetails* d, SdpResult* res, bool allow_phase1) {
+  const double time_limit = std::chrono::duration<double>(deadline - Clock::now()).count();
   internal::CsdpRun run = internal::run_csdp(p, kept, o, time_limit);
   const int code = run.return_code;
   d->return_code = code;
@@ -205,11 +310,21 @@ Outcome solve_with_csdp(const SdpProblem& p, const std::vector<int>& kept,
   d->X = std::move(run.X);
   d->iterates = std::move(run.iterates);
   res->iterations += run.iterations;
-  const Eigen::VectorXd x = expand(run.y, kept, p.num_variables());
+  const Eigen::VectorXd x_csdp = expand(run.y, kept, p.num_variables());
   if (code == 2) return classify_farkas(p, o, d);
-  if (code == 1) return classify_ray(p, x, o);
-  evaluate(p, x, run.Z, d, res);
-  if (code == 0 || code == 3) return classify_solution(code, check_margins(res->margins), *d, o);
+  if (code == 1) return classify_ray(p, x_csdp, o);
+  Eigen::VectorXd x = x_csdp;
+  const bool solution = code == 0 || code == 3;
+  if (solution && check_margins(compute_margins(p, x)).near_zero) {
+    std::vector<Eigen::VectorXd> iterates;
+    for (const auto& y : run.iterate_y) iterates.push_back(expand(y, kept, p.num_variables()));
+    if (!pull_into_interior(p, iterates, &x, d) && allow_phase1) {
+      const Outcome none = phase1(p, kept, o, deadline, &x, d, res);
+      if (none.status == SolutionStatus::kInfeasible) return none;
+    }
+  }
+  evaluate(p, x_csdp, x, run.Z, d, res);
+  if (solution) return classify_solution(code, check_margins(res->margins), *d, o);
   if (code == 4)
     return {
         SolutionStatus::kIterationLimit,
@@ -314,7 +429,9 @@ SdpResult CsdpSolver::solve(const SdpProblem& p) const {
   }
   auto solve_kept = [&](const SdpProblem& q, CsdpSolverDetails* d) {
     if (kept.empty()) return constant_problem(q, &res);
-    return solve_with_csdp(q, kept, options_, options_.time_limit - seconds_since(start), d, &res);
+    const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(options_.time_limit));
+    return run_and_classify(q, kept, options_, deadline, d, &res, true);
   };
   Outcome out = free_cost >= 0
                     ? Outcome{SolutionStatus::kUnbounded,

@@ -119,6 +119,21 @@ class SdpSolver {
 /// Margins of every block at x, from the dense F_j(x) and a symmetric eigensolver.
 std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorXd& x);
 
+/// The verdict every back-end draws from compute_margins() at the point it returns.
+struct MarginCheck {
+  /// Some block has lambda_max above its rounding level and fails the scaled test too: the point
+  /// is not feasible (numerical error, never success).
+  bool violated = false;
+  /// Some block is not strictly_satisfied(): its margin is within rounding of 0 (at best
+  /// solved-inaccurate).
+  bool near_zero = false;
+  /// "block 'name': lambda_max 1.2e-03 (rounding 3.1e-14)" for the block with the largest
+  /// lambda_max; empty when there are no margins.
+  std::string summary;
+};
+/// Classifies margins as above.
+MarginCheck check_margins(const std::vector<LmiMargin>& margins);
+
 /// A solved Program: the SdpResult with variable values and margins recomputed from the
 /// program's own expressions (independent of canonicalisation).
 struct ProgramResult {

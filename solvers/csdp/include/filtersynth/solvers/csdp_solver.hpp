@@ -22,21 +22,34 @@
 // Status (docs/solver.md, "CSDP back-end"). Every status is decided from quantities
 // recomputed here from filtersynth's own data, not from CSDP's arithmetic:
 //   code 0        -> kSolved when compute_margins() finds every block strictly negative
-//                    definite and the recomputed primal residual and gap are within 10x
-//                    CSDP's tolerances; kSolvedInaccurate when a margin is within rounding of
-//                    0 or the recomputed residuals are looser; kNumericalError when a margin
-//                    is positive beyond rounding.
-//   code 3        -> kSolvedInaccurate if the margins verify, otherwise kNumericalError.
+//                    definite (after the pull-back below) and the recomputed primal residual
+//                    and gap are within 10x CSDP's tolerances; kSolvedInaccurate when a margin
+//                    is within rounding of 0 or the recomputed residuals are looser;
+//                    kNumericalError when a margin is positive beyond rounding; kInfeasible
+//                    when phase I (below) shows there is no strictly feasible point.
+//   code 3        -> the same, but never better than kSolvedInaccurate.
 //   code 2        -> kInfeasible when CSDP's Farkas matrix X, projected onto the PSD cone,
 //                    gives tr(F_0 X) > 0 with tr(F_i X) small enough to exclude every
 //                    x with ||x||_2 < dinftol (the radius is in the message and the details);
 //                    otherwise kNumericalError.
 //   code 1        -> kUnbounded when the ray d = y recomputed has c'd < 0 and
-//                    lambda_max(sum d_i F_i) <= max(rounding, |c'd| / pinftol); otherwise
-//                    kNumericalError.
+//                    lambda_max(sum d_i F_i) <= max(rounding, 10 |c'd| / pinftol) and a second
+//                    CSDP solve of the same LMIs with cost 0 returns a feasible point (then
+//                    x); kInfeasible if that solve proves infeasibility; else kNumericalError.
 //   code 4        -> kIterationLimit; code 10 after our time limit -> kIterationLimit.
 //   codes 5 to 10 -> kNumericalError (x and margins are still filled, so
 //                    ProgramResult::is_feasible_point() can use a feasible last point).
+//
+// Interior pull-back. CSDP's last point lies on the boundary of the LMIs: within rounding of
+// it, or (objective perturbation, perturbobj) just outside it by CSDP's dual residual, so the
+// independent check cannot call it strictly feasible. Every block is affine in x, hence
+// lambda_max F_j(x + t (x_k - x)) <= (1 - t) lambda_max F_j(x) + t lambda_max F_j(x_k): from
+// an earlier CSDP iterate x_k strictly inside, the smallest t that puts every block below 4x its
+// rounding level moves x inside at an objective cost t c'(x_k - x) (typically 1e-10..1e-7
+// relative; interior_step and interior_iterate in the details). If no iterate is inside, phase I
+// (min s s.t. F_j(x) - s I <= 0, solved by CSDP) provides the interior point, or certifies that
+// no x has a margin above 1e-8 (relative to ||F_0||): kInfeasible, as the barrier back-end
+// reports LMIs without a strictly feasible point.
 //
 // dual_bound is tr(F_0 X) + c0 with X the returned primal matrix projected onto the PSD cone.
 // It bounds the optimum only up to the primal residual r_i = c_i + tr(F_i X): for every
@@ -87,6 +100,14 @@ struct CsdpSolverDetails final : SolverDetails {
   /// CSDP's X, one dense matrix per block (diagonal blocks as diagonal matrices): the dual
   /// matrix of the solution, or the Farkas certificate for code 2.
   std::vector<Eigen::MatrixXd> X;
+  /// Interior pull-back: x = x_csdp + interior_step (x_k - x_csdp) with x_k CSDP's iterate number
+  /// interior_iterate (0-based); 0 and -1 when CSDP's point was kept as returned.
+  double interior_step = 0.0;
+  int interior_iterate = -1;
+  /// That iterate x_k (or the phase-I point), strictly inside every LMI; empty if none was used.
+  Eigen::VectorXd interior_point;
+  /// interior_point: a strictly feasible point for warm starts (SdpResult::warm_start_point()).
+  Eigen::VectorXd warm_start_point() const override { return interior_point; }
   /// Variables left out of CSDP because no block depends on them (0-based).
   std::vector<int> dropped_variables;
   /// One entry per CSDP iteration.
@@ -96,24 +117,28 @@ struct CsdpSolverDetails final : SolverDetails {
 /// SDP back-end on top of CSDP's C library.
 class CsdpSolver final : public SdpSolver {
  public:
-  /// CSDP's parameters (csdpuser.pdf, "Parameters"; defaults as CSDP's own), plus a time limit
-  /// and the print level. CSDP stops when tr(XZ) / (1 + |a'y| + |tr(CX)|) < objtol,
+  /// CSDP's parameters (csdpuser.pdf, "Parameters"; defaults as CSDP's own but perturbobj), plus a
+  /// time limit and the print level. CSDP stops when tr(XZ) / (1 + |a'y| + |tr(CX)|) < objtol,
   /// ||A(X) - a|| / (1 + ||a||) < axtol and ||A'(y) - C - Z||_F / (1 + ||C||_F) < atytol.
   struct Options {
-    double axtol = 1e-8;         ///< Relative primal feasibility tolerance (> 0).
-    double atytol = 1e-8;        ///< Relative dual feasibility tolerance (> 0).
-    double objtol = 1e-8;        ///< Relative duality gap tolerance (> 0).
-    double pinftol = 1e8;        ///< Primal infeasibility test threshold (> 1).
-    double dinftol = 1e8;        ///< Dual infeasibility test threshold (> 1).
-    int max_iterations = 100;    ///< CSDP's maxiter (>= 1).
-    double minstepfrac = 0.90;   ///< Smallest fraction of the step to the boundary, (0, 1).
-    double maxstepfrac = 0.97;   ///< Largest fraction, [minstepfrac, 1).
-    double minstepp = 1e-8;      ///< Primal step below which CSDP gives up (> 0).
-    double minstepd = 1e-8;      ///< Dual step below which CSDP gives up (> 0).
-    bool usexzgap = true;        ///< Gap measured as tr(XZ) (true) or dobj - pobj.
-    bool tweakgap = false;       ///< Try to fix a negative gap (only with usexzgap false).
-    bool affine = false;         ///< Primal-dual affine steps only (no centring).
-    double perturbobj = 1.0;     ///< Objective perturbation factor (0 off, >= 0).
+    double axtol = 1e-8;        ///< Relative primal feasibility tolerance (> 0).
+    double atytol = 1e-8;       ///< Relative dual feasibility tolerance (> 0).
+    double objtol = 1e-8;       ///< Relative duality gap tolerance (> 0).
+    double pinftol = 1e8;       ///< Primal infeasibility test threshold (> 1).
+    double dinftol = 1e8;       ///< Dual infeasibility test threshold (> 1).
+    int max_iterations = 100;   ///< CSDP's maxiter (>= 1).
+    double minstepfrac = 0.90;  ///< Smallest fraction of the step to the boundary, (0, 1).
+    double maxstepfrac = 0.97;  ///< Largest fraction, [minstepfrac, 1).
+    double minstepp = 1e-8;     ///< Primal step below which CSDP gives up (> 0).
+    double minstepd = 1e-8;     ///< Dual step below which CSDP gives up (> 0).
+    bool usexzgap = true;       ///< Gap measured as tr(XZ) (true) or dobj - pobj.
+    bool tweakgap = false;      ///< Try to fix a negative gap (only with usexzgap false).
+    bool affine = false;        ///< Primal-dual affine steps only (no centring).
+    /// Objective perturbation factor (>= 0; 0 off). CSDP's default is 1; 0 here: the
+    /// perturbation leaves CSDP's point outside the LMIs by its dual residual (on the shared
+    /// set 6 of the 9 feasible problems failed the independent check before the pull-back with 1,
+    /// none with 0), and the pull-back then costs up to 2e-7 of the objective instead of 1e-9.
+    double perturbobj = 0.0;
     bool fastmode = false;       ///< Skip accuracy-improving work.
     double time_limit = 3600.0;  ///< Seconds for the whole solve (> 0), checked per iteration.
     int print_level = 0;         ///< CSDP's printlevel: 0 silent; >= 1 CSDP writes to stdout.
@@ -126,10 +151,10 @@ class CsdpSolver final : public SdpSolver {
   explicit CsdpSolver(Options options) : options_(std::move(options)) {}
 
   std::string name() const override { return "csdp"; }
-  /// Solves p with CSDP and classifies the result as in the file comment. Fills every
-  /// SdpResult field except interior (CSDP computes no central point: empty) and history
-  /// (no barrier centerings: empty; CSDP's iterations are in CsdpSolverDetails::iterates).
-  /// Never throws for numerical trouble; invalid p or options give kInvalidInput.
+  /// Solves p with CSDP and classifies the result as in the file comment; fills every
+  /// SdpResult field (iterations: CSDP iterations of every CSDP run of the solve) and a
+  /// CsdpSolverDetails. Never throws for numerical trouble; invalid p or options give
+  /// kInvalidInput. solve_from() ignores its hint (CSDP starts from its own initsoln()).
   SdpResult solve(const SdpProblem& p) const override;
   /// The options in use.
   const Options& options() const { return options_; }
