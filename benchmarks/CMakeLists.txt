@@ -1,7 +1,7 @@
 # Benchmarks: filtersynth against the reference SDP solvers, measured in the same run.
 # The reference-solver runners and the random SDPs are the test suite's (tests/support).
 add_executable(sdp_benchmark sdp_benchmark.cpp)
-target_link_libraries(sdp_benchmark PRIVATE filtersynth::testing_support filtersynth::ipopt_logdet filtersynth::io)
+target_link_libraries(sdp_benchmark PRIVATE filtersynth::testing_support filtersynth::ipopt_logdet filtersynth::csdp filtersynth::io)
 
 # The generated INS filter against the runtime ADFT filter and the UKF (Google Benchmark).
 find_package(benchmark REQUIRED)

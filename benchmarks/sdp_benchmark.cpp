@@ -13,6 +13,7 @@
 //                      [--time-limit SECONDS] [--out DIR] [FILE.dat-s ...]
 
 #include "filtersynth/lmi/sdpa.hpp"
+#include "filtersynth/solvers/csdp_solver.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/testing/reference_solvers.hpp"
 #include "filtersynth/testing/sdp_examples.hpp"
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
     synthesis::IpoptLogDetSolver::Options ob = o;
     ob.primal_dual_endgame = false;
     const synthesis::SdpResult rb = synthesis::IpoptLogDetSolver(ob).solve(p);
+    const synthesis::SdpResult rc = synthesis::CsdpSolver().solve(p);  // CSDP as a library
     const testing::ReferenceAnswer refs[3] = {testing::run_csdp(f), testing::run_sdpa(f),
                                               testing::run_dsdp(f)};
     double fastest = std::numeric_limits<double>::infinity(), dobj = 0.0;
@@ -123,8 +125,11 @@ int main(int argc, char** argv) {
                 p.num_variables(), rows, r.seconds, rb.seconds, cell(refs[0]).c_str(),
                 cell(refs[1]).c_str(), cell(refs[2]).c_str(), ratio,
                 synthesis::to_string(r.status).c_str(), dobj);
-    std::printf("%-22s %6s %6s   (barrier alone: %s, %d iterations; with endgame: %d iterations)\n",
-                "", "", "", synthesis::to_string(rb.status).c_str(), rb.iterations, r.iterations);
+    std::printf(
+        "%-22s %6s %6s   (barrier alone: %s, %d iterations; with endgame: %d iterations;"
+        " --solver csdp: %s in %.3f s, objective %.10e)\n",
+        "", "", "", synthesis::to_string(rb.status).c_str(), rb.iterations, r.iterations,
+        synthesis::to_string(rc.status).c_str(), rc.seconds, rc.objective);
   }
   auto median_of = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
