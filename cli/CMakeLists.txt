@@ -1,5 +1,6 @@
 # The `filtersynth` command-line tool.
 add_library(filtersynth_cli_lib STATIC atomic_file.cpp exit_status.cpp sdp_command.cpp synth_command.cpp sweep_command.cpp gnuplot.cpp codegen_command.cpp)
+target_sources(filtersynth_cli_lib PRIVATE option_checks.cpp)
 target_sources(filtersynth_cli_lib PRIVATE solver_option.cpp)
 target_sources(filtersynth_cli_lib PRIVATE sweep_plan.cpp sweep_journal.cpp sweep_point_runner.cpp sweep_output.cpp
   sweep_family.cpp sweep_session.cpp $<IF:$<BOOL:${MPI_C_FOUND}>,sweep_mpi.cpp,sweep_mpi_none.cpp>)

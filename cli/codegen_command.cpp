@@ -2,6 +2,7 @@
 
 #include "atomic_file.hpp"
 #include "filtersynth/io/result_json.hpp"
+#include "option_checks.hpp"
 #include "synth_command.hpp"
 
 #include <cstdio>
@@ -82,6 +83,9 @@ filters::CodegenInput codegen_input_from_result(const json& j, const std::string
         "'): codegen needs a solved result with a certified gain (\"usable\": true)");
   io::FilterData fd;
   try {
+    // The whole result must be consistent (every matrix of its dimensions' size), not only the
+    // parts the generator uses: an inconsistent file is a corrupted one.
+    (void)io::certify_input_from_result(j);
     fd = io::filter_data_from_result(j);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": " + e.what());
@@ -114,33 +118,42 @@ void add_codegen_command(CLI::App& app, int* exit_code) {
   struct Args {
     std::string result, class_name, name_space, out;
     double dt = 0.01;
+    synthesis::InputLimits limits;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cg = app.add_subcommand(
       "codegen", "Emit a synthesised filter as a self-contained C++17 header DIR/NAME.hpp");
   cg->add_option("result", a->result, "Result JSON written by synth or search")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(input_file());
   cg->add_option("--class", a->class_name, "Class name (a C++ identifier)")->required();
   cg->add_option("--namespace", a->name_space, "Namespace, e.g. nav or nav::ins (default: global)");
   cg->add_option("--out", a->out, "Output directory (created if missing)")->required();
   cg->add_option("--dt", a->dt,
                  "Nominal step, s, whose Phi and Gamma become constants (default 0.01: 100 Hz)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
+  add_limit_option(cg, &a->limits);
   cg->callback([a, exit_code] {
+    name_input(a->result);
     const filters::CodegenInput in =
-        codegen_input_from_result(io::read_json_file(a->result), a->result);
+        codegen_input_from_result(io::read_json_file(a->result, a->limits), a->result);
     filters::CodegenOptions o;
     o.class_name = a->class_name, o.name_space = a->name_space, o.nominal_dt = a->dt,
     o.generator_version = FILTERSYNTH_VERSION;
     const std::string text =
         filters::generate_filter_header(in, o);  // validates before anything is written
+    namespace fs = std::filesystem;
+    const std::string path = (fs::path(a->out) / (a->class_name + ".hpp")).string();
     std::error_code ec;
-    std::filesystem::create_directories(a->out, ec);
+    if (fs::exists(fs::symlink_status(a->out, ec))) {  // refuse before creating anything
+      if (!fs::is_directory(a->out, ec))
+        throw std::invalid_argument(a->out + ": an output directory expected, a file found");
+      check_output_path(path, {a->result});
+    }
+    fs::create_directories(a->out, ec);
     if (ec)
       throw std::invalid_argument(a->out + ": cannot create the output directory: " + ec.message());
-    const std::string path = (std::filesystem::path(a->out) / (a->class_name + ".hpp")).string();
-    write_file_atomically(path, text);
+    write_file_atomically(path, text, {a->result});
     std::printf("wrote %s (%zu states, %zu outputs)\n", path.c_str(), size_t(in.Lbar.rows()),
                 size_t(in.Lbar.cols()));
     *exit_code = 0;

@@ -1,6 +1,9 @@
-// The filtersynth command line. Every error ends with one line on stderr and a non-zero status.
+// The filtersynth command line. Every error ends with one line on stderr naming the input and a
+// non-zero status (2 for bad input); exceptions of the libraries underneath (out of memory,
+// YAML, JSON, conversions) are caught here and reported the same way.
 
 #include "codegen_command.hpp"
+#include "option_checks.hpp"
 #include "sdp_command.hpp"
 #include "sweep_command.hpp"
 #include "synth_command.hpp"
@@ -9,6 +12,16 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
+
+namespace {
+
+int report(const std::string& what) {
+  std::fprintf(stderr, "%s\n", filtersynth::cli::error_line(what).c_str());
+  return 2;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"filtersynth: robust estimator synthesis by convex optimisation"};
@@ -21,10 +34,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    return report(e.what());
+  } catch (const std::bad_alloc&) {
+    return report("out of memory (an input asks for more than this machine has; see --limit)");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "filtersynth: error: %s\n", e.what());
-    return 2;
+    return report(e.what());
   }
   return exit_code;
 }

@@ -3,6 +3,7 @@
 #include "atomic_file.hpp"
 #include "exit_status.hpp"
 #include "filtersynth/io/result_json.hpp"
+#include "option_checks.hpp"
 
 #include "filtersynth/lmi/sdpa.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
@@ -11,13 +12,14 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 namespace filtersynth::cli {
 
 void add_sdp_command(CLI::App& app, int* exit_code) {
   struct Args {
     std::string file, json;
-    double rel_tol = 1e-9;
+    double rel_tol = 1e-9, time_limit = 600;
     int verbosity = 0;
     bool no_scale = false;
     bool no_endgame = false;
@@ -27,8 +29,9 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand("sdp",
                                      "Solve an SDPA sparse file (min c'x s.t. sum x_i F_i - F_0 >= "
                                      "0) with the Ipopt log-det barrier back-end or CSDP");
-  cmd->add_option("file", args->file, "SDPA sparse (.dat-s) file")->required();
-  cmd->add_option("--json", args->json, "Write the full result as JSON to this file");
+  cmd->add_option("file", args->file, "SDPA sparse (.dat-s) file")->required()->check(input_file());
+  CLI::Option* json_option =
+      cmd->add_option("--json", args->json, "Write the full result as JSON to this file");
   add_solver_option(cmd, &args->solver);
   CLI::Option* rel_tol =
       cmd->add_option("--rel-tol", args->rel_tol,
@@ -40,6 +43,7 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
       "Barrier path only: no Nesterov-Todd primal-dual endgame (docs/solver.md), for cross-checks");
   cmd->add_option("-v,--verbosity", args->verbosity,
                   "0 quiet, 1 per centering step, 2 with Ipopt output");
+    synthesis::InputLimits limits;
   cmd->callback([args, exit_code, rel_tol] {
     const synthesis::SdpProblem p = synthesis::read_sdpa_file(args->file);
     synthesis::SolverOptions so;
@@ -48,7 +52,9 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
     so.ipopt_logdet.primal_dual_endgame = !args->no_endgame;
     if (rel_tol->count() > 0) so.csdp.objtol = args->rel_tol;
     const synthesis::SdpResult r =
-        make_cli_solver(args->solver, so.ipopt_logdet.time_limit, args->verbosity, so)->solve(p);
+        make_cli_solver(args->solver, args->time_limit, args->verbosity, so)->solve(p);
+    if (r.status == synthesis::SolutionStatus::kInvalidInput)
+      throw std::invalid_argument(args->file + ": the solver refused the problem: " + r.message);
     std::printf("status: %s\n", synthesis::to_string(r.status).c_str());
     std::printf("message: %s\n", r.message.c_str());
     if (r.is_success()) {
@@ -69,7 +75,8 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
                   where.c_str());
     }
     std::printf("iterations: %d  seconds: %.3f\n", r.iterations, r.seconds);
-    if (!args->json.empty()) write_file_atomically(args->json, io::to_json(r).dump(2) + "\n");
+    if (!args->json.empty())
+      write_file_atomically(args->json, result_json(r).dump(2) + "\n", {args->file});
     *exit_code = exit_status(r.status);
   });
 }

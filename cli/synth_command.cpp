@@ -4,6 +4,7 @@
 #include "exit_status.hpp"
 #include "filtersynth/io/regions_h2_json.hpp"
 #include "filtersynth/io/result_json.hpp"
+#include "option_checks.hpp"
 #include "solver_option.hpp"
 
 #include "filtersynth/io/problem_file.hpp"
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 namespace filtersynth::cli {
@@ -49,26 +51,26 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     double theta = -1, alpha = 0, lambda1 = 0, lambda2 = 0, time_limit = 600;
     int verbosity = 0;
     std::string solver = synthesis::kDefaultSolver;
+    synthesis::InputLimits limits;
     std::vector<std::string> regions;  // --region, added to the problem file's
     double region_epsilon = 0, h2_bound = 0;
   };
   auto args = std::make_shared<Args>();
   CLI::App* synth = app.add_subcommand(
       "synth", "Theorem 1: synthesise the ADFT filter gain for a YAML problem file");
-  synth->add_option("problem", args->problem, "YAML problem file")
-      ->required()
-      ->check(CLI::ExistingFile);
+  synth->add_option("problem", args->problem, "YAML problem file")->required()->check(input_file());
   synth->add_option("--json", args->json, "Result JSON (written atomically)")->required();
-  synth->add_option("--setting", args->setting, "Supply rate preset: hinf, passive or dissipative");
-  synth->add_option("--theta", args->theta, "Parameter of the dissipative family, in [0, 1]");
-  synth->add_option("--alpha", args->alpha, "Tuning scalar alpha (> 0)")
-      ->check(CLI::PositiveNumber);
-  synth->add_option("--lambda1", args->lambda1, "lambda1 (> 0)")->check(CLI::PositiveNumber);
-  synth->add_option("--lambda2", args->lambda2, "lambda2 (> 0)")->check(CLI::PositiveNumber);
-  synth->add_option("--time-limit", args->time_limit, "Solver time limit, s")
-      ->check(CLI::PositiveNumber);
+  synth->add_option("--setting", args->setting, "Supply rate preset: hinf, passive or dissipative")
+      ->check(one_of({"hinf", "passive", "dissipative"}));
+  synth->add_option("--theta", args->theta, "Parameter of the dissipative family, in [0, 1]")
+      ->check(number_in(0.0, 1.0));
+  synth->add_option("--alpha", args->alpha, "Tuning scalar alpha (> 0)")->check(positive());
+  synth->add_option("--lambda1", args->lambda1, "lambda1 (> 0)")->check(positive());
+  synth->add_option("--lambda2", args->lambda2, "lambda2 (> 0)")->check(positive());
+  synth->add_option("--time-limit", args->time_limit, "Solver time limit, s")->check(positive());
   add_solver_option(synth, &args->solver);
-  synth->add_option("-v,--verbosity", args->verbosity, "Solver log level");
+  synth->add_option("-v,--verbosity", args->verbosity, "Solver log level")
+      ->check(integer_in(0, 12));
   synth->add_option("--region", args->regions,
                     "LMI region for the error poles, repeatable: half_plane:H (Re z < -H), "
                     "disk:C,R, sector:THETA_DEG, strip:H1,H2 (-H2 < Re z < -H1); added to the "
@@ -76,13 +78,21 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
   synth
       ->add_option("--region-epsilon", args->region_epsilon,
                    "Dilation scalar of the region LMIs (default: alpha)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   synth
       ->add_option("--h2-bound", args->h2_bound,
                    "Impose ||T_h||_2^2 < BOUND on the problem file's H2 channel")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
+  add_limit_option(synth, &args->limits);
   synth->callback([args, exit_code] {
-    synthesis::ProblemFile pf = synthesis::read_problem_file(args->problem);
+    name_input(args->problem);
+    check_output_path(args->json, {args->problem});  // before the solve, not after it
+    if ((args->setting == "hinf" && args->theta >= 0 && args->theta != 1.0) ||
+        (args->setting == "passive" && args->theta >= 0 && args->theta != 0.0))
+      throw std::invalid_argument("--theta " + std::to_string(args->theta) +
+                                  ": only --setting dissipative takes a theta (" + args->setting +
+                                  " has theta " + (args->setting == "hinf" ? "1" : "0") + ")");
+    synthesis::ProblemFile pf = synthesis::read_problem_file(args->problem, args->limits);
     auto& o = pf.options;
     if (!args->setting.empty() || args->theta >= 0) {
       const auto sys0 = synthesis::augment(pf.plant);
@@ -114,7 +124,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
       j["certificates"]["lipschitz"] = {
           {"g_ratio", rg}, {"h_ratio", rh}, {"samples", 20000}, {"passed", rg <= 1.0 && rh <= 1.0}};
     }
-    write_file_atomically(args->json, j.dump(2) + "\n");
+    write_file_atomically(args->json, j.dump(2) + "\n", {args->problem});
     std::printf(
         "status: %s%s\n", j["status"].get<std::string>().c_str(),
         d.feasible && !d.is_success() ? " (strictly feasible point, optimality uncertified)" : "");
@@ -137,36 +147,45 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
     double alpha_min = 1e-2, alpha_max = 1e2, lambda_min = 1e-4, lambda_max = 10, time_limit = 600;
     bool separate_lambdas = false, warm = false;
     std::string solver = synthesis::kDefaultSolver;
+    synthesis::InputLimits limits;
   };
   auto sa = std::make_shared<SearchArgs>();
   CLI::App* search = app.add_subcommand(
       "search", "NLopt search over alpha and lambda minimising the problem's objective");
-  search->add_option("problem", sa->problem, "YAML problem file")
-      ->required()
-      ->check(CLI::ExistingFile);
+  search->add_option("problem", sa->problem, "YAML problem file")->required()->check(input_file());
   search
       ->add_option("--json", sa->json,
                    "Result JSON: the best design (as synth writes it) plus the evaluation log")
       ->required();
-  search->add_option(
-      "--algorithm", sa->algorithm,
-      "neldermead (default), sbplx, bobyqa, cobyla; direct or crs for a global search");
+  search
+      ->add_option("--algorithm", sa->algorithm,
+                   "neldermead (default), sbplx, bobyqa, cobyla; direct or crs for a global search")
+      ->check(one_of({"neldermead", "sbplx", "bobyqa", "cobyla", "direct", "crs"}));
   search->add_option("--max-evaluations", sa->max_evaluations, "Solves at most")
-      ->check(CLI::PositiveNumber);
-  search->add_option("--alpha-min", sa->alpha_min)->check(CLI::PositiveNumber);
-  search->add_option("--alpha-max", sa->alpha_max)->check(CLI::PositiveNumber);
-  search->add_option("--lambda-min", sa->lambda_min)->check(CLI::PositiveNumber);
-  search->add_option("--lambda-max", sa->lambda_max)->check(CLI::PositiveNumber);
+      ->check(integer_in(1, 1000000));
+  search->add_option("--alpha-min", sa->alpha_min)->check(positive());
+  search->add_option("--alpha-max", sa->alpha_max)->check(positive());
+  search->add_option("--lambda-min", sa->lambda_min)->check(positive());
+  search->add_option("--lambda-max", sa->lambda_max)->check(positive());
+  add_limit_option(search, &sa->limits);
   search->add_flag("--separate-lambdas", sa->separate_lambdas,
                    "Search lambda1 and lambda2 separately (default: equal)");
   search->add_flag(
       "--warm", sa->warm,
       "Start each solve from the last usable design's interior point (default: from scratch)");
   search->add_option("--time-limit", sa->time_limit, "Solver time limit per solve, s")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   add_solver_option(search, &sa->solver);
   search->callback([sa, exit_code] {
-    const synthesis::ProblemFile pf = synthesis::read_problem_file(sa->problem);
+    name_input(sa->problem);
+    if (sa->alpha_min > sa->alpha_max || sa->lambda_min > sa->lambda_max)
+      throw std::invalid_argument(
+          "--alpha-min <= --alpha-max and --lambda-min <= --lambda-max expected, alpha in [" +
+          std::to_string(sa->alpha_min) + ", " + std::to_string(sa->alpha_max) +
+          "] and lambda in [" + std::to_string(sa->lambda_min) + ", " +
+          std::to_string(sa->lambda_max) + "] found");
+    check_output_path(sa->json, {sa->problem});
+    const synthesis::ProblemFile pf = synthesis::read_problem_file(sa->problem, sa->limits);
     synthesis::SearchOptions so;
     so.algorithm = sa->algorithm, so.max_evaluations = sa->max_evaluations;
     so.alpha_min = sa->alpha_min, so.alpha_max = sa->alpha_max, so.lambda_min = sa->lambda_min,
@@ -196,7 +215,7 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
                    {"stop_reason", r.stop_reason},
                    {"evaluations", r.log.size()},
                    {"log", log}};
-    write_file_atomically(sa->json, j.dump(2) + "\n");
+    write_file_atomically(sa->json, j.dump(2) + "\n", {sa->problem});
     std::printf("search: %zu solves, %s\n", r.log.size(), r.stop_reason.c_str());
     if (r.found)
       std::printf("best: alpha %.6g lambda1 %.6g lambda2 %.6g objective %.9e (%s)\n", r.alpha,
@@ -209,14 +228,17 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
 
   CLI::App* exp = app.add_subcommand(
       "export-sdpa", "Write LMI (29) of a YAML problem as an SDPA sparse file (solver units)");
-  exp->add_option("problem", args->problem, "YAML problem file")
-      ->required()
-      ->check(CLI::ExistingFile);
+  exp->add_option("problem", args->problem, "YAML problem file")->required()->check(input_file());
   exp->add_option("out", args->out, "Output .dat-s file")->required();
+  add_limit_option(exp, &args->limits);
   exp->callback([args, exit_code] {
-    const synthesis::ProblemFile pf = synthesis::read_problem_file(args->problem);
+    name_input(args->problem);
+    check_output_path(args->out, {args->problem});
+    const synthesis::ProblemFile pf = synthesis::read_problem_file(args->problem, args->limits);
     const auto dp = synthesis::build_design_program(synthesis::augment(pf.plant), pf.options);
-    synthesis::write_sdpa_file(dp.theorem->program.canonicalize(), args->out);
+    std::ostringstream text;
+    synthesis::write_sdpa(dp.theorem->program.canonicalize(), text);
+    write_file_atomically(args->out, text.str(), {args->problem});
     std::printf("wrote %s\n", args->out.c_str());
     *exit_code = 0;
   });
@@ -225,7 +247,8 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
       "certify", "Re-check a result JSON from its own matrices (no solver involved)");
   cert->add_option("result", args->result, "Result JSON written by synth")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(input_file());
+  add_limit_option(cert, &args->limits);
   cert->callback([args, exit_code] {
     const json j = io::read_json_file(args->result);
     if (!j.contains("Lbar"))
@@ -264,8 +287,8 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
                 c.slowest_pole);
     std::printf("LMI (29): Jacobi-scaled lambda_max %.3e (%s)\n", c.lmi_max_eigenvalue,
                 c.lmi_max_eigenvalue < 0 ? "negative definite" : "NOT negative definite");
-    std::printf("H-infinity norm^2 %.6e vs gamma %.6e (%s)\n", c.hinf_squared,
-                io::get_number(j, "gamma"), c.hinf_within_gamma ? "within" : "above");
+    std::printf("H-infinity norm^2 %.6e vs gamma %.6e (%s)\n", c.hinf_squared, in.gamma,
+                c.hinf_within_gamma ? "within" : "above");
     std::printf("dissipativity: min eigenvalue %.3e over %d frequencies (%s)\n",
                 c.dissipativity.min_eigenvalue, c.dissipativity.frequencies,
                 c.dissipativity.passed ? "passed" : "FAILED");

@@ -10,6 +10,8 @@ jobs=$(nproc)
 "$here/scripts/setup.sh" "$here/build"
 "$here/scripts/check_format.sh"
 ctest --test-dir "$here/build" --output-on-failure -j "$jobs"
+# libFuzzer targets of the readers (tests/fuzz), about a minute each.
+"$here/scripts/fuzz.sh" 60
 
 if [ "${1:-}" != "--no-sanitizers" ]; then
   FILTERSYNTH_BUILD_TYPE=Debug "$here/scripts/setup.sh" "$here/build-asan" \

@@ -118,6 +118,22 @@ target_compile_definitions(codegen_alloc_test PRIVATE FS_GENERATED_DIR="${gen}")
 # The installed package: `cmake --install` into a temporary prefix, then an outside project
 # (tests/consumer) built with find_package(filtersynth) checks closed forms through it.
 add_test(NAME InstalledPackage.FindPackageConsumerBuildsAndRuns
+filtersynth_test(hostile_input_test LIBS filtersynth_cli_lib)
+target_compile_definitions(hostile_input_test PRIVATE FS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The bad-input corpus (tests/bad_inputs, issue 13): every case exits 2 with one line naming the
+# input and writes nothing. Release build only ("slow": the sanitizer pass skips it).
+if(TARGET deploy)
+  set(bad_inputs_deploy $<TARGET_FILE:deploy>)
+else()
+  set(bad_inputs_deploy -)
+endif()
+add_test(NAME BadInputs.EveryCaseExits2WithOneLineAndWritesNothing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run.sh $<TARGET_FILE:filtersynth>
+          ${bad_inputs_deploy} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
+set_tests_properties(BadInputs.EveryCaseExits2WithOneLineAndWritesNothing PROPERTIES
+  LABELS "slow;bad_inputs" TIMEOUT 1800)
+
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer
           ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(InstalledPackage.FindPackageConsumerBuildsAndRuns PROPERTIES LABELS slow TIMEOUT 900)

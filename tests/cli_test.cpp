@@ -82,7 +82,8 @@ TEST(Cli, BadInputGivesOneLineAndNonZeroStatus) {
   auto out = run_command("'" + kCli + "' sdp '" + file + "' --json '" + json + "'");
   EXPECT_EQ(out.exit_code, 2);
   EXPECT_THAT(out.output, HasSubstr("filtersynth: error: " + file +
-                                    ":5: entry (3,1) of block 1: indices in 1..2 expected"));
+                                    ":5: row index of block 1: an integer in 1..2 expected, "
+                                    "'3' found"));
   EXPECT_FALSE(fs::exists(json)) << "nothing may be written on error";
   out = run_command("'" + kCli + "' sdp /nonexistent.dat-s");
   EXPECT_EQ(out.exit_code, 2);
@@ -181,12 +182,12 @@ TEST(Cli, BadProblemFilesNameTheEntry) {
       {"plant: {A: [[1, 2], [3]], C: [[1, 0]], Cd: [[1, 0]]}",
        "plant.A: row 2 has 1 entries, 2 expected"},
       {"plant: {A: [[1]], C: [[1]], Cd: [[1]]}\nsupply: {setting: passivity}", "supply"},
-      {"plant: {A: [[foo]], C: [[1]], Cd: [[1]]}", "unknown name 'foo'"},
-      {"plant: {A: [[1/0]], C: [[1]], Cd: [[1]]}", "not finite"},
+      {"plant: {A: [[foo]], C: [[1]], Cd: [[1]]}", "a known name"},
+      {"plant: {A: [[1/0]], C: [[1]], Cd: [[1]]}", "a finite value expected"},
       {"plant: {A: [[1]], C: [[1, 2]], Cd: [[1]]}", "C must be 1x1, found 1x2"},
       {"plant: {A: [[1]], C: [[1]], Cd: [[1]]}\ntuning: {alpha: -1}", "alpha"},
       {"plantt: {}", "unknown key"},
-      {"plant: [", "not valid YAML"},
+      {"plant: [", "valid YAML expected"},
   };
   for (const auto& c : cases) {
     const std::string yaml = write_temp("bad.yaml", c.text), json = temp("bad.json");

@@ -86,17 +86,45 @@ void expect_parse_error(const std::string& text, const std::string& what) {
 }
 
 TEST(Sdpa, MalformedFilesGetClearErrors) {
-  expect_parse_error("", "empty input");
-  expect_parse_error("x\n", "number of constraint matrices m (an integer) expected, 'x' found");
-  expect_parse_error("1\n1\n2\n1\n0 1 3 3 1\n", "indices in 1..2 expected");
-  expect_parse_error("1\n1\n2\n1\n0 2 1 1 1\n", "block number in 1..1 expected");
-  expect_parse_error("1\n1\n2\n1\n5 1 1 1 1\n", "matrix number in 0..1 expected");
-  expect_parse_error("1\n1\n-2\n1\n1 1 1 2 1\n", "off-diagonal entry");
+  expect_parse_error("", "an empty file found");
+  expect_parse_error("\r\r\r", "only blanks and line breaks found");
+  expect_parse_error("x\n", "number of variables (mDIM): an integer expected, 'x' found");
+  expect_parse_error("1\n1\n2\n1\n0 1 3 3 1\n", "an integer in 1..2 expected, '3' found");
+  expect_parse_error("1\n1\n2\n1\n0 2 1 1 1\n", "block number: an integer in 1..1 expected");
+  expect_parse_error("1\n1\n2\n1\n5 1 1 1 1\n", "matrix number: an integer in 0..1 expected");
+  expect_parse_error("1\n1\n-2\n1\n1 1 1 2 1\n", "a diagonal entry expected, (1,2) found");
   expect_parse_error("1\n1\n2\n1\n1 1 1 1 1\n1 1 1 1 2\n", "given twice");
-  expect_parse_error("1\n1\n2\n1\n1 1 1 1 nan\n", "finite number expected");
-  expect_parse_error("1\n1\n2\n1\n1 1 1 1\n", "entry value expected, end of file found");
+  expect_parse_error("1\n1\n2\n1\n1 1 1 1 nan\n", "a decimal number expected, 'nan' found");
+  expect_parse_error("1\n1\n2\n1\n1 1 1 1 0x10\n", "a decimal number expected, '0x10' found");
+  expect_parse_error(std::string("1\n1\n2\n1\n1 1 1 1 1\0"
+                                 "5\n",
+                                 20),
+                     "control character");
+  expect_parse_error("1\n1\n2\n1\n1 1 1 1\n", "entry value expected, the end of the file found");
   expect_parse_error("2\n1\n2\n1\n", "c_2 expected");
+  expect_parse_error("2\n1\n2\n0 0\n0 1 1 1 1\n1 1 1 1 1\n", "variable x2 has no nonzero entry");
+  expect_parse_error("0\n1\n2\n", "at least 1 expected, 0 found");
   EXPECT_THROW(read_sdpa_file("/nonexistent/file.dat-s"), std::invalid_argument);
+}
+
+// Declared sizes are checked against the limits before anything is allocated, and the message
+// names the limit and how to raise it; a raised limit lets the same file through.
+TEST(Sdpa, LimitsAreCheckedBeforeAllocating) {
+  expect_parse_error("1\n1\n20000\n1\n1 1 1 1 1\n",
+                     "above the limit max_block_size = 4096 (raise it with --limit "
+                     "max_block_size=N)");
+  expect_parse_error("100000000\n1\n1\n", "max_variables");
+  expect_parse_error("1\n1000000\n", "max_blocks");
+  InputLimits small;
+  small.set("max_entries=1");
+  std::istringstream in("1\n1\n2\n1\n1 1 1 1 1\n1 1 2 2 1\n");
+  EXPECT_THROW((void)read_sdpa(in, "x", small), std::invalid_argument);
+  InputLimits big;
+  big.set("max_block_size=5000");
+  std::istringstream ok("1\n1\n4097\n1\n1 1 1 1 1\n");
+  EXPECT_EQ(read_sdpa(ok, "x", big).blocks[0].size, 4097);
+  EXPECT_THROW(big.set("no_such_limit=3"), std::invalid_argument);
+  EXPECT_THROW(big.set("max_blocks=0"), std::invalid_argument);
 }
 
 }  // namespace

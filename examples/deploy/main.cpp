@@ -8,7 +8,12 @@
 //   ESTIMATES.csv: t and the filter state after every step.
 // Prints the final misalignment (deg), the sensor-error and fault estimates. Exit status 2 on a
 // file that cannot be read or a malformed row (named by line), with nothing written.
+#include "measurements_csv.hpp"
 #include "nav/InsAdftFilter.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -21,48 +26,66 @@
 namespace {
 
 using Filter = nav::InsAdftFilter<double>;
+using Row = deploy::Measurement<Filter::kOutputs>;
 
 [[noreturn]] void fail(const std::string& message) {
   std::fprintf(stderr, "deploy: error: %s\n", message.c_str());
   std::exit(2);
 }
 
-struct Row {
-  double t;
-  std::array<double, Filter::kOutputs> y;
-};
-
+// The measurement file: a regular file (a FIFO would block, a directory is not data) of at most
+// 256 MB, parsed by deploy::parse_measurements.
 std::vector<Row> read_measurements(const std::string& path) {
-  std::ifstream in(path);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail(path + ": cannot open (no such file)");
+  if (S_ISDIR(st.st_mode)) fail(path + ": a measurement file expected, a directory found");
+  if (!S_ISREG(st.st_mode)) fail(path + ": a regular file expected, a FIFO or device found");
+  if (st.st_size > (256L << 20))
+    fail(path + ": at most 256 MB expected, " + std::to_string(st.st_size) + " bytes found");
+  std::ifstream in(path, std::ios::binary);
   if (!in) fail(path + ": cannot open");
-  std::string line;
-  if (!std::getline(in, line))
-    fail(path + ": empty file (a header line and rows t, y_1..y_" +
-         std::to_string(Filter::kOutputs) + " expected)");
-  std::vector<Row> rows;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<double> v;
-    while (std::getline(ss, cell, ',') && v.size() < 1 + Filter::kOutputs) {
-      char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || *end != '\0')
-        fail(path + ":" + std::to_string(number) + ": '" + cell + "' is not a number");
-      v.push_back(x);
-    }
-    if (v.size() < 1 + Filter::kOutputs)
-      fail(path + ":" + std::to_string(number) + ": " + std::to_string(1 + Filter::kOutputs) +
-           " columns (t, y) expected, found " + std::to_string(v.size()));
-    Row r{v[0], {}};
-    for (std::size_t i = 0; i < Filter::kOutputs; ++i) r.y[i] = v[1 + i];
-    if (!rows.empty() && !(r.t > rows.back().t))
-      fail(path + ":" + std::to_string(number) + ": time " + cell + " does not increase");
-    rows.push_back(r);
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return deploy::parse_measurements<Filter::kOutputs>(text.str(), path);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
   }
-  if (rows.empty()) fail(path + ": no measurement rows");
-  return rows;
+}
+
+// The estimates file, written atomically: refused if it exists and is not a regular file or is
+// the input; staged in a unique temporary file (mkstemp) beside it, fsynced, renamed.
+void write_estimates(const std::string& path, const std::string& input, const std::string& csv) {
+  struct stat st {
+  }, in{};
+  if (::lstat(path.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode))
+      fail(path +
+           ": a regular file (or a new name) expected for the estimates, a link, FIFO, device or "
+           "directory found");
+    if (::stat(input.c_str(), &in) == 0 && in.st_dev == st.st_dev && in.st_ino == st.st_ino)
+      fail(path + ": the estimates would overwrite the input " + input);
+  }
+  const std::size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  std::string tmp =
+      (slash == std::string::npos ? std::string() : path.substr(0, slash + 1)) + ".deploy.XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) fail(path + ": cannot create a temporary file in " + dir);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  bool ok = ::fchmod(fd, mode_t(0666) & ~mask) == 0;
+  for (std::size_t done = 0; ok && done < csv.size();) {
+    const ssize_t n = ::write(fd, csv.data() + done, csv.size() - done);
+    ok = n > 0;
+    if (ok) done += std::size_t(n);
+  }
+  ok = ::fsync(fd) == 0 && ok;
+  ok = ::close(fd) == 0 && ok;
+  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
+    ::unlink(tmp.c_str());
+    fail(path + ": cannot write");
+  }
 }
 
 }  // namespace
@@ -73,6 +96,22 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::vector<Row> rows = read_measurements(argv[1]);
+  if (argc == 3) {  // refuse a bad output path before the run, not after it
+    struct stat st {
+    }, in{};
+    const std::string out = argv[2];
+    const std::size_t slash = out.rfind('/');
+    const std::string dir = slash == std::string::npos ? "." : out.substr(0, slash + 1);
+    if (out.empty() || out.back() == '/' || ::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      fail(out + ": a file name in an existing directory expected");
+    if (::lstat(out.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      fail(out +
+           ": a regular file (or a new name) expected for the estimates, a link, FIFO, device or "
+           "directory found");
+    if (::lstat(out.c_str(), &st) == 0 && ::stat(argv[1], &in) == 0 && in.st_dev == st.st_dev &&
+        in.st_ino == st.st_ino)
+      fail(out + ": the estimates would overwrite the input " + argv[1]);
+  }
   Filter filter;  // starts at zero misalignment, zero sensor error, no fault
   std::string csv = "t";
   for (std::size_t i = 0; i < Filter::kStates; ++i) csv += ",s" + std::to_string(i + 1);
@@ -94,16 +133,7 @@ int main(int argc, char** argv) {
     }
     csv += "\n";
   }
-  if (argc == 3) {
-    const std::string tmp = std::string(argv[2]) + ".tmp";
-    std::ofstream out(tmp);
-    out << csv;
-    out.close();
-    if (!out || std::rename(tmp.c_str(), argv[2]) != 0) {
-      std::remove(tmp.c_str());
-      fail(std::string(argv[2]) + ": cannot write");
-    }
-  }
+  if (argc == 3) write_estimates(argv[2], argv[1], csv);
   const double deg = 180.0 / 3.14159265358979323846;
   std::printf("%zu steps, %zu rejected, t = %.3f s\n", rows.size(), filter.rejected_steps(),
               rows.back().t);

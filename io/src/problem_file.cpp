@@ -1,5 +1,9 @@
 #include "filtersynth/io/problem_file.hpp"
 
+#include "filtersynth/lmi/input_limits.hpp"
+
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -8,37 +12,192 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace filtersynth::synthesis {
 namespace {
 
 // ---------- YAML helpers.
+// The 1-based line of a node, 0 when it has none (a key that is absent).
+int line_of(const YAML::Node& n) {
+  try {
+    return n.IsDefined() ? n.Mark().line + 1 : 0;
+  } catch (const YAML::Exception&) {
+    return 0;
+  }
+}
+
+// What a node is, for "..., X found".
+std::string kind_of(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return quoted_token(n.Scalar());
+}
+
 struct Ctx {
   std::string file;
   const std::map<std::string, double>* symbols;
+  const InputLimits* limits = nullptr;
+  long* numbers = nullptr;  // numbers held by the matrices built so far (limits->max_entries)
+  /// "FILE: key: what".
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw std::invalid_argument(file + ": " + key + ": " + what);
+    throw std::invalid_argument(file + ": " + key.substr(0, 120) + ": " + what);
+  }
+  /// "FILE:LINE: key: what", with the line of `n` when it has one.
+  [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key,
+                            const std::string& what) const {
+    const int line = line_of(n);
+    throw std::invalid_argument(file + (line > 0 ? ":" + std::to_string(line) : "") + ": " +
+                                key.substr(0, 120) + ": " + what);
+  }
+  /// Counts a rows x cols matrix against the limits before it is allocated.
+  void reserve(const YAML::Node& n, const std::string& key, long rows, long cols) const {
+    const long big = std::max(rows, cols);
+    if (big > limits->max_matrix_size)
+      fail_at(
+          n, key,
+          InputLimits::exceeded("max_matrix_size", limits->max_matrix_size, "a dimension", big));
+    *numbers += rows * cols;
+    if (*numbers > limits->max_entries)
+      fail_at(n, key,
+              InputLimits::exceeded("max_entries", limits->max_entries,
+                                    "the numbers in the file's matrices, so far,", *numbers));
   }
 };
 
+// The text of a scalar node. @throws naming the key when the node is a list, a mapping or empty.
+std::string text_of(const YAML::Node& n, const std::string& key, const Ctx& c,
+                    const char* expected = "a name") {
+  if (!n.IsScalar())
+    c.fail_at(n, key, std::string(expected) + " expected, " + kind_of(n) + " found");
+  return n.Scalar();
+}
+
 double scalar(const YAML::Node& n, const std::string& key, const Ctx& c) {
-  if (!n.IsScalar()) c.fail(key, "a number or an expression expected");
+  const std::string text = text_of(n, key, c, "a number or an expression");
   double v = 0.0;
   try {
-    v = evaluate_expression(n.as<std::string>(), *c.symbols);
+    v = evaluate_expression(text, *c.symbols);
   } catch (const std::invalid_argument& e) {
-    c.fail(key, e.what());
+    c.fail_at(n, key, e.what());
   }
-  if (!std::isfinite(v)) c.fail(key, "the value is not finite (" + n.as<std::string>() + ")");
+  if (!std::isfinite(v))
+    c.fail_at(
+        n, key,
+        "a finite value expected, " + quoted_token(text) + " = " + std::to_string(v) + " found");
   return v;
+}
+
+// true or false (also yes/no, on/off as YAML 1.1 reads them).
+bool boolean(const YAML::Node& n, const std::string& key, const Ctx& c) {
+  const std::string t = text_of(n, key, c, "true or false");
+  bool b = false;
+  if (!YAML::convert<bool>::decode(n, b))
+    c.fail_at(n, key, "true or false expected, " + quoted_token(t) + " found");
+  return b;
+}
+
+// Refuses keys of the mapping `n` outside `known`; `n` must be a mapping.
+void allowed_keys(const YAML::Node& n, const std::string& key, const Ctx& c,
+                  std::initializer_list<const char*> known) {
+  std::string list;
+  for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+  if (!n.IsMap())
+    c.fail_at(n, key, "a mapping with " + list + " expected, " + kind_of(n) + " found");
+  for (const auto& kv : n) {
+    const std::string k = kv.first.Scalar();
+    bool ok = false;
+    for (const char* q : known) ok = ok || k == q;
+    if (!ok)
+      c.fail_at(kv.first, key + "." + k, "a key among " + list + " expected, an unknown key found");
+  }
+}
+
+// Counts document starts, stopping at 2. (YAML::LoadAll loops forever on some inputs, such as a
+// file that starts with ',': found by tests/fuzz/problem_yaml; each call here is bounded.)
+int count_documents(const std::string& text) {
+  struct Counter : YAML::EventHandler {
+    int documents = 0;
+    void OnDocumentStart(const YAML::Mark&) override { ++documents; }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                         YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                    YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  } counter;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  for (int k = 0; k < 3 && counter.documents < 2 && parser.HandleNextDocument(counter); ++k) {
+  }
+  return counter.documents;
+}
+
+// The offset of the first byte that is not part of valid UTF-8 (npos when the text is valid).
+size_t invalid_utf8_at(const std::string& t) {
+  for (size_t i = 0; i < t.size();) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    if (n == 0 || i + n > t.size() || (n == 2 && c < 0xc2)) return i;
+    for (size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(t[i + k]) >> 6) != 2) return i;
+    i += n;
+  }
+  return std::string::npos;
+}
+
+// Before anything is interpreted: the tree's depth, its size with every alias expanded (a YAML
+// "billion laughs" file of a few hundred bytes expands to 10^9 nodes), keys that are not plain
+// scalars and keys given twice (YAML forbids them; yaml-cpp would keep the first silently). The
+// walk stops at the first limit passed, so it costs at most limits->max_nodes steps.
+void check_tree(const YAML::Node& n, const Ctx& c, const std::string& path, long depth,
+                long* nodes) {
+  if (++*nodes > c.limits->max_nodes)
+    c.fail_at(n, path.empty() ? "(document)" : path,
+              InputLimits::exceeded("max_nodes", c.limits->max_nodes,
+                                    "the YAML nodes with aliases expanded number more than",
+                                    c.limits->max_nodes));
+  if (depth > c.limits->max_nesting_depth)
+    c.fail_at(n, path.empty() ? "(document)" : path,
+              InputLimits::exceeded("max_nesting_depth", c.limits->max_nesting_depth,
+                                    "nesting depth", depth));
+  const std::string& tag = n.Tag();
+  if (!tag.empty() && tag != "?" && tag != "!" && tag.rfind("tag:yaml.org,2002:", 0) != 0)
+    c.fail_at(n, path.empty() ? "(document)" : path,
+              "a plain value expected, the tag " + quoted_token(tag) + " found");
+  if (n.IsSequence()) {
+    long i = 0;
+    for (const auto& e : n)
+      check_tree(e, c, path + "[" + std::to_string(i++) + "]", depth + 1, nodes);
+  } else if (n.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar())
+        c.fail_at(kv.first, path.empty() ? "(document)" : path,
+                  "a plain key expected, " + kind_of(kv.first) + " found");
+      const std::string k = kv.first.Scalar();
+      const std::string sub = path.empty() ? k : path + "." + k;
+      if (!keys.insert(k).second)
+        c.fail_at(kv.first, sub, "each key once expected, a duplicate key found");
+      check_tree(kv.second, c, sub, depth + 1, nodes);
+    }
+  }
 }
 
 Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c);
 
 Vector vector_of(const YAML::Node& n, const std::string& key, const Ctx& c) {
-  if (!n.IsSequence()) c.fail(key, "a list expected");
+  if (!n.IsSequence()) c.fail_at(n, key, "a list of numbers expected, " + kind_of(n) + " found");
+  c.reserve(n, key, long(n.size()), 1);
   Vector v(Eigen::Index(n.size()));
   for (size_t i = 0; i < n.size(); ++i)
     v[Eigen::Index(i)] = scalar(n[i], key + "[" + std::to_string(i) + "]", c);
@@ -47,7 +206,47 @@ Vector vector_of(const YAML::Node& n, const std::string& key, const Ctx& c) {
 
 int count(const YAML::Node& n, const std::string& key, const Ctx& c) {
   const double v = scalar(n, key, c);
-  if (v < 0 || v != std::floor(v) || v > 100000) c.fail(key, "a non-negative integer expected");
+  if (v < 0 || v != std::floor(v))
+    c.fail_at(n, key, "a non-negative integer expected, " + quoted_token(n.Scalar()) + " found");
+  if (v > double(c.limits->max_matrix_size))
+    c.fail_at(n, key,
+              InputLimits::exceeded("max_matrix_size", c.limits->max_matrix_size, "a dimension",
+                                    v > 1e18 ? long(1e18) : long(v)));
+  return int(v);
+}
+
+// The keys of `supply`: a custom Q, S, R0, Rg alone, or a preset `setting` with what it uses:
+// theta for dissipative only, S0 for passive and dissipative (hinf fixes theta = 1 and S = 0).
+void supply_keys(const YAML::Node& s, const Ctx& c) {
+  if (s.IsMap() && (s["Q"] || s["S"] || s["R0"] || s["Rg"]))
+    return allowed_keys(s, "supply", c, {"Q", "S", "R0", "Rg"});
+  allowed_keys(s, "supply", c, {"setting", "theta", "S0"});
+  const std::string setting =
+      s["setting"] ? text_of(s["setting"], "supply.setting", c, "a setting name") : "hinf";
+  if (s["theta"] && setting != "dissipative")
+    c.fail_at(s["theta"], "supply.theta",
+              "no theta with setting " + setting + " expected (its theta is " +
+                  (setting == "passive" ? "0" : "1") + "; theta needs setting: dissipative), " +
+                  kind_of(s["theta"]) + " found");
+  if (s["S0"] && setting == "hinf")
+    c.fail_at(s["S0"], "supply.S0", "no S0 with setting hinf expected (its S is 0), S0 found");
+}
+
+// A name of the expression language: [A-Za-z_][A-Za-z0-9_]*.
+bool is_name(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (const char ch : s)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_')) return false;
+  return true;
+}
+
+// An index into 0..n-1 (settle_states).
+int index_of(const YAML::Node& n, const std::string& key, int size, const Ctx& c) {
+  const double v = scalar(n, key, c);
+  if (!(v >= 0 && v < size && v == std::floor(v)))
+    c.fail_at(n, key,
+              "an index in 0.." + std::to_string(size - 1) + " expected, " +
+                  quoted_token(n.Scalar()) + " found");
   return int(v);
 }
 
@@ -55,20 +254,27 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
   if (n.IsScalar()) return Matrix::Constant(1, 1, scalar(n, key, c));
   if (n.IsMap()) {
     if (n.size() != 1)
-      c.fail(key, "a matrix helper has exactly one key (diag, identity, zeros, blocks, scaled)");
-    const std::string h = n.begin()->first.as<std::string>();
+      c.fail_at(n, key,
+                "one helper key (diag, identity, zeros, blocks, scaled) expected, " +
+                    std::to_string(n.size()) + " keys found");
+    const std::string h = n.begin()->first.Scalar();
     const YAML::Node a = n.begin()->second;  // a copy: the iterator yields a temporary
     if (h == "diag") return vector_of(a, key + ".diag", c).asDiagonal();
     if (h == "identity") {
       const int k = count(a, key + ".identity", c);
+      c.reserve(a, key + ".identity", k, k);
       return Matrix::Identity(k, k);
     }
     if (h == "zeros") {
-      if (!a.IsSequence() || a.size() != 2) c.fail(key + ".zeros", "[rows, cols] expected");
-      return Matrix::Zero(count(a[0], key + ".zeros[0]", c), count(a[1], key + ".zeros[1]", c));
+      if (!a.IsSequence() || a.size() != 2)
+        c.fail_at(a, key + ".zeros", "[rows, cols] expected, " + kind_of(a) + " found");
+      const int r = count(a[0], key + ".zeros[0]", c), q = count(a[1], key + ".zeros[1]", c);
+      c.reserve(a, key + ".zeros", r, q);
+      return Matrix::Zero(r, q);
     }
     if (h == "scaled") {
-      if (!a.IsSequence() || a.size() != 2) c.fail(key + ".scaled", "[factor, matrix] expected");
+      if (!a.IsSequence() || a.size() != 2)
+        c.fail_at(a, key + ".scaled", "[factor, matrix] expected, " + kind_of(a) + " found");
       return scalar(a[0], key + ".scaled[0]", c) * matrix(a[1], key + ".scaled[1]", c);
     }
     if (h == "blocks") {
@@ -89,6 +295,7 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
                            " found)");
           cols += m.cols();
         }
+        c.reserve(a[r], kr, parts[0].rows(), cols);
         Matrix row(parts[0].rows(), cols);
         Eigen::Index off = 0;
         for (const auto& m : parts) row.middleCols(off, m.cols()) = m, off += m.cols();
@@ -102,25 +309,31 @@ Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
                                       std::to_string(m.cols()) + " found)");
         total += m.rows();
       }
+      c.reserve(a, key + ".blocks", total, rows[0].cols());
       Matrix out(total, rows[0].cols());
       Eigen::Index off = 0;
       for (const auto& m : rows) out.middleRows(off, m.rows()) = m, off += m.rows();
       return out;
     }
-    c.fail(key, "unknown matrix helper '" + h + "' (diag, identity, zeros, blocks, scaled)");
+    c.fail_at(n.begin()->first, key,
+              "a matrix helper (diag, identity, zeros, blocks, scaled) expected, " +
+                  quoted_token(h) + " found");
   }
-  if (!n.IsSequence()) c.fail(key, "a matrix (list of rows) expected");
+  if (!n.IsSequence())
+    c.fail_at(n, key, "a matrix (list of rows) expected, " + kind_of(n) + " found");
   if (n.size() == 0) return Matrix(0, 0);
   // A flat list is a column vector; a list of lists is a list of rows.
   if (!n[0].IsSequence()) return vector_of(n, key, c);
   const size_t cols = n[0].size();
+  c.reserve(n, key, long(n.size()), long(cols));
   Matrix M(Eigen::Index(n.size()), Eigen::Index(cols));
   for (size_t r = 0; r < n.size(); ++r) {
     const std::string kr = key + " row " + std::to_string(r + 1);
     if (!n[r].IsSequence() || n[r].size() != cols)
-      c.fail(key, "row " + std::to_string(r + 1) + " has " +
-                      std::to_string(n[r].IsSequence() ? n[r].size() : 0) + " entries, " +
-                      std::to_string(cols) + " expected");
+      c.fail_at(n[r], key,
+                "row " + std::to_string(r + 1) + " has " +
+                    std::to_string(n[r].IsSequence() ? n[r].size() : 0) + " entries, " +
+                    std::to_string(cols) + " expected");
     for (size_t q = 0; q < cols; ++q) M(Eigen::Index(r), Eigen::Index(q)) = scalar(n[r][q], kr, c);
   }
   return M;
@@ -237,25 +450,84 @@ std::string sha256_hex(const std::string& data);
 
 }  // namespace
 
-ProblemFile read_problem_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open the problem file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
+ProblemFile read_problem_file(const std::string& path, const InputLimits& limits) {
+  return parse_problem_file(read_input_file(path, limits), path, limits);
+}
+
+namespace {
+
+// The document of a problem file, checked by check_tree. @throws std::invalid_argument.
+YAML::Node load_document(const std::string& text, const Ctx& c) {
+  const std::string& path = c.file;
+  const size_t nul = text.find('\0');
+  if (nul != std::string::npos)
+    throw std::invalid_argument(
+        path + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + long(nul), '\n')) +
+        ": a text file expected, a NUL byte found");
+  const size_t bad = invalid_utf8_at(text);
+  if (bad != std::string::npos)
+    throw std::invalid_argument(
+        path + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + long(bad), '\n')) +
+        ": UTF-8 text expected, the byte " + quoted_token(text.substr(bad, 1)) + " found");
   YAML::Node root;
   try {
+    if (count_documents(text) > 1)
+      throw std::invalid_argument(path +
+                                  ": one YAML document expected, more found (a second '---')");
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw std::invalid_argument(path + ":" + std::to_string(e.mark.line + 1) + ": " +
+                                InputLimits::exceeded("max_nesting_depth",
+                                                      c.limits->max_nesting_depth, "nesting depth",
+                                                      e.depth()));
   } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(path + ": not valid YAML: " + std::string(e.what()));
-  }
-  if (!root.IsMap())
     throw std::invalid_argument(path +
-                                ": a YAML mapping with keys plant, supply, tuning, ... expected");
+                                (e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "") +
+                                ": valid YAML expected: " + e.msg);
+  }
+  if (!root.IsMap()) {
+    const bool blank = text.find_first_not_of(" \t\r\n") == std::string::npos;
+    throw std::invalid_argument(path +
+                                ": a YAML mapping with keys plant, supply, tuning, ... expected, " +
+                                (text.empty() ? "an empty file"
+                                 : blank      ? "only blanks and line breaks"
+                                              : kind_of(root)) +
+                                " found");
+  }
+  long nodes = 0;
+  check_tree(root, c, "", 1, &nodes);
+  return root;
+}
+
+ProblemFile parse_problem_document(const std::string& text, const std::string& path,
+                                   const InputLimits& limits);
+
+}  // namespace
+
+ProblemFile parse_problem_file(const std::string& text, const std::string& path,
+                               const InputLimits& limits) {
+  try {
+    return parse_problem_document(text, path, limits);
+  } catch (const YAML::Exception& e) {
+    // A conversion that a check above missed: still one line naming the file and the line.
+    throw std::invalid_argument(
+        path + (e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "") + ": " + e.msg);
+  }
+}
+
+namespace {
+
+ProblemFile parse_problem_document(const std::string& text, const std::string& path,
+                                   const InputLimits& limits) {
   ProblemFile pf;
   pf.path = path;
   pf.sha256 = sha256_hex(text);
-  Ctx c{path, &pf.constants};
+  long numbers = 0;
+  Ctx c{path, &pf.constants, &limits, &numbers};
+  const YAML::Node root = load_document(text, c);
+  if (root["description"] && !root["description"].IsScalar())
+    c.fail_at(root["description"], "description",
+              "a line of text expected, " + kind_of(root["description"]) + " found");
   for (const auto& kv : root) {
     const std::string k = kv.first.as<std::string>();
     static const char* known[] = {"constants",    "plant",        "supply",     "tuning",
@@ -271,14 +543,24 @@ ProblemFile read_problem_file(const std::string& path) {
   }
   // Constants are evaluated in file order, each may use the earlier ones.
   if (root["constants"]) {
-    if (!root["constants"].IsMap()) c.fail("constants", "a mapping name: expression expected");
+    if (!root["constants"].IsMap())
+      c.fail_at(root["constants"], "constants",
+                "a mapping name: expression expected, " + kind_of(root["constants"]) + " found");
     for (const auto& kv : root["constants"]) {
-      const std::string name = kv.first.as<std::string>();
+      const std::string name = kv.first.Scalar();
+      const bool variable = name.size() > 1 && name[0] == 'x' &&
+                            name.find_first_not_of("0123456789", 1) == std::string::npos;
+      if (!is_name(name) || variable)
+        c.fail_at(kv.first, "constants." + name,
+                  "a name (a letter or '_', then letters, digits, '_'; not x1, x2, ...) "
+                  "expected, " +
+                      quoted_token(name) + " found");
       pf.constants[name] = scalar(kv.second, "constants." + name, c);
     }
   }
   const YAML::Node pl = root["plant"];
-  if (!pl || !pl.IsMap()) c.fail("plant", "missing (a mapping with A, C, ... expected)");
+  if (!pl || !pl.IsMap())
+    c.fail_at(pl, "plant", "a mapping with A, C, Cd, ... expected, " + kind_of(pl) + " found");
   Plant& p = pf.plant;
   auto get = [&](const char* name, bool required) -> Matrix {
     if (!pl[name]) {
@@ -321,8 +603,8 @@ ProblemFile read_problem_file(const std::string& path) {
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
     if (!ok)
-      c.fail("plant." + k,
-             "unknown matrix (A, G, B, C, H, D, W, E, B1, D1, Bf, Df, U1, U2, Cd, C2, X0)");
+      c.fail_at(kv.first, "plant." + k,
+                "unknown matrix (A, G, B, C, H, D, W, E, B1, D1, Bf, Df, U1, U2, Cd, C2, X0)");
   }
   try {
     p.validate();
@@ -333,15 +615,18 @@ ProblemFile read_problem_file(const std::string& path) {
 
   DesignOptions& o = pf.options;
   if (const YAML::Node t = root["tuning"]) {
+    allowed_keys(t, "tuning", c, {"alpha", "lambda1", "lambda2", "lambdas_free"});
     if (t["alpha"]) o.alpha = scalar(t["alpha"], "tuning.alpha", c);
     if (t["lambda1"]) o.lambda1 = scalar(t["lambda1"], "tuning.lambda1", c);
     if (t["lambda2"]) o.lambda2 = scalar(t["lambda2"], "tuning.lambda2", c);
-    if (t["lambdas_free"]) o.theorem.lambdas_free = t["lambdas_free"].as<bool>();
+    if (t["lambdas_free"])
+      o.theorem.lambdas_free = boolean(t["lambdas_free"], "tuning.lambdas_free", c);
   }
   std::string setting = "hinf";
   double theta = 1.0;
   Matrix S0;
   if (const YAML::Node s = root["supply"]) {
+    supply_keys(s, c);
     if (s["Q"] || s["S"] || s["R0"] || s["Rg"]) {
       o.supply.setting = "custom";
       o.supply.Q = s["Q"] ? matrix(s["Q"], "supply.Q", c) : Matrix::Zero(nz, nz);
@@ -350,7 +635,7 @@ ProblemFile read_problem_file(const std::string& path) {
       o.supply.Rg = s["Rg"] ? matrix(s["Rg"], "supply.Rg", c) : Matrix::Zero(nd, nd);
       setting = "";
     } else {
-      if (s["setting"]) setting = s["setting"].as<std::string>();
+      if (s["setting"]) setting = text_of(s["setting"], "supply.setting", c, "a setting name");
       if (s["theta"]) theta = scalar(s["theta"], "supply.theta", c);
       if (s["S0"]) S0 = matrix(s["S0"], "supply.S0", c);
     }
@@ -359,15 +644,17 @@ ProblemFile read_problem_file(const std::string& path) {
     try {
       o.supply = make_supply_rate(setting, theta, nz, nd, S0);
     } catch (const std::invalid_argument& e) {
-      c.fail("supply", e.what());
+      c.fail_at(root["supply"], "supply", e.what());
     }
   }
   if (const YAML::Node ob = root["objective"]) {
+    allowed_keys(ob, "objective", c, {"type", "weight_gamma", "weight_cost", "weight_h2"});
     try {
-      o.objective =
-          parse_objective(ob["type"] ? ob["type"].as<std::string>() : std::string("gamma"));
+      o.objective = parse_objective(
+          ob["type"] ? text_of(ob["type"], "objective.type", c, "gamma, cost or weighted")
+                     : std::string("gamma"));
     } catch (const std::invalid_argument& e) {
-      c.fail("objective.type", e.what());
+      c.fail_at(ob["type"], "objective.type", e.what());
     }
     if (ob["weight_gamma"])
       o.weight_gamma = scalar(ob["weight_gamma"], "objective.weight_gamma", c);
@@ -400,23 +687,33 @@ ProblemFile read_problem_file(const std::string& path) {
   if (root["decay_rate"]) o.decay_rate = scalar(root["decay_rate"], "decay_rate", c);
   if (root["gain_bound"]) o.theorem.gain_bound = scalar(root["gain_bound"], "gain_bound", c);
   if (const YAML::Node u = root["units"]) {
+    allowed_keys(u, "units", c, {"state", "output", "settle_states"});
     o.units.state = u["state"] ? vector_of(u["state"], "units.state", c) : Vector::Ones(N);
     o.units.output = u["output"] ? vector_of(u["output"], "units.output", c) : Vector::Ones(p.p());
     try {
       o.units.validate(augment(p));
     } catch (const std::invalid_argument& e) {
-      c.fail("units", e.what());
+      c.fail_at(u, "units", e.what());
     }
-    if (u["settle_states"]) {
-      for (size_t i = 0; i < u["settle_states"].size(); ++i)
-        o.settle_states.push_back(u["settle_states"][i].as<int>());
+    if (const YAML::Node st = u["settle_states"]) {
+      if (!st.IsSequence())
+        c.fail_at(st, "units.settle_states",
+                  "a list of state indices expected, " + kind_of(st) + " found");
+      for (size_t i = 0; i < st.size(); ++i)
+        o.settle_states.push_back(
+            index_of(st[i], "units.settle_states[" + std::to_string(i) + "]", N, c));
     }
   }
   if (const YAML::Node nl = root["nonlinearity"]) {
+    allowed_keys(nl, "nonlinearity", c, {"g", "h", "region"});
     auto texts = [&](const char* k) {
       std::vector<std::string> v;
+      const std::string key = std::string("nonlinearity.") + k;
+      if (nl[k] && !nl[k].IsSequence())
+        c.fail_at(nl[k], key, "a list of expressions expected, " + kind_of(nl[k]) + " found");
       if (nl[k])
-        for (size_t i = 0; i < nl[k].size(); ++i) v.push_back(nl[k][i].as<std::string>());
+        for (size_t i = 0; i < nl[k].size(); ++i)
+          v.push_back(text_of(nl[k][i], key + "[" + std::to_string(i) + "]", c, "an expression"));
       return v;
     };
     pf.g_text = texts("g"), pf.h_text = texts("h");
@@ -433,7 +730,11 @@ ProblemFile read_problem_file(const std::string& path) {
     if (nl["region"]) {
       const Vector r = vector_of(nl["region"], "nonlinearity.region", c);
       if (r.size() != nx)
-        c.fail("nonlinearity.region", std::to_string(nx) + " half-widths expected (|x_i| <= r_i)");
+        c.fail_at(nl["region"], "nonlinearity.region",
+                  std::to_string(nx) + " half-widths expected (|x_i| <= r_i), " +
+                      std::to_string(r.size()) + " found");
+      if (!(r.array() > 0.0).all())
+        c.fail_at(nl["region"], "nonlinearity.region", "half-widths > 0 expected");
       pf.region_lower = -r, pf.region_upper = r;
     }
   }
@@ -444,20 +745,17 @@ ProblemFile read_problem_file(const std::string& path) {
       const YAML::Node b = lb[key];
       if (!b) return;
       const std::string k = std::string("labels.") + key;
-      if (!b.IsMap()) c.fail(k, "a mapping {block: NAME, entries: [NAMES]} expected");
-      if (b["block"]) *name = b["block"].as<std::string>();
+      allowed_keys(b, k, c, {"block", "entries"});
+      if (b["block"]) *name = text_of(b["block"], k + ".block", c);
       if (const YAML::Node e = b["entries"]) {
         if (!e.IsSequence() || int(e.size()) != size)
           c.fail(k + ".entries", std::to_string(size) + " names expected, found " +
                                      std::to_string(e.IsSequence() ? e.size() : 0));
-        for (size_t i = 0; i < e.size(); ++i) entries->push_back(e[i].as<std::string>());
+        for (size_t i = 0; i < e.size(); ++i)
+          entries->push_back(text_of(e[i], k + ".entries[" + std::to_string(i) + "]", c));
       }
     };
-    for (const auto& kv : lb) {
-      const std::string k = kv.first.as<std::string>();
-      if (k != "state" && k != "disturbance" && k != "fault")
-        c.fail("labels." + k, "unknown key (state, disturbance, fault)");
-    }
+    allowed_keys(lb, "labels", c, {"state", "disturbance", "fault"});
     block("state", p.nx(), &pf.labels.state_block, &pf.labels.state);
     block("disturbance", p.nw(), &pf.labels.disturbance_block, &pf.labels.disturbance);
     block("fault", p.nf(), &pf.labels.fault_block, &pf.labels.fault);
@@ -470,8 +768,6 @@ ProblemFile read_problem_file(const std::string& path) {
   }
   return pf;
 }
-
-namespace {
 
 // SHA-256 (FIPS 180-4), for the provenance of results.
 std::string sha256_hex(const std::string& data) {

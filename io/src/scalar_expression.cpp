@@ -1,8 +1,12 @@
 #include "filtersynth/io/scalar_expression.hpp"
 
+#include "filtersynth/lmi/input_limits.hpp"
+
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 
@@ -10,10 +14,16 @@ namespace filtersynth::synthesis {
 namespace {
 
 // ---------- Expressions: a small recursive-descent parser into an AST.
+// Nesting is bounded (kMaxExpressionDepth levels of the tree, so parentheses, unary signs, powers
+// and long chains of + - * / all count): the parser and the recursive evaluator and translator
+// below never go deeper than that, whatever the input.
+constexpr int kMaxExpressionDepth = 200;
+
 struct Node {
   enum Kind { kNum, kVar, kNeg, kAdd, kSub, kMul, kDiv, kPow, kCall } kind = kNum;
   double value = 0.0;
   int var = -1;
+  int depth = 1;  // of the subtree
   std::string fn;
   std::unique_ptr<Node> a, b;
 };
@@ -24,17 +34,30 @@ class Parser {
       : s_(text), sym_(symbols), nvars_(nvars) {}
 
   std::unique_ptr<Node> parse() {
+    skip();
+    if (i_ == s_.size()) fail("an expression expected, nothing found");
     auto n = expr();
     skip();
-    if (i_ != s_.size()) fail("unexpected '" + std::string(1, s_[i_]) + "'");
+    if (i_ != s_.size())
+      fail("an operator or the end expected, '" + std::string(1, s_[i_]) + "' found");
     return n;
   }
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument("expression '" + s_ + "': " + what + " at position " +
+    throw std::invalid_argument("expression " + quoted_token(s_) + ": " + what + " at position " +
                                 std::to_string(i_ + 1));
   }
+  // One level of recursion of the parser; refuses to go deeper than kMaxExpressionDepth.
+  struct Level {
+    explicit Level(Parser* p) : p_(p) {
+      if (++p_->level_ > kMaxExpressionDepth)
+        p_->fail("nesting deeper than " + std::to_string(kMaxExpressionDepth) +
+                 " levels (the limit of the expression language)");
+    }
+    ~Level() { --p_->level_; }
+    Parser* p_;
+  };
   void skip() {
     while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
   }
@@ -43,18 +66,24 @@ class Parser {
     if (i_ < s_.size() && s_[i_] == c) return ++i_, true;
     return false;
   }
-  static std::unique_ptr<Node> bin(Node::Kind k, std::unique_ptr<Node> a, std::unique_ptr<Node> b) {
+  std::unique_ptr<Node> node(Node::Kind k, std::unique_ptr<Node> a,
+                             std::unique_ptr<Node> b = nullptr) {
     auto n = std::make_unique<Node>();
     n->kind = k, n->a = std::move(a), n->b = std::move(b);
+    n->depth = 1 + std::max(n->a ? n->a->depth : 0, n->b ? n->b->depth : 0);
+    if (n->depth > kMaxExpressionDepth)
+      fail("nesting deeper than " + std::to_string(kMaxExpressionDepth) +
+           " levels (the limit of the expression language)");
     return n;
   }
   std::unique_ptr<Node> expr() {
+    Level level(this);
     auto n = term();
     for (;;) {
       if (eat('+'))
-        n = bin(Node::kAdd, std::move(n), term());
+        n = node(Node::kAdd, std::move(n), term());
       else if (eat('-'))
-        n = bin(Node::kSub, std::move(n), term());
+        n = node(Node::kSub, std::move(n), term());
       else
         return n;
     }
@@ -63,49 +92,60 @@ class Parser {
     auto n = unary();
     for (;;) {
       if (eat('*'))
-        n = bin(Node::kMul, std::move(n), unary());
+        n = node(Node::kMul, std::move(n), unary());
       else if (eat('/'))
-        n = bin(Node::kDiv, std::move(n), unary());
+        n = node(Node::kDiv, std::move(n), unary());
       else
         return n;
     }
   }
   std::unique_ptr<Node> unary() {
-    if (eat('-')) {
-      auto n = std::make_unique<Node>();
-      n->kind = Node::kNeg, n->a = unary();
-      return n;
-    }
+    Level level(this);
+    if (eat('-')) return node(Node::kNeg, unary());
     if (eat('+')) return unary();
     return power();
   }
   std::unique_ptr<Node> power() {
     auto n = primary();
-    if (eat('^')) return bin(Node::kPow, std::move(n), unary());  // right-associative
+    if (eat('^')) return node(Node::kPow, std::move(n), unary());  // right-associative
     return n;
+  }
+  // A decimal number: digits with at most one '.', an optional exponent (no hex, inf or nan).
+  std::unique_ptr<Node> number() {
+    const size_t b = i_;
+    auto digits = [&] {
+      const size_t s = i_;
+      while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
+      return i_ - s;
+    };
+    size_t n = digits();
+    if (i_ < s_.size() && s_[i_] == '.') ++i_, n += digits();
+    if (n == 0) fail("a number expected, '.' found");
+    if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
+      const size_t e = i_++;
+      if (i_ < s_.size() && (s_[i_] == '+' || s_[i_] == '-')) ++i_;
+      if (digits() == 0) i_ = e;  // no exponent digits: "2e" is refused just below
+    }
+    if (i_ < s_.size() &&
+        (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_' || s_[i_] == '.'))
+      fail("a number expected, " + quoted_token(s_.substr(b, i_ + 1 - b)) + " found");
+    const std::string text = s_.substr(b, i_ - b);
+    const double v = std::strtod(text.c_str(), nullptr);
+    if (!std::isfinite(v)) fail("a finite number expected, " + quoted_token(text) + " found");
+    auto out = std::make_unique<Node>();
+    out->value = v;
+    return out;
   }
   std::unique_ptr<Node> primary() {
     skip();
-    if (i_ >= s_.size()) fail("a number, a name or '(' expected");
+    if (i_ >= s_.size()) fail("a number, a name or '(' expected, the end found");
     if (eat('(')) {
       auto n = expr();
       if (!eat(')')) fail("')' expected");
       return n;
     }
     const char c = s_[i_];
-    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
-      size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(s_.substr(i_), &used);
-      } catch (const std::exception&) {
-        fail("malformed number");
-      }
-      i_ += used;
-      auto n = std::make_unique<Node>();
-      n->value = v;
-      return n;
-    }
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       const size_t b = i_;
       while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
@@ -115,25 +155,30 @@ class Parser {
         static const char* fns[] = {"sin", "cos", "tan", "sqrt", "exp", "log", "abs"};
         bool known = false;
         for (const char* f : fns) known = known || name == f;
-        if (!known) fail("unknown function '" + name + "'");
-        auto n = std::make_unique<Node>();
-        n->kind = Node::kCall, n->fn = name, n->a = expr();
+        if (!known)
+          fail("a function (sin cos tan sqrt exp log abs) expected, " + quoted_token(name) +
+               " found");
+        auto arg = expr();
         if (!eat(')')) fail("')' expected");
+        auto n = node(Node::kCall, std::move(arg));
+        n->fn = name;
+        return n;
+      }
+      if (nvars_ > 0 && name.size() > 1 && name[0] == 'x' &&
+          name.find_first_not_of("0123456789", 1) == std::string::npos) {
+        const long k = name.size() <= 10 ? std::stol(name.substr(1)) : 0;
+        if (k < 1 || k > nvars_)
+          fail("a variable x1..x" + std::to_string(nvars_) + " expected, " + quoted_token(name) +
+               " found");
+        auto n = std::make_unique<Node>();
+        n->kind = Node::kVar, n->var = int(k - 1);
         return n;
       }
       auto n = std::make_unique<Node>();
-      if (nvars_ > 0 && name.size() > 1 && name[0] == 'x' &&
-          name.find_first_not_of("0123456789", 1) == std::string::npos) {
-        const int k = std::stoi(name.substr(1));
-        if (k < 1 || k > nvars_)
-          fail("variable '" + name + "' outside x1..x" + std::to_string(nvars_));
-        n->kind = Node::kVar, n->var = k - 1;
-        return n;
-      }
       n->value = lookup(name);
       return n;
     }
-    fail("unexpected '" + std::string(1, c) + "'");
+    fail("a number, a name or '(' expected, '" + std::string(1, c) + "' found");
   }
   double lookup(const std::string& name) const {
     if (auto it = sym_.find(name); it != sym_.end()) return it->second;
@@ -145,13 +190,15 @@ class Parser {
         {"s", 1.0},        {"min", 60.0},          {"h", 3600.0},
         {"g0", 9.80665},   {"mg", 1e-3 * g},       {"ug", 1e-6 * g}};
     if (auto it = builtin.find(name); it != builtin.end()) return it->second;
-    fail("unknown name '" + name + "'");
+    fail("a known name (a constant of the file, pi, e, deg, ...) expected, " + quoted_token(name) +
+         " found");
   }
 
   const std::string& s_;
   const std::map<std::string, double>& sym_;
   int nvars_;
   size_t i_ = 0;
+  int level_ = 0;
 };
 
 double eval(const Node& n, const Vector* x) {

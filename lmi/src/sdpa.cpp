@@ -1,173 +1,241 @@
 #include "filtersynth/lmi/sdpa.hpp"
 
+#include "filtersynth/lmi/input_limits.hpp"
+
 #include <algorithm>
-#include <cerrno>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <unordered_set>
 #include <vector>
 
 namespace filtersynth::synthesis {
 namespace {
 
-struct Token {
-  std::string text;
-  int line;
-};
-
-std::vector<Token> tokenize(std::istream& in) {
-  std::vector<Token> out;
-  std::string line;
-  int n = 0;
-  bool header_done = false;
-  while (std::getline(in, line)) {
-    ++n;
-    if (!header_done) {
-      const auto first = line.find_first_not_of(" \t\r");
-      if (first == std::string::npos) continue;
-      if (line[first] == '"' || line[first] == '*') continue;  // leading comment lines
-      header_done = true;
-    }
-    // Split by hand: an istringstream per line was most of the reading time of dense files.
-    auto separator = [](char ch) {
-      return ch == ' ' || ch == ',' || ch == '{' || ch == '}' || ch == '(' || ch == ')' ||
-             ch == '\r' || ch == '\t';
-    };
-    for (size_t k = 0; k < line.size();) {
-      while (k < line.size() && separator(line[k])) ++k;
-      if (k == line.size()) break;
-      const size_t e = std::find_if(line.begin() + long(k), line.end(), separator) - line.begin();
-      if (line[k] == '=' || line[k] == '"' || line[k] == '*')
-        break;  // "=mDIM"-style remarks end the line
-      out.push_back({line.substr(k, e - k), n});
-      k = e;
-    }
+// A number token: optional sign, digits with at most one '.', an optional exponent. No hex, no
+// inf/nan, nothing after it (strtod alone accepts all of these).
+bool is_decimal_number(std::string_view s) {
+  size_t k = 0;
+  if (k < s.size() && (s[k] == '+' || s[k] == '-')) ++k;
+  size_t digits = 0;
+  while (k < s.size() && std::isdigit(static_cast<unsigned char>(s[k]))) ++k, ++digits;
+  if (k < s.size() && s[k] == '.') {
+    ++k;
+    while (k < s.size() && std::isdigit(static_cast<unsigned char>(s[k]))) ++k, ++digits;
   }
-  return out;
+  if (digits == 0) return false;
+  if (k < s.size() && (s[k] == 'e' || s[k] == 'E')) {
+    ++k;
+    if (k < s.size() && (s[k] == '+' || s[k] == '-')) ++k;
+    size_t e = 0;
+    while (k < s.size() && std::isdigit(static_cast<unsigned char>(s[k]))) ++k, ++e;
+    if (e == 0) return false;
+  }
+  return k == s.size();
 }
 
+// Tokens of an SDPA file, read lazily: separators are blanks, commas and braces; a '"' or '*'
+// line before the data is a comment, and '=' (as in "2 =mDIM"), '"' or '*' ends a data line.
 class Cursor {
  public:
-  Cursor(std::vector<Token> t, std::string src) : t_(std::move(t)), src_(std::move(src)) {}
-  bool done() const { return k_ >= t_.size(); }
-  [[noreturn]] void fail(const std::string& what) const {
-    const int line = k_ < t_.size() ? t_[k_].line : (t_.empty() ? 0 : t_.back().line);
-    throw std::invalid_argument(src_ + ":" + std::to_string(line) + ": " + what);
+  Cursor(std::string_view text, std::string source) : s_(text), src_(std::move(source)) {
+    advance();
   }
-  long integer(const std::string& what) {
-    if (done()) fail(what + " expected, end of file found");
-    const std::string& s = t_[k_].text;
-    char* end = nullptr;
-    errno = 0;
-    const long v = std::strtol(s.c_str(), &end, 10);
-    if (errno || *end != '\0') {
-      // Accept integral reals such as "2.0" for counts.
-      const double d = std::strtod(s.c_str(), &end);
-      if (*end != '\0' || d != std::floor(d) || std::abs(d) > 1e9)
-        fail(what + " (an integer) expected, '" + s + "' found");
-      ++k_;
-      return long(d);
-    }
-    ++k_;
-    return v;
+  bool done() const { return tok_.data() == nullptr; }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::invalid_argument(src_ + ":" + std::to_string(where_) + ": " + what);
+  }
+  // A count or index: a decimal integer (an integral real such as "2.0" is accepted too).
+  long integer(const std::string& what, long lo, long hi) {
+    const std::string_view t = take(what);
+    double v = 0.0;
+    if (!is_decimal_number(t) || !parse(t, &v) || v != std::floor(v))
+      fail(what + ": an integer expected, " + found(t) + " found");
+    if (v < double(lo) || v > double(hi))
+      fail(what + ": an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
+           " expected, " + found(t) + " found");
+    return long(v);
   }
   double real(const std::string& what) {
-    if (done()) fail(what + " expected, end of file found");
-    const std::string& s = t_[k_].text;
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (*end != '\0') fail(what + " (a number) expected, '" + s + "' found");
-    if (!std::isfinite(v)) fail(what + ": finite number expected, '" + s + "' found");
-    ++k_;
+    const std::string_view t = take(what);
+    double v = 0.0;
+    if (!is_decimal_number(t)) fail(what + ": a decimal number expected, " + found(t) + " found");
+    if (!parse(t, &v)) fail(what + ": a finite number expected, " + found(t) + " found");
     return v;
   }
 
  private:
-  std::vector<Token> t_;
+  static bool parse(std::string_view t, double* v) {
+    const std::string copy(t);
+    char* end = nullptr;
+    *v = std::strtod(copy.c_str(), &end);
+    return end == copy.c_str() + copy.size() && std::isfinite(*v);
+  }
+  std::string_view take(const std::string& what) {
+    if (done()) fail(what + " expected, the end of the file found");
+    const std::string_view t = tok_;
+    where_ = tok_line_;
+    advance();
+    return t;
+  }
+  static std::string found(std::string_view t) { return quoted_token(t); }
+  static bool separator(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == ',' || c == '{' || c == '}' || c == '(' ||
+           c == ')';
+  }
+  // Moves tok_ to the next token (nullptr data at the end), counting lines.
+  void advance() {
+    for (;;) {
+      while (i_ < s_.size() && separator(s_[i_])) ++i_;
+      if (i_ == s_.size()) {
+        tok_ = {};
+        return;
+      }
+      const char c = s_[i_];
+      if (c == '\n') {
+        ++i_, ++line_;
+        where_ = line_;
+        continue;
+      }
+      if (c == '=' || c == '"' || c == '*') {  // a remark: skip to the end of the line
+        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+        continue;
+      }
+      const size_t b = i_;
+      while (i_ < s_.size() && !separator(s_[i_]) && s_[i_] != '\n') ++i_;
+      tok_ = s_.substr(b, i_ - b);
+      tok_line_ = line_;
+      for (char ch : tok_)
+        if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+          where_ = line_;
+          fail("a number expected, a control character in " + found(tok_) + " found");
+        }
+      return;
+    }
+  }
+  std::string_view s_;
   std::string src_;
-  size_t k_ = 0;
+  size_t i_ = 0;
+  int line_ = 1, tok_line_ = 1, where_ = 1;
+  std::string_view tok_;
 };
 
 }  // namespace
 
-SdpProblem read_sdpa(std::istream& in, const std::string& source) {
-  Cursor cur(tokenize(in), source);
-  if (cur.done()) cur.fail("SDPA data expected, empty input found");
-  const long m = cur.integer("number of constraint matrices m");
-  if (m < 0 || m > 10000000)
-    cur.fail("number of constraint matrices m >= 0 expected, " + std::to_string(m) + " found");
-  const long nb = cur.integer("number of blocks");
-  if (nb < 1 || nb > 1000000)
-    cur.fail("number of blocks >= 1 expected, " + std::to_string(nb) + " found");
-  SdpProblem p;
-  std::vector<long> sizes(nb);
-  for (long b = 0; b < nb; ++b) {
-    sizes[b] = cur.integer("size of block " + std::to_string(b + 1));
-    if (sizes[b] == 0 || std::abs(sizes[b]) > 100000)
-      cur.fail("size of block " + std::to_string(b + 1) + ": non-zero size expected");
+SdpProblem read_sdpa_text(std::string_view text, const std::string& source,
+                          const InputLimits& limits) {
+  Cursor cur(text, source);
+  if (cur.done()) {
+    const bool blank = text.find_first_not_of(" \t\r\n") == std::string_view::npos;
+    cur.fail(text.empty() ? std::string("SDPA data expected, an empty file found")
+             : blank      ? "SDPA data expected, only blanks and line breaks found"
+                          : "SDPA data expected, only comment lines found");
   }
+  const long m = cur.integer("number of variables (mDIM)", 0, std::numeric_limits<int>::max());
+  if (m > limits.max_variables)
+    cur.fail(
+        InputLimits::exceeded("max_variables", limits.max_variables, "number of variables", m));
+  if (m == 0) cur.fail("number of variables (mDIM): at least 1 expected, 0 found");
+  const long nb = cur.integer("number of blocks (nBLOCK)", 1, std::numeric_limits<int>::max());
+  if (nb > limits.max_blocks)
+    cur.fail(InputLimits::exceeded("max_blocks", limits.max_blocks, "number of blocks", nb));
+  if (nb * (m + 1) > limits.max_incidence)
+    cur.fail(InputLimits::exceeded("max_incidence", limits.max_incidence,
+                                   "blocks x (variables + 1) =", nb * (m + 1)));
+  std::vector<long> sizes(static_cast<size_t>(nb));
+  long dense = 0;
+  for (long b = 0; b < nb; ++b) {
+    const std::string what = "size of block " + std::to_string(b + 1);
+    sizes[size_t(b)] =
+        cur.integer(what, -std::numeric_limits<int>::max(), std::numeric_limits<int>::max());
+    const long n = std::abs(sizes[size_t(b)]);
+    if (n == 0) cur.fail(what + ": a non-zero size expected, 0 found");
+    if (n > limits.max_block_size)
+      cur.fail(InputLimits::exceeded("max_block_size", limits.max_block_size, what, n));
+    dense += n * (n + 1) / 2;
+    if (dense > limits.max_dense_entries)
+      cur.fail(InputLimits::exceeded("max_dense_entries", limits.max_dense_entries,
+                                     "dense storage of the blocks so far", dense));
+  }
+  SdpProblem p;
   p.c.resize(m);
   for (long i = 0; i < m; ++i) p.c[i] = cur.real("c_" + std::to_string(i + 1));
-  std::vector<std::vector<Eigen::Triplet<double>>> trip(nb);
-  // Entries seen, per block: hash set of (matrix, i, j) packed into one 64-bit key.
+  std::vector<std::vector<Eigen::Triplet<double>>> trip(static_cast<size_t>(nb));
+  // Entries seen, per block: (matrix, i, j) packed into one 64-bit key (i, j <= max_block_size).
   std::vector<std::unordered_set<unsigned long long>> seen(static_cast<size_t>(nb));
+  std::vector<char> used(static_cast<size_t>(m), 0);
+  long entries = 0;
   while (!cur.done()) {
-    const long mat = cur.integer("matrix number");
-    if (mat < 0 || mat > m)
-      cur.fail("matrix number in 0.." + std::to_string(m) + " expected, " + std::to_string(mat) +
-               " found");
-    const long blk = cur.integer("block number");
-    if (blk < 1 || blk > nb)
-      cur.fail("block number in 1.." + std::to_string(nb) + " expected, " + std::to_string(blk) +
-               " found");
-    const long n = std::abs(sizes[blk - 1]);
-    long i = cur.integer("row index"), j = cur.integer("column index");
-    if (i < 1 || i > n || j < 1 || j > n) {
-      cur.fail("entry (" + std::to_string(i) + "," + std::to_string(j) + ") of block " +
-               std::to_string(blk) + ": indices in 1.." + std::to_string(n) + " expected");
-    }
+    const long mat = cur.integer("matrix number", 0, m);
+    const long blk = cur.integer("block number", 1, nb);
+    const long n = std::abs(sizes[size_t(blk - 1)]);
+    const std::string where = " of block " + std::to_string(blk);
+    long i = cur.integer("row index" + where, 1, n), j = cur.integer("column index" + where, 1, n);
     const double v = cur.real("entry value");
+    if (++entries > limits.max_entries)
+      cur.fail(
+          InputLimits::exceeded("max_entries", limits.max_entries, "number of entries", entries));
     if (i > j) std::swap(i, j);
-    if (sizes[blk - 1] < 0 && i != j) {
-      cur.fail("block " + std::to_string(blk) + " is diagonal (LP): off-diagonal entry (" +
+    if (sizes[size_t(blk - 1)] < 0 && i != j)
+      cur.fail("block " + std::to_string(blk) + " is diagonal (LP): a diagonal entry expected, (" +
                std::to_string(i) + "," + std::to_string(j) + ") found");
-    }
-    const unsigned long long key =
-        (static_cast<unsigned long long>(mat) * 100001ULL + static_cast<unsigned long long>(i)) *
-            100001ULL +
-        static_cast<unsigned long long>(j);
-    if (!seen[size_t(blk - 1)].insert(key).second) {
+    const auto key = (static_cast<unsigned long long>(mat) << 40) |
+                     (static_cast<unsigned long long>(i) << 20) |
+                     static_cast<unsigned long long>(j);
+    if (!seen[size_t(blk - 1)].insert(key).second)
       cur.fail("entry (" + std::to_string(i) + "," + std::to_string(j) + ") of matrix " +
                std::to_string(mat) + ", block " + std::to_string(blk) + " given twice");
-    }
+    if (mat > 0 && v != 0.0) used[size_t(mat - 1)] = 1;
     // F_0 = G_0, F_i = -G_i (see the header).
     const int col = mat == 0 ? int(m) : int(mat - 1);
-    trip[blk - 1].emplace_back(int(SdpBlock::packed_index(int(i - 1), int(j - 1))), col,
-                               mat == 0 ? v : -v);
+    trip[size_t(blk - 1)].emplace_back(int(SdpBlock::packed_index(int(i - 1), int(j - 1))), col,
+                                       mat == 0 ? v : -v);
   }
+  for (long i = 0; i < m; ++i)
+    if (!used[size_t(i)])
+      throw std::invalid_argument(
+          source + ": variable x" + std::to_string(i + 1) +
+          " has no nonzero entry in any block (every variable must enter the constraints)");
   for (long b = 0; b < nb; ++b) {
     SdpBlock blk;
     blk.name = "block " + std::to_string(b + 1);
-    blk.size = int(std::abs(sizes[b]));
-    blk.diagonal = sizes[b] < 0;
+    blk.size = int(std::abs(sizes[size_t(b)]));
+    blk.diagonal = sizes[size_t(b)] < 0;
     blk.data.resize(Eigen::Index(blk.size) * (blk.size + 1) / 2, m + 1);
-    blk.data.setFromTriplets(trip[b].begin(), trip[b].end());
+    blk.data.setFromTriplets(trip[size_t(b)].begin(), trip[size_t(b)].end());
     blk.data.prune([](Eigen::Index, Eigen::Index, double v) { return v != 0.0; });
     p.blocks.push_back(std::move(blk));
   }
   for (long i = 0; i < m; ++i) p.variable_names.push_back("x" + std::to_string(i + 1));
-  p.validate();
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
   return p;
 }
 
-SdpProblem read_sdpa_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open SDPA file");
-  return read_sdpa(in, path);
+SdpProblem read_sdpa(std::istream& in, const std::string& source, const InputLimits& limits) {
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, size_t(in.gcount()));
+    if (long(text.size()) > limits.max_input_bytes)
+      throw std::invalid_argument(source + ": " +
+                                  InputLimits::exceeded("max_input_bytes", limits.max_input_bytes,
+                                                        "input size", long(text.size())));
+  }
+  return read_sdpa_text(text, source, limits);
+}
+
+SdpProblem read_sdpa_file(const std::string& path, const InputLimits& limits) {
+  return read_sdpa_text(read_input_file(path, limits), path, limits);
 }
 
 void write_sdpa(const SdpProblem& p, std::ostream& out) {

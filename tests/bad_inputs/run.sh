@@ -46,8 +46,9 @@ snapshot() {
 run_case() {
   local id=$1 folder=$2 name=$3 template=$4 regex=$5 setup=$6
   [[ -n "$filter" && "$id" != *"$filter"* ]] && return
+  # Templates are checked-in text: shell quoting in them ('a b', '') is honoured.
   local words
-  read -r -a words <<<"$template"
+  eval "words=(${template//\{in\}/$name})"
   case "${words[0]}" in
     filtersynth) words[0]=$cli ;;
     deploy)
@@ -64,10 +65,8 @@ run_case() {
   mkdir -p "$dir"
   cp -R "$corpus/_good/." "$dir/"
   [[ "$name" != "-" && -e "$corpus/$folder/$name" ]] && cp -P "$corpus/$folder/$name" "$dir/$name"
-  local i
-  for i in "${!words[@]}"; do words[$i]=${words[$i]//\{in\}/$name}; done
   if [[ -n "$setup" ]]; then
-    (cd "$dir" && eval "$setup") || {
+    (cd "$dir" && set +o pipefail && eval "$setup") || {
       echo "bad_inputs: $id: setup failed: $setup" >&2
       exit 1
     }
@@ -76,18 +75,17 @@ run_case() {
   local before after
   before=$(snapshot "$dir")
   local start end rc
-  start=$(date +%s.%N)
+  start=$(date +%s%N)
   (cd "$dir" && exec /usr/bin/time -f '%M' -o "$work/mem" timeout -s KILL "$hang_limit" "${words[@]}" \
     </dev/null >"$work/out" 2>"$work/err")
   rc=$?
-  end=$(date +%s.%N)
+  end=$(date +%s%N)
   after=$(snapshot "$dir")
   # /usr/bin/time reports "Command exited with non-zero status N" before the figure.
   local mem
   mem=$(tail -n 1 "$work/mem" 2>/dev/null)
   [[ "$mem" =~ ^[0-9]+$ ]] || mem=0
-  local seconds
-  seconds=$(echo "$end - $start" | bc)
+  local ms=$(((end - start) / 1000000))
   local problems=()
   local lines
   lines=$(grep -c '' "$work/err")
@@ -115,13 +113,13 @@ run_case() {
   if ((mem > memory_limit_kb)); then
     bigmem=$((bigmem + 1)) problems+=("${mem} kB of memory")
   fi
-  if (($(echo "$seconds > $slow_limit" | bc))); then slow=$((slow + 1)); fi
+  if ((ms > slow_limit * 1000)); then slow=$((slow + 1)); fi
   if ((${#problems[@]})); then
     failed=$((failed + 1))
     failures+=("$id: ${problems[*]} [$(printf '%s ' "${words[@]:1}")] stderr: $(head -c 300 "$work/err" | tr '\n' '|')")
   fi
   [[ -n "${FILTERSYNTH_BAD_INPUT_VERBOSE:-}" ]] &&
-    printf '%-50s rc %3d %6.2f s %7d kB %s\n' "$id" "$rc" "$seconds" "$mem" "$(head -c 160 "$work/err" | tr '\n' '|')"
+    printf '%-50s rc %3d %6d ms %7d kB %s\n' "$id" "$rc" "$ms" "$mem" "$(head -c 160 "$work/err" | tr '\n' '|')"
   chmod -R u+rwx "$dir" 2>/dev/null
   rm -rf "$dir"
 }
@@ -143,6 +141,9 @@ for folder_path in "$corpus"/*/; do
       [[ -z "$line" || "$line" == \#* ]] && continue
       k=$((k + 1))
       rest=$line
+      # An empty field is " :: :: " (or a final " ::"): mark it so that the split below sees it.
+      [[ "$rest" == *" ::" ]] && rest="$rest @EMPTY@"
+      while [[ "$rest" == *" :: :: "* ]]; do rest=${rest/ :: :: / :: @EMPTY@ :: }; done
       name=${rest%% :: *}
       rest=${rest#* :: }
       args=${rest%% :: *}
@@ -150,6 +151,9 @@ for folder_path in "$corpus"/*/; do
       regex=${rest%% :: *}
       setup=""
       [[ "$rest" == *" :: "* ]] && setup=${rest#* :: }
+      [[ "$args" == @EMPTY@ ]] && args=""
+      [[ "$regex" == @EMPTY@ ]] && regex=""
+      [[ "$setup" == @EMPTY@ ]] && setup=""
       name=$(echo "$name" | xargs) args=$(echo "$args" | sed 's/^ *//;s/ *$//')
       listed[$name]=1
       if [[ -n "$args" ]]; then

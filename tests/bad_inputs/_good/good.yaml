@@ -1,17 +1,26 @@
-# A small valid problem: the bad-input cases are variations of it.
+# A small valid problem (the plant of tests/cli_test.cpp): the bad-input cases are variations.
 plant:
-  A: [[-1, 0.5], [0, -2]]
-  C: [[1, 0], [0, 1]]
-  B: [[1], [0]]
-  D: [[0], [1]]
-  W: [[-0.5]]
-  Bf: [[0], [1]]
-  Df: [[0], [0]]
-  Cd: [[1, 0, 0, 0]]
-  X0: [1, 0, 0, 0]
-supply:
-  setting: hinf
-tuning:
-  alpha: 1
-  lambda1: 0.1
-  lambda2: 0.1
+  A: [[-0.5, 1], [-1, -0.2]]
+  G: [[0.1], [0]]
+  B: [[0], [1]]
+  C: {identity: 2}
+  H: [[0], [0.1]]
+  D: [[1], [0]]
+  W: [[-0.1]]
+  E: [[0.1]]
+  B1: [[0.2], [0.1]]
+  D1: [[0.05], [0.05]]
+  Bf: [[1], [0]]
+  Df: [[0], [1]]
+  U1: [[0.5, 0]]
+  U2: [[0, 0.5]]
+  Cd: [[1, 1, 0, 0]]
+  C2: [[0.1, 0.1, 0.1, 0.1]]
+  X0: [0.1, 0.1, 0.1, 0.1]
+supply: {setting: hinf}
+tuning: {alpha: 0.5, lambda1: 1, lambda2: 1}
+objective: {type: weighted}
+nonlinearity:
+  g: ["0.5*sin(x1)"]
+  h: ["0.5*sin(x2)"]
+  region: [1, 1]

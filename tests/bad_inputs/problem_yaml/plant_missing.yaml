@@ -1,6 +1,6 @@
 supply:
   setting: hinf
 tuning:
-  alpha: 1
-  lambda1: 0.1
-  lambda2: 0.1
+  alpha: 0.5
+  lambda1: 1
+  lambda2: 1

@@ -2,6 +2,6 @@ plant:
 supply:
   setting: hinf
 tuning:
-  alpha: 1
-  lambda1: 0.1
-  lambda2: 0.1
+  alpha: 0.5
+  lambda1: 1
+  lambda2: 1

@@ -5,6 +5,7 @@
 // (diag, identity, zeros, blocks, scaled).
 
 #include "filtersynth/io/scalar_expression.hpp"
+#include "filtersynth/lmi/input_limits.hpp"
 #include "filtersynth/theorem1/design.hpp"
 
 #include <functional>
@@ -27,8 +28,15 @@ struct ProblemFile {
   StateLabels labels;  ///< From the optional `labels` key.
 };
 
-/// Reads and validates a problem file. @throws std::invalid_argument with the file name and the
-/// YAML key path of the offending entry ("plant.A: row 2 has 2 entries, 3 expected").
-ProblemFile read_problem_file(const std::string& path);
+/// Reads and validates a problem file (a regular file: see read_input_file).
+/// @throws std::invalid_argument "FILE[:LINE]: key.path: what was expected, what was found"
+/// ("paper.yaml:12: plant.A: row 2 has 2 entries, 3 expected"), also for a limit of `limits`
+/// passed (nesting, aliases expanded, matrix sizes: checked before anything is allocated).
+ProblemFile read_problem_file(const std::string& path, const InputLimits& limits = {});
+/// Parses the text of a problem file; `source` names it in messages (and becomes `path`). Keys
+/// must be known where they stand (`theta` only with setting dissipative, ...) and appear once.
+/// @throws std::invalid_argument as read_problem_file.
+ProblemFile parse_problem_file(const std::string& text, const std::string& source,
+                               const InputLimits& limits = {});
 
 }  // namespace filtersynth::synthesis

@@ -16,8 +16,12 @@ namespace filtersynth::synthesis {
 /// Evaluates a scalar expression: numbers, + - * / ^, parentheses, unary minus, functions
 /// sin cos tan sqrt exp log abs, the built-in constants pi, e, rad (1), deg, arcmin, arcsec,
 /// s (1), min (60), h (3600), g0 (9.80665), mg and ug (1e-3 and 1e-6 times g when the file
-/// defines g, else times g0), and the names in `symbols` (which take precedence).
-/// @throws std::invalid_argument naming the expression, the position and what was expected.
+/// defines g, else times g0), and the names in `symbols` (which take precedence). Numbers are
+/// decimal (no hex, inf or nan); an expression nests at most 200 levels (parentheses, signs,
+/// powers and chains of operators all count), which bounds the recursion of the parser and of
+/// every evaluation whatever the input.
+/// @throws std::invalid_argument naming the expression (cut to 80 characters), the position and
+/// what was expected.
 double evaluate_expression(const std::string& text,
                            const std::map<std::string, double>& symbols = {});
 
