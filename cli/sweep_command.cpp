@@ -1,5 +1,6 @@
 #include "sweep_command.hpp"
 
+#include "option_checks.hpp"
 #include "solver_option.hpp"
 #include "sweep_mpi.hpp"
 #include "sweep_session.hpp"
@@ -63,31 +64,33 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       "Grid over plants x settings x alpha x lambda (lambda1 = lambda2), in parallel processes");
   cmd->add_option("problem", a->problem,
                   "YAML problem file, or a sweep file listing plants (docs/sweeps.md)")
-      ->check(CLI::ExistingFile);
+      ->check(input_file());
   cmd->add_option("--out", a->out, "Output directory");
   std::vector<CLI::Option*> grid{
-      cmd->add_option("--settings", a->settings, "Comma list: hinf, passive, dissipative[:theta]"),
-      cmd->add_option("--alpha-min", a->alpha_min)->check(CLI::PositiveNumber),
-      cmd->add_option("--alpha-max", a->alpha_max)->check(CLI::PositiveNumber),
-      cmd->add_option("--alphas", a->alphas, "Number of alpha values (log-spaced)")
-          ->check(CLI::PositiveNumber),
-      cmd->add_option("--lambda-min", a->lambda_min)->check(CLI::PositiveNumber),
-      cmd->add_option("--lambda-max", a->lambda_max)->check(CLI::PositiveNumber),
-      cmd->add_option("--lambdas", a->lambdas, "Number of lambda values (log-spaced)")
-          ->check(CLI::PositiveNumber),
+      cmd->add_option("--settings", a->settings, "Comma list: hinf, passive, dissipative[:theta]")
+          ->check(settings_list()),
+      cmd->add_option("--alpha-min", a->alpha_min)->check(positive()),
+      cmd->add_option("--alpha-max", a->alpha_max)->check(positive()),
+      cmd->add_option("--alphas", a->alphas, "Number of alpha values (log-spaced, 1..10000)")
+          ->check(integer_in(1, 10000)),
+      cmd->add_option("--lambda-min", a->lambda_min)->check(positive()),
+      cmd->add_option("--lambda-max", a->lambda_max)->check(positive()),
+      cmd->add_option("--lambdas", a->lambdas, "Number of lambda values (log-spaced, 1..10000)")
+          ->check(integer_in(1, 10000)),
       cmd->add_option("--time-limit", a->time_limit, "Solver time limit per point, s")
-          ->check(CLI::PositiveNumber),
+          ->check(positive()),
       add_solver_option(cmd, &a->solver)};
   cmd->add_option(
-      "--jobs", a->jobs,
-      "Parallel solves (default: the number of cores; with --mpi: per worker rank, default 1)");
+         "--jobs", a->jobs,
+         "Parallel solves (default: the number of cores; with --mpi: per worker rank, default 1)")
+      ->check(integer_in(1, 1024));
   cmd->add_option(
       "--resume", a->resume,
       "Continue the sweep in this directory from its journal (finished points are kept)");
   cmd->add_flag("--mpi", a->mpi,
                 "Run as one MPI job (mpirun/srun): rank 0 schedules, the other ranks solve");
   cmd->add_option("--max-points", a->max_points, "Refuse plans with more points (default 1000000)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, 100000000));
   cmd->callback([a, exit_code, grid] {
     namespace fs = std::filesystem;
     if (a->resume.empty() && (a->problem.empty() || a->out.empty()))
