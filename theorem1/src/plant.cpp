@@ -85,12 +85,14 @@ AugmentedSystem augment(const Plant& pl) {
   s.Gbar.topRows(nx) = pl.G;
   s.H = pl.H;
   s.Bbar1 = Matrix::Zero(N, nd);
-  s.Bbar1.block(0, 0, nx, nd0) = pl.B1;
-  s.Bbar1.block(nx + nw, nd0, nf, nf).setIdentity();
+  // Blocks of an empty matrix are skipped: an offset into its null data is undefined behaviour
+  // (found by tests/fuzz/problem_yaml under UBSan).
+  if (nd0 > 0) s.Bbar1.block(0, 0, nx, nd0) = pl.B1;
+  if (nf > 0) s.Bbar1.block(nx + nw, nd0, nf, nf).setIdentity();
   s.Dbar1 = Matrix::Zero(p, nd);
-  s.Dbar1.leftCols(nd0) = pl.D1;
+  if (nd0 > 0) s.Dbar1.leftCols(nd0) = pl.D1;
   s.Ebar = Matrix::Zero(N, pl.E.cols());
-  s.Ebar.block(nx, 0, nw, pl.E.cols()) = pl.E;
+  if (pl.E.size() > 0) s.Ebar.block(nx, 0, nw, pl.E.cols()) = pl.E;
   s.U1 = Matrix::Zero(pl.U1.rows(), N);
   s.U1.leftCols(nx) = pl.U1;
   s.U2 = Matrix::Zero(pl.U2.rows(), N);
