@@ -15,12 +15,34 @@
 #include <stdexcept>
 
 namespace filtersynth::cli {
+namespace {
+
+// The generic result JSON plus what the log-det back-end adds: its history of centerings
+// (t = 0 marks a run of the primal-dual endgame).
+nlohmann::json result_json(const synthesis::SdpResult& r) {
+  nlohmann::json j = io::to_json(r);
+  const auto* d = r.details_as<synthesis::IpoptLogDetDetails>();
+  if (!d) return j;
+  nlohmann::json hist = nlohmann::json::array();
+  for (const auto& h : d->history) {
+    hist.push_back({{"phase", h.phase},
+                    {"t", h.t},
+                    {"objective", h.objective},
+                    {"gap_bound", io::json_number(h.gap_bound)},
+                    {"inner_iterations", h.inner_iterations}});
+  }
+  j["history"] = hist;
+  return j;
+}
+
+}  // namespace
 
 void add_sdp_command(CLI::App& app, int* exit_code) {
   struct Args {
     std::string file, json;
     double rel_tol = 1e-9, time_limit = 600;
     int verbosity = 0;
+    synthesis::InputLimits limits;
     bool no_scale = false;
     bool no_endgame = false;
     std::string solver = synthesis::kDefaultSolver;
@@ -35,17 +57,22 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
   add_solver_option(cmd, &args->solver);
   CLI::Option* rel_tol =
       cmd->add_option("--rel-tol", args->rel_tol,
-                      "Relative suboptimality target (csdp: its objtol, default 1e-8)")
-          ->check(CLI::PositiveNumber);
+                      "Relative suboptimality target, in (0, 1] (csdp: its objtol, default 1e-8)")
+          ->check(number_in(0.0, 1.0, true));
+  cmd->add_option("--time-limit", args->time_limit, "Solver time limit, s (default 600)")
+      ->check(positive());
+  add_limit_option(cmd, &args->limits);
   cmd->add_flag("--no-scale", args->no_scale, "Disable automatic scaling");
   cmd->add_flag(
       "--no-endgame", args->no_endgame,
       "Barrier path only: no Nesterov-Todd primal-dual endgame (docs/solver.md), for cross-checks");
   cmd->add_option("-v,--verbosity", args->verbosity,
-                  "0 quiet, 1 per centering step, 2 with Ipopt output");
-    synthesis::InputLimits limits;
-  cmd->callback([args, exit_code, rel_tol] {
-    const synthesis::SdpProblem p = synthesis::read_sdpa_file(args->file);
+                  "0 quiet, 1 per centering step, 2 with Ipopt output")
+      ->check(integer_in(0, 12));
+  cmd->callback([args, exit_code, rel_tol, json_option] {
+    name_input(args->file);
+    if (json_option->count() > 0) check_output_path(args->json, {args->file});
+    const synthesis::SdpProblem p = synthesis::read_sdpa_file(args->file, args->limits);
     synthesis::SolverOptions so;
     so.ipopt_logdet.rel_gap_tol = args->rel_tol;
     so.ipopt_logdet.scale = !args->no_scale;

@@ -250,39 +250,20 @@ void add_synth_commands(CLI::App& app, int* exit_code) {
       ->check(input_file());
   add_limit_option(cert, &args->limits);
   cert->callback([args, exit_code] {
-    const json j = io::read_json_file(args->result);
-    if (!j.contains("Lbar"))
-      throw std::invalid_argument(args->result +
-                                  ": no gain 'Lbar' (the synthesis did not produce one)");
-    const json& m = j.at("matrices");
-    synthesis::AugmentedSystem s;
-    s.Abar = io::get_matrix(m, "Abar"), s.Cbar = io::get_matrix(m, "Cbar"),
-    s.Bbar1 = io::get_matrix(m, "Bbar1");
-    s.Dbar1 = io::get_matrix(m, "Dbar1"), s.Gbar = io::get_matrix(m, "Gbar"),
-    s.H = io::get_matrix(m, "H");
-    s.U1 = io::get_matrix(m, "U1"), s.U2 = io::get_matrix(m, "U2"), s.Cd = io::get_matrix(m, "Cd"),
-    s.C2 = io::get_matrix(m, "C2");
-    s.Ebar =
-        Matrix::Zero(s.Abar.rows(), 0);  // the noise input does not enter (29) or the certificates
-    if (m.contains("X0")) {
-      const Matrix x = io::matrix_from_json(json::array({m.at("X0")}), "X0");
-      s.X0 = synthesis::Vector(x.row(0).transpose());
+    name_input(args->result);
+    io::CertifyInput in;
+    double h2_claimed = 0.0;
+    try {
+      const json rj = io::read_json_file(args->result, args->limits);
+      in = io::certify_input_from_result(rj, args->limits);
+      h2_claimed = io::read_regions_h2_json(rj, in.system, &in.options);
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      throw std::invalid_argument(m.rfind(args->result, 0) == 0 ? m : args->result + ": " + m);
     }
-    const auto& dims = j.at("dimensions");
-    s.nx = dims.at("nx").get<int>(), s.nw = dims.at("nw").get<int>(),
-    s.nf = dims.at("nf").get<int>();
-    synthesis::SupplyRate sr;
-    sr.setting = j.at("setting").at("name").get<std::string>();
-    sr.Q = io::get_matrix(j.at("setting"), "Q"), sr.S = io::get_matrix(j.at("setting"), "S");
-    sr.R0 = io::get_matrix(j.at("setting"), "R0"), sr.Rg = io::get_matrix(j.at("setting"), "Rg");
-    synthesis::DesignOptions o;
-    o.alpha = io::get_number(j, "alpha");
-    o.decay_rate = io::get_number(j, "decay_rate");
-    const double h2_claimed = io::read_regions_h2_json(j, s, &o);
-    const synthesis::Certificates c = synthesis::certify(
-        s, o, sr, io::get_matrix(j, "Lbar"), io::get_matrix(j, "P1"), io::get_matrix(j, "P2"),
-        io::get_matrix(j, "R1"), io::get_number(j, "gamma"), io::get_number(j, "lambda1"),
-        io::get_number(j, "lambda2"), h2_claimed);
+    const synthesis::Certificates c =
+        synthesis::certify(in.system, in.options, in.supply, in.Lbar, in.P1, in.P2, in.R1, in.gamma,
+                           in.lambda1, in.lambda2, h2_claimed);
     std::printf("closed loop: %s (slowest pole %.6e 1/s)\n", c.stable ? "stable" : "NOT stable",
                 c.slowest_pole);
     std::printf("LMI (29): Jacobi-scaled lambda_max %.3e (%s)\n", c.lmi_max_eigenvalue,

@@ -3,5 +3,5 @@
 filtersynth_library(lmi
   SOURCES src/expression.cpp src/program.cpp src/sdp.cpp src/sdpa.cpp src/solver.cpp src/jacobi.cpp
           src/input_limits.cpp
-          src/presolve.cpp
+          src/presolve.cpp src/farkas.cpp
   PUBLIC Eigen3::Eigen)

@@ -34,6 +34,7 @@ target_compile_definitions(sweep_test PRIVATE FILTERSYNTH_CLI_PATH="$<TARGET_FIL
 add_dependencies(sweep_test filtersynth)
 filtersynth_test(models_test LIBS filtersynth::models)
 filtersynth_test(theorem1_test)
+filtersynth_test(farkas_test)
 filtersynth_test(regions_h2_test LIBS filtersynth::models)
 filtersynth_test(certificates_test)
 filtersynth_test(design_test LIBS filtersynth::models)
@@ -117,7 +118,6 @@ target_compile_definitions(codegen_alloc_test PRIVATE FS_GENERATED_DIR="${gen}")
 
 # The installed package: `cmake --install` into a temporary prefix, then an outside project
 # (tests/consumer) built with find_package(filtersynth) checks closed forms through it.
-add_test(NAME InstalledPackage.FindPackageConsumerBuildsAndRuns
 filtersynth_test(hostile_input_test LIBS filtersynth_cli_lib)
 target_compile_definitions(hostile_input_test PRIVATE FS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -134,6 +134,7 @@ add_test(NAME BadInputs.EveryCaseExits2WithOneLineAndWritesNothing
 set_tests_properties(BadInputs.EveryCaseExits2WithOneLineAndWritesNothing PROPERTIES
   LABELS "slow;bad_inputs" TIMEOUT 1800)
 
+add_test(NAME InstalledPackage.FindPackageConsumerBuildsAndRuns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer
           ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(InstalledPackage.FindPackageConsumerBuildsAndRuns PROPERTIES LABELS slow TIMEOUT 900)

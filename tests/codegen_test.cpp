@@ -348,7 +348,10 @@ TEST(GeneratedHeader, IsSelfContainedAndCarriesItsProvenance) {
   // The problem file's hash as CMake's file(SHA256) computed it, independently of filtersynth.
   EXPECT_NE(text.find(FS_PAPER_SHA256), std::string::npos);
   EXPECT_NE(text.find("Setting: hinf"), std::string::npos);
-  EXPECT_NE(text.find("alpha 20, lambda1 0.013211"), std::string::npos);
+  char tuning[96];  // the tuning scalars of paper.yaml, as the result JSON carries them
+  std::snprintf(tuning, sizeof tuning, "alpha %.17g, lambda1 %.17g",
+                result.at("alpha").get<double>(), result.at("lambda1").get<double>());
+  EXPECT_NE(text.find(tuning), std::string::npos) << tuning;
   char gamma[32];
   std::snprintf(gamma, sizeof gamma, "gamma %.9e", result.at("gamma").get<double>());
   EXPECT_NE(text.find(gamma), std::string::npos) << gamma;
@@ -401,7 +404,9 @@ TEST(CodegenErrors, ResultMustBeUsableAndComplete) {
             std::string::npos);
   bad = j;
   bad["matrices"].erase("Cbar");
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("'Cbar' missing"),
+  EXPECT_NE(error_of([&] {
+              cli::codegen_input_from_result(bad, "r.json");
+            }).find("Cbar: a matrix expected, nothing found"),
             std::string::npos);
   bad = j;
   bad.erase("Lbar");
@@ -419,11 +424,15 @@ TEST(CodegenErrors, ResultMustBeUsableAndComplete) {
       std::string::npos);
   bad = j;
   bad["nonlinearity"]["g"][0] = "x7 + 1";
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("outside x1..x3"),
+  EXPECT_NE(error_of([&] {
+              cli::codegen_input_from_result(bad, "r.json");
+            }).find("a variable x1..x3 expected, 'x7' found"),
             std::string::npos);
   bad = j;
   bad["Lbar"][0][0] = "NaN";
-  EXPECT_NE(error_of([&] { cli::codegen_input_from_result(bad, "r.json"); }).find("non-number"),
+  EXPECT_NE(error_of([&] {
+              cli::codegen_input_from_result(bad, "r.json");
+            }).find("a finite number expected, the string 'NaN' found"),
             std::string::npos);
 }
 
@@ -505,7 +514,9 @@ TEST(DeployExample, ReproducesTheRuntimeFilterFromACsv) {
   std::ofstream(dir + "/bad.csv") << "t,a,b,c\n0.01,1,2,3\n0.02,1,x,3\n";
   o = testing::run_command(std::string(FS_DEPLOY) + " " + dir + "/bad.csv 2>&1");
   EXPECT_EQ(o.exit_code, 2);
-  EXPECT_NE(o.output.find("bad.csv:3: 'x' is not a number"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("bad.csv:3: column 3: a finite decimal number expected, 'x' found"),
+            std::string::npos)
+      << o.output;
 }
 
 }  // namespace

@@ -537,9 +537,9 @@ ProblemFile parse_problem_document(const std::string& text, const std::string& p
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
     if (!ok)
-      c.fail(k,
-             "unknown key (known: constants, plant, supply, tuning, objective, decay_rate, "
-             "gain_bound, units, nonlinearity, labels, region, h2, observability)");
+      c.fail_at(kv.first, k,
+                "unknown key (known: constants, plant, supply, tuning, objective, decay_rate, "
+                "gain_bound, units, nonlinearity, labels, region, h2, observability)");
   }
   // Constants are evaluated in file order, each may use the earlier ones.
   if (root["constants"]) {

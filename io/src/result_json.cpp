@@ -49,15 +49,18 @@ nlohmann::json to_json(const synthesis::SdpResult& r) {
                        {"binding_block", m.binding_block}});
   }
   j["margins"] = margins;
-  nlohmann::json hist = nlohmann::json::array();
-  for (const auto& h : r.history) {
-    hist.push_back({{"phase", h.phase},
-                    {"t", h.t},
-                    {"objective", h.objective},
-                    {"gap_bound", number(h.gap_bound)},
-                    {"inner_iterations", h.inner_iterations}});
+  j["presolve"] = r.presolve;
+  if (!r.farkas.empty()) {
+    nlohmann::json blocks = nlohmann::json::array();
+    for (const auto& y : r.farkas) blocks.push_back(to_json(y));
+    const auto& f = r.farkas_check;
+    j["farkas"] = {{"passed", f.passed},
+                   {"trace_Y_F0", f.value},
+                   {"residual", f.residual},
+                   {"proven_radius", json_number(f.proven_radius)},
+                   {"min_eigenvalue_before_clipping", f.min_eigenvalue},
+                   {"Y", blocks}};
   }
-  j["history"] = hist;
   return j;
 }
 
@@ -155,14 +158,14 @@ Matrix matrix_from_json(const json& j, const std::string& name, const InputLimit
                                 " found");
   if (j.empty()) return Matrix(0, 0);
   const size_t cols = j[0].is_array() ? j[0].size() : 0;
-  Matrix M(Eigen::Index(j.size()), Eigen::Index(cols));
-  for (size_t r = 0; r < j.size(); ++r) {
-    if (!j[r].is_array() || j[r].size() != cols)
   const long big = long(std::max(j.size(), cols));
   if (big > limits.max_matrix_size)
     throw std::invalid_argument(
         name + ": " +
         InputLimits::exceeded("max_matrix_size", limits.max_matrix_size, "a dimension", big));
+  Matrix M(Eigen::Index(j.size()), Eigen::Index(cols));
+  for (size_t r = 0; r < j.size(); ++r) {
+    if (!j[r].is_array() || j[r].size() != cols)
       throw std::invalid_argument(name + ": row " + std::to_string(r + 1) + ": " +
                                   std::to_string(cols) + " numbers expected, " + kind_of(j[r]) +
                                   " found");
@@ -181,8 +184,8 @@ Matrix get_matrix(const json& j, const char* name, long rows, long cols) {
   if (!j.is_object() || !j.contains(name))
     throw std::invalid_argument(std::string(name) + ": a matrix expected, nothing found");
   Matrix M = matrix_from_json(j.at(name), name);
-  // [] reads as 0 x 0; it stands for any empty shape.
-  if (M.size() == 0 && (rows == 0 || cols == 0))
+  // [] reads as 0 x 0; it stands for any empty shape (also "no rows of the expected width").
+  if (M.size() == 0 && (rows <= 0 || cols <= 0))
     return Matrix(rows < 0 ? 0 : rows, cols < 0 ? 0 : cols);
   if ((rows >= 0 && M.rows() != rows) || (cols >= 0 && M.cols() != cols))
     throw std::invalid_argument(std::string(name) + ": a " +
@@ -201,9 +204,6 @@ double get_number(const json& j, const char* name) {
   return j.at(name).get<double>();
 }
 
-json certificates_json(const synthesis::Certificates& c) {
-  json poles = json::array();
-  for (Eigen::Index i = 0; i < c.poles_real.size(); ++i)
 namespace {
 
 // A dimension count: an integer in 0..limits.max_matrix_size.
@@ -292,6 +292,9 @@ CertifyInput certify_input_from_result(const json& j, const InputLimits& limits)
   return in;
 }
 
+json certificates_json(const synthesis::Certificates& c) {
+  json poles = json::array();
+  for (Eigen::Index i = 0; i < c.poles_real.size(); ++i)
     poles.push_back({c.poles_real[i], c.poles_imag[i]});
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   return {

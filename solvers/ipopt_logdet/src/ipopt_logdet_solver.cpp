@@ -388,6 +388,7 @@ class LogDetRun {
   Path follow_phase1(LogDetBarrier& bar, PathContext& ctx, const SdpProblem& p1,
                      const Eigen::VectorXd& x1, int* zero_growths);
   bool phase1_verdict(const Path& ph1, int zero_growths);
+  std::string farkas_certificate(const std::vector<Eigen::MatrixXd>& dual);
   Path phase2(const Eigen::VectorXd& x);
   bool phase2_at_centre(const Path& p, bool certified, double t);
   void endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop);
@@ -580,8 +581,24 @@ bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
                   "%.1e, scaled); best point has lambda_max %.3e in block '%s'",
                   ph1.objective - ph1.bound, lmax, where);
   }
-  finish(SolutionStatus::kInfeasible, buf);
+  finish(SolutionStatus::kInfeasible, buf + farkas_certificate(ph1.dual));
   return false;
+}
+
+// Phase I's dual at its last certified centre, mapped to the user's units (F~ = D F D, so
+// Y = D Y~ D), refined and checked on the user's data (lmi/farkas.hpp). Returns "; <summary>".
+std::string LogDetRun::farkas_certificate(const std::vector<Eigen::MatrixXd>& dual) {
+  if (dual.size() != user_.blocks.size()) return "";
+  std::vector<Eigen::MatrixXd> Y = dual;
+  for (size_t j = 0; j < Y.size(); ++j) {
+    const Eigen::VectorXd& d = sc_.d[j];
+    Y[j] = user_.blocks[j].diagonal ? Eigen::MatrixXd(d.cwiseProduct(Y[j].col(0)).cwiseProduct(d))
+                                    : Eigen::MatrixXd(d.asDiagonal() * Y[j] * d.asDiagonal());
+  }
+  refine_farkas(user_, &Y);
+  res_.farkas_check = check_farkas(user_, &Y);
+  res_.farkas = std::move(Y);
+  return "; " + res_.farkas_check.summary;
 }
 
 // Phase II: the central path of min c'x from the strictly feasible x. With the endgame on, the

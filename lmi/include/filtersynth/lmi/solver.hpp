@@ -4,6 +4,7 @@
 // independently of the back-end's own arithmetic (dense assembly + symmetric eigensolver) confirm
 // strict feasibility.
 
+#include "filtersynth/lmi/farkas.hpp"
 #include "filtersynth/lmi/jacobi.hpp"
 #include "filtersynth/lmi/program.hpp"
 #include "filtersynth/lmi/sdp.hpp"
@@ -79,6 +80,10 @@ struct SdpResult {
   double seconds = 0.0;  ///< Wall time of the solve.
   /// What presolve did before the back-end saw the problem (empty: nothing).
   std::string presolve;
+  /// For kInfeasible: the Farkas certificate Y (one matrix per block, user's units; N x 1 for
+  /// diagonal blocks; empty if the back-end has none) and its independent check.
+  std::vector<Eigen::MatrixXd> farkas;
+  FarkasCheck farkas_check;
   /// Back-end specific details (may be null).
   std::shared_ptr<const SolverDetails> details;
 
