@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libopenblas0-pthread
   libopenmpi-dev openmpi-bin
-  coinor-csdp libsdp-dev sdpa dsdp gnuplot-nox clang-format-14
+  coinor-csdp libsdp-dev sdpa dsdp gnuplot-nox clang-format-14 clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
