@@ -28,7 +28,9 @@ filtersynth_test(cli_test LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE FILTERSYNTH_CLI_PATH="$<TARGET_FILE:filtersynth>")
 add_dependencies(cli_test filtersynth)
 # Sweeps: local vs `mpirun -np 3` (when MPI is found), SIGKILL + --resume, failing points, families.
-filtersynth_test(sweep_test LIBS nlohmann_json::nlohmann_json)
+# Slow (about a minute in Release, runs mpirun and SIGKILLs whole jobs): the Release pass runs
+# it; under the sanitizers OpenMPI's own allocations would read as leaks.
+filtersynth_test(sweep_test SLOW LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(sweep_test PRIVATE FILTERSYNTH_CLI_PATH="$<TARGET_FILE:filtersynth>"
   FS_SWEEP_DATA="${CMAKE_CURRENT_SOURCE_DIR}/sweep" FS_MPIEXEC="$<$<BOOL:${MPI_C_FOUND}>:${MPIEXEC_EXECUTABLE}>")
 add_dependencies(sweep_test filtersynth)
