@@ -71,6 +71,8 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
       ->check(integer_in(0, 12));
   cmd->callback([args, exit_code, rel_tol, json_option] {
     name_input(args->file);
+    if (json_option->count() > 0 && args->json.empty())
+      throw std::invalid_argument("--json: an output path expected, an empty one found");
     if (json_option->count() > 0) check_output_path(args->json, {args->file});
     const synthesis::SdpProblem p = synthesis::read_sdpa_file(args->file, args->limits);
     synthesis::SolverOptions so;
