@@ -756,14 +756,11 @@ SdpResult LogDetRun::classify(Path ph2) {
 // Independent verification (every block strictly negative definite in the user's data) and the
 // optimality verdict from the certified gap.
 SdpResult LogDetRun::classify_certified(const Path& ph2) {
-  bool near_zero = false;
-  for (const auto& mg : res_.margins) {
-    if (mg.max_eigenvalue > mg.rounding && !mg.strictly_satisfied())
-      return finish(SolutionStatus::kNumericalError,
-                    "independent check failed: block '" + mg.name + "' has lambda_max " +
-                        std::to_string(mg.max_eigenvalue) + " > 0");
-    near_zero = near_zero || !mg.strictly_satisfied();
-  }
+  const MarginCheck margins = check_margins(res_.margins);
+  if (margins.violated)
+    return finish(SolutionStatus::kNumericalError,
+                  "independent check failed: " + margins.summary + ", above 0");
+  const bool near_zero = margins.near_zero;
   const bool gap_ok =
       ph2.certified && res_.suboptimality <= gap_target(ph2.objective) * (1.0 + kGapSlack);
   if (!ph2.certified || res_.suboptimality > kLooseGap * std::max(1.0, std::abs(res_.objective)))
