@@ -3,19 +3,14 @@
 // throw std::invalid_argument with one line; nesting is bounded, so no input overflows the stack.
 #include "filtersynth/io/scalar_expression.hpp"
 
+#include "fuzz_support.hpp"
+
 #include <cstdint>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
-namespace {
-
-void check_message(const std::invalid_argument& e) {
-  const std::string m = e.what();
-  if (m.find('\n') != std::string::npos || m.size() > 600) std::abort();
-}
-
-}  // namespace
+using filtersynth::fuzz::check_message;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace filtersynth::synthesis;

@@ -3,19 +3,14 @@
 // with one line; no library exception (nlohmann::json, bad_alloc) may escape.
 #include "filtersynth/io/result_json.hpp"
 
+#include "fuzz_support.hpp"
+
 #include <cstdint>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
-namespace {
-
-void check_message(const std::invalid_argument& e) {
-  const std::string m = e.what();
-  if (m.find('\n') != std::string::npos || m.size() > 600) std::abort();
-}
-
-}  // namespace
+using filtersynth::fuzz::check_message;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace filtersynth;
