@@ -208,7 +208,9 @@ TEST(IpoptLogDet, WarmStartFromAnInteriorPointSkipsPhaseOne) {
     for (const auto& h : r.details_as<IpoptLogDetDetails>()->history) n += h.phase == 1;
     return n;
   };
-  const ProgramResult cold = solve(p, IpoptLogDetSolver());
+  IpoptLogDetSolver::Options barrier_path;  // the barrier path's warm start is under test
+  barrier_path.primal_dual_start = false;
+  const ProgramResult cold = solve(p, IpoptLogDetSolver(barrier_path));
   ASSERT_TRUE(cold.is_success()) << cold.sdp.message;
   EXPECT_GT(phase1_steps(cold.sdp), 0) << "t = 0 is infeasible: a cold start needs phase I";
   ASSERT_EQ(cold.sdp.warm_start_point().size(), 1);
@@ -220,6 +222,21 @@ TEST(IpoptLogDet, WarmStartFromAnInteriorPointSkipsPhaseOne) {
   // A hint that is not strictly feasible (t = 0) only changes phase I's start.
   const ProgramResult from_zero = solve(p, IpoptLogDetSolver(), Eigen::VectorXd::Zero(1));
   EXPECT_TRUE(ScalarsNear(from_zero.objective, 0.9 * lmax, 1e-8, 1e-8));
+}
+
+// The default cold start runs the infeasible-start primal-dual iteration alone on a well-posed
+// SDP: one history record with t = 0 (no Ipopt centering, no phase I), solved to the tolerance,
+// and its first strictly feasible iterate offered as the warm-start point. The optimum is the
+// closed form of ScaledEigenvalueProgram (a * lambda_max).
+TEST(IpoptLogDet, PrimalDualMainIterationSolvesWellPosedSdpAlone) {
+  ScaledEigenvalueProgram e;
+  const ProgramResult r = solve(e.p, IpoptLogDetSolver());
+  ASSERT_EQ(r.sdp.status, SolutionStatus::kSolved) << r.sdp.message;
+  const auto& history = r.sdp.details_as<IpoptLogDetDetails>()->history;
+  ASSERT_EQ(history.size(), 1u);
+  EXPECT_EQ(history[0].t, 0.0);
+  EXPECT_TRUE(ScalarsNear(r.objective, e.a.value() * lmax, 1e-8, 1e-8));
+  EXPECT_EQ(r.sdp.warm_start_point().size(), 1);
 }
 
 }  // namespace

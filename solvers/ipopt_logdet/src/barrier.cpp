@@ -555,6 +555,44 @@ void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,
   M->triangularView<Eigen::StrictlyUpper>() = M->transpose();
 }
 
+void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::MatrixXd* M) const {
+  M->setZero(m_, m_);
+  for (size_t j = 0; j < blocks_.size(); ++j) {
+    const Block& b = blocks_[j];
+    const Eigen::Index nv = Eigen::Index(b.vars.size());
+    if (nv == 0) continue;
+    // Column l of A holds vec(G' F_l G) of local variable l, packed upper triangle with the
+    // off-diagonal entries times sqrt(2), so that A'A sums tr(G'F_i G G'F_k G).
+    const Eigen::Index rows = b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
+    const Eigen::MatrixXd& Gr = G[j];
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, nv);
+    Eigen::MatrixXd FG(b.N, b.N), T(b.N, b.N);
+    for (Eigen::Index l = 0; l < nv; ++l) {
+      if (b.diagonal) {
+        for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
+          const Entry& en = b.entries[size_t(e)];
+          A(en.r, l) += G[j](en.r, 0) * G[j](en.r, 0) * en.v;
+        }
+        continue;
+      }
+      FG.setZero();  // F_l G, from the entries of F_l
+      for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
+        const Entry& en = b.entries[size_t(e)];
+        FG.row(en.r) += en.v * Gr.row(en.c);
+        if (en.r != en.c) FG.row(en.c) += en.v * Gr.row(en.r);
+      }
+      T.noalias() = G[j].transpose() * FG;
+      Eigen::Index k = 0;
+      for (int c = 0; c < b.N; ++c)
+        for (int r = 0; r <= c; ++r, ++k)
+          A(k, l) = r == c ? T(r, c) : std::sqrt(0.5) * (T(r, c) + T(c, r));
+    }
+    const Eigen::MatrixXd Mj = A.transpose() * A;
+    for (Eigen::Index p = 0; p < nv; ++p)
+      for (Eigen::Index q = 0; q < nv; ++q) (*M)(b.vars[size_t(p)], b.vars[size_t(q)]) += Mj(p, q);
+  }
+}
+
 double LogDetBarrier::ray_max_eigenvalue(const Eigen::VectorXd& d) const {
   // lambda_max(sum_i d_i F_ji) over blocks, in units of its rounding level 64 eps sum_i |d_i|
   // ||F_ji||: a value <= 1 means sum_i d_i F_ji <= 0 to working accuracy.

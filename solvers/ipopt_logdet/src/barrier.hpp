@@ -89,6 +89,12 @@ class LogDetBarrier {
   /// N x 1 column), full symmetric m x m. With W_j = S_j^{-1} this is the barrier Hessian; with the
   /// Nesterov-Todd scaling it is the primal-dual Schur complement.
   void scaled_hessian(const std::vector<Eigen::MatrixXd>& W, Eigen::MatrixXd* M) const;
+  /// The same M for W_j = G_j G_j', formed as the Gram matrix of the scaled coefficients
+  /// vec(G_j' F_ji G_j) (diagonal blocks: G_j is the column g, w = g^2). Rounding then perturbs M
+  /// by eps relative to the column norms of that Gram factor, so the computed M stays positive
+  /// semidefinite where the entry-wise formulas, summing terms of W's full range, lose it
+  /// (docs/solver.md, "Primal-dual main iteration").
+  void scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::MatrixXd* M) const;
 
   /// lambda_max of sum_i d_i F_ji over blocks, in units of its rounding level
   /// 64 eps sum_i |d_i| ||F_ji||_F: at most 1 means d is a recession direction to working accuracy.

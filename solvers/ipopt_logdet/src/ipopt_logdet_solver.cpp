@@ -356,6 +356,10 @@ class LogDetRun {
 
   SdpResult run(const Eigen::VectorXd& hint) {
     if (!validate() || !presolve_and_scale()) return res_;
+    if (o_.primal_dual_start && o_.primal_dual_endgame && hint.size() == 0) {
+      Path pd;
+      if (primal_dual_main(&pd)) return classify(std::move(pd));
+    }
     Eigen::VectorXd x = start_point(hint);
     if (!phase1(x)) return res_;
     return classify(phase2(x));
@@ -383,6 +387,7 @@ class LogDetRun {
 
   bool validate();
   bool presolve_and_scale();
+  bool primal_dual_main(Path* out);
   Eigen::VectorXd start_point(const Eigen::VectorXd& hint) const;
   bool phase1(Eigen::VectorXd& x);
   Path follow_phase1(LogDetBarrier& bar, PathContext& ctx, const SdpProblem& p1,
@@ -433,6 +438,40 @@ bool LogDetRun::presolve_and_scale() {
   return true;
 }
 
+// ||F_i||_F of every column of a block (F0 last), off-diagonal packed entries counted twice.
+Eigen::VectorXd column_norms(const SdpBlock& b) {
+  Eigen::VectorXd sq = Eigen::VectorXd::Zero(b.data.cols());
+  for (int k = 0; k < b.data.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it) {
+      const auto [r, c] = SdpBlock::unpack_index(it.index());
+      sq[k] += (r == c ? 1.0 : 2.0) * it.value() * it.value();
+    }
+  return sq.cwiseSqrt();
+}
+
+// Cold start of the infeasible primal-dual iteration, per block (SDPT3's infeaspt, with its
+// primal X in the role of our dual Y and its dual slack Z in the role of our S):
+//   S_j = eta_j I,  eta_j = max(10, sqrt N_j, ||F_j0||_F, max_i ||F_ji||_F),
+//   Y_j = xi_j I,   xi_j = max(10, sqrt N_j, sqrt N_j max_i (1 + |c_i|) / (1 + ||F_ji||_F)).
+void cold_start(const SdpProblem& p, std::vector<Eigen::MatrixXd>* S,
+                std::vector<Eigen::MatrixXd>* Y) {
+  constexpr double kFloor = 10.0;
+  for (const auto& b : p.blocks) {
+    const Eigen::VectorXd norms = column_norms(b);
+    const double rootN = std::sqrt(double(b.size));
+    double eta = std::max(kFloor, rootN), ratio = 0.0;
+    for (int i = 0; i <= p.num_variables(); ++i) eta = std::max(eta, norms[i]);
+    for (int i = 0; i < p.num_variables(); ++i)
+      if (norms[i] > 0.0) ratio = std::max(ratio, (1.0 + std::abs(p.c[i])) / (1.0 + norms[i]));
+    const double xi = std::max({kFloor, rootN, rootN * ratio});
+    const Eigen::MatrixXd I = b.diagonal
+                                  ? Eigen::MatrixXd(Eigen::MatrixXd::Ones(b.size, 1))
+                                  : Eigen::MatrixXd(Eigen::MatrixXd::Identity(b.size, b.size));
+    S->push_back(eta * I);
+    Y->push_back(xi * I);
+  }
+}
+
 // 0, or the hint in scaled variables when it is usable.
 Eigen::VectorXd LogDetRun::start_point(const Eigen::VectorXd& hint) const {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(ps_.num_variables());
@@ -440,6 +479,46 @@ Eigen::VectorXd LogDetRun::start_point(const Eigen::VectorXd& hint) const {
   if (h.size() == x.size()) x = h.cwiseQuotient(sc_.s);
   if (x.norm() > o_.max_variable_bound) x.setZero();
   return x;
+}
+
+// The infeasible-start primal-dual iteration from the cold start (docs/solver.md, "Primal-dual
+// main iteration"). true: it ended at a strictly feasible point with a certified gap, at the
+// target or at most kLooseGap (relative) when it stalled short of it (the bound holds over a ball
+// of ten times the iterate's norm, Endgame::certify); *out then holds it for classification
+// (solved, or solved-inaccurate with the gap reported). false: the barrier path takes over.
+bool LogDetRun::primal_dual_main(Path* out) {
+  internal::BarrierOptions bopt = barrier_options();
+  bopt.radius = 0.0;
+  bar2_ = std::make_unique<LogDetBarrier>(ps_, bopt);
+  internal::EndgameOptions eo;
+  std::vector<Eigen::MatrixXd> Y;
+  cold_start(ps_, &eo.initial_slack, &Y);
+  eo.gap_target = [&](double obj_scaled) { return sc_.sigma * gap_target(obj_scaled); };
+  eo.min_radius = o_.variable_bound;
+  eo.max_iterations = o_.max_endgame_iterations;
+  eo.time_limit = o_.time_limit - seconds_since(start_);
+  eo.verbosity = o_.verbosity;
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(ps_.num_variables());
+  const internal::EndgameResult eg = internal::primal_dual_endgame(*bar2_, ps_.c, x0, Y, eo);
+  res_.iterations += eg.iterations;
+  record_endgame(details_->history, 2, eg, eg.bound);
+  if (o_.verbosity >= 1)
+    std::fprintf(stderr, "primal-dual main iteration: %s after %d iterations (feasible %d)\n",
+                 eg.detail.c_str(), eg.iterations, int(eg.feasible));
+  const double gap = (eg.objective - eg.bound) / sc_.sigma,
+               objective = eg.objective / sc_.sigma + user_.c0;
+  const bool usable = eg.feasible && eg.certified && !eg.iterates.empty() &&
+                      (eg.converged || gap <= kLooseGap * std::max(1.0, std::abs(objective)));
+  if (!usable) return false;
+  details_->interior = to_user(eg.iterates.front());  // its first strictly feasible iterate
+  out->kind = Path::kCentre;
+  out->x = eg.x;
+  out->objective = eg.objective;
+  out->bound = eg.bound;
+  out->certified = eg.certified;
+  out->floor = eg.floor;
+  out->centres = eg.iterates;
+  return true;
 }
 
 // Phase I: minimise s subject to F_j(x) - s I <= 0 (variable s appended), from x, s = lambda0+1.

@@ -23,7 +23,7 @@ constexpr int kStallWindow = 4;
 constexpr double kPoorCentrality = 1e-2;
 constexpr double kRecentre = 0.5;
 // Static regularisation of the Jacobi-scaled Schur complement (unit diagonal).
-constexpr double kStaticDelta = 1e-10;
+constexpr double kStaticDelta = 1e-14;
 // Iterative refinement rounds on the Newton system, at most.
 constexpr int kRefinements = 8;
 // The certificate's ball: ||x|| <= R with R = kRadiusFactor ||x|| (at least min_radius).
@@ -55,6 +55,8 @@ bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& 
   Eigen::LLT<Eigen::MatrixXd> llt(S);
   if (llt.info() != Eigen::Success) return false;
   sc->L = llt.matrixL();
+  Eigen::LLT<Eigen::MatrixXd> ly(Y);
+  sc->LY = ly.info() == Eigen::Success ? Eigen::MatrixXd(ly.matrixL()) : Eigen::MatrixXd();
   const Eigen::MatrixXd K = sc->L.transpose() * Y * sc->L;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (K + K.transpose()));
   if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 0.0)) return false;
@@ -64,8 +66,6 @@ bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& 
   sc->G = sc->L.transpose().triangularView<Eigen::Upper>().solve(
       eig.eigenvectors() * d.cwiseSqrt().cwiseSqrt().asDiagonal());
   sc->W.noalias() = sc->G * sc->G.transpose();
-  Eigen::LLT<Eigen::MatrixXd> ly(Y);
-  sc->LY = ly.info() == Eigen::Success ? Eigen::MatrixXd(ly.matrixL()) : Eigen::MatrixXd();
   return true;
 }
 
@@ -226,9 +226,17 @@ class Endgame {
       n_ += op.block_size(j);
       S_[size_t(j)] = op.slack(j, x_);
     }
+    if (o.initial_slack.size() == nbs) {  // infeasible start: rP = S + F(x) != 0
+      feasible_ = false;
+      rP_.resize(nbs);
+      for (size_t k = 0; k < nbs; ++k) rP_[k] = o.initial_slack[k] - S_[k];
+      Sx_ = std::move(S_);
+      S_ = o.initial_slack;
+    }
+    res_.feasible = feasible_;
     res_.x = x_;
     res_.objective = c.dot(x_);
-    has_ball_ = o.ball_radius > 0.0 && o.ball_dual.size() == m_ + 1;
+    has_ball_ = feasible_ && o.ball_radius > 0.0 && o.ball_dual.size() == m_ + 1;
     if (has_ball_) {
       ball_.R = o.ball_radius;
       ball_.z = o.ball_dual;
@@ -276,12 +284,34 @@ class Endgame {
     if (has_ball_) rr -= tail(ball_.z);
     return rr;
   }
-  // tr(Y S) + z'u of a dual point.
-  double complementarity(const Blocks& Yc) const {
+  // tr(Y S) + z'u of a dual point, with the iteration's slack S (or the true slack -F(x)).
+  double complementarity(const Blocks& Yc, bool true_slack = false) const {
+    const Blocks& S = true_slack && !feasible_ ? Sx_ : S_;
     double v = has_ball_ ? ball_.z.dot(ball_.u(x_)) : 0.0;
-    for (int j = 0; j < nb_; ++j)
-      v += inner(op_.block_is_diagonal(j), Yc[size_t(j)], S_[size_t(j)]);
+    for (int j = 0; j < nb_; ++j) v += inner(op_.block_is_diagonal(j), Yc[size_t(j)], S[size_t(j)]);
     return v;
+  }
+  // W X W, the NT scaling of the linearised complementarity (diagonal blocks: w^2 x).
+  Eigen::MatrixXd scaled(size_t k, const Eigen::MatrixXd& X) const {
+    const Scaling& s = sc_[k];
+    if (s.diagonal) return s.W.array().square() * X.array();
+    const Eigen::MatrixXd T = s.W * X * s.W;
+    return 0.5 * (T + T.transpose());
+  }
+  // E(rP) per block: the primal residual's term in the Newton equations (infeasible start).
+  Blocks scaled_residual() const {
+    Blocks out(static_cast<size_t>(nb_));
+    for (size_t k = 0; k < out.size(); ++k) out[k] = scaled(k, rP_[k]);
+    return out;
+  }
+  bool slack_is_positive_definite(const Blocks& S) const {
+    for (int j = 0; j < nb_; ++j) {
+      const bool pd = op_.block_is_diagonal(j)
+                          ? (S[size_t(j)].col(0).array() > 0.0).all()
+                          : Eigen::LLT<Eigen::MatrixXd>(S[size_t(j)]).info() == Eigen::Success;
+      if (!pd) return false;
+    }
+    return true;
   }
 
   void factor_gram();
@@ -296,6 +326,7 @@ class Endgame {
   double predictor(const Eigen::VectorXd& rD, double ys, double lo);
   void corrector_rhs(double sigma, double mu);
   bool take_step(const Eigen::VectorXd& dx);
+  void take_infeasible_step(const Eigen::VectorXd& dx, double ap);
 
   const LogDetBarrier& op_;
   const Eigen::VectorXd& c_;
@@ -306,6 +337,9 @@ class Endgame {
   EndgameResult res_;
   Eigen::VectorXd x_;
   Blocks Y_, S_, dS_, dY_, Rc_;
+  bool feasible_ = true;       // S = -F(x); false: infeasible start, S tracked with rP = S + F(x)
+  double bound_radius_ = 0.0;  // the ball over which res_.bound holds
+  Blocks rP_, Sx_;             // primal residual and true slack -F(x) (infeasible start only)
   std::vector<Scaling> sc_;
   std::vector<double> gaps_;
   SchurSolver schur_, gram_;
@@ -332,12 +366,23 @@ void Endgame::factor_gram() {
 // The bound c'x - (tr(Y S) + z'u + x'r + R ||r||) of a dual point, kept if it is the best.
 void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) {
   if (has_ball_ && ball_.z[0] < ball_.z.tail(m_).norm()) return;  // z outside the dual cone
-  const double radius = has_ball_ ? ball_.R : std::max(o_.min_radius, kRadiusFactor * x_.norm());
+  // The ball's radius follows a feasible iterate; an infeasible one says nothing of where the
+  // minimisers lie, so it certifies nothing.
+  if (!feasible_) return;
+  // The bound holds over ||x|| <= radius, at least kRadiusFactor times the iterate's norm. With S =
+  // -F(x) it equals tr(F0 Y) - R (z0 + ||r||) (z: the ball's dual, R its radius) whatever x is;
+  // written from x it avoids the cancellation (ys_c is taken with the true slack -F(x)). A ball
+  // the iterate presses against is thus paid for beyond it: (radius - R)(z0 + ||r||) more.
+  const double radius =
+      std::max({has_ball_ ? ball_.R : 0.0, o_.min_radius, kRadiusFactor * x_.norm()});
+  const double beyond_ball = has_ball_ ? (radius - ball_.R) * (ball_.z[0] + rr.norm()) : 0.0;
   double fl = 0.0;
   for (int j = 0; j < nb_; ++j) fl += Yc[size_t(j)].norm() * op_.block_scale(j, x_);
-  const double bound = c_.dot(x_) - (ys_c + x_.dot(rr) + radius * rr.norm());
+  const double ball_radius = has_ball_ ? ball_.R : radius;
+  const double bound = c_.dot(x_) - (ys_c + x_.dot(rr) + ball_radius * rr.norm()) - beyond_ball;
   if (std::isfinite(bound) && bound > res_.bound) {
     res_.bound = bound;
+    bound_radius_ = radius;
     res_.floor = double(n_) * std::numeric_limits<double>::epsilon() * fl;
     res_.certified = true;
   }
@@ -348,9 +393,15 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
 // leave (their Schur complement loses accuracy like 1/mu) when it keeps Y positive
 // semidefinite. Returns tr(Y S) + z'u of the current pair.
 double Endgame::certify_current() {
+  // A bound holds over the ball it was computed for; an iterate that has left a tenth of it (the
+  // rule that set its radius) makes it stale, and only the current pair's certificates count.
+  if (kRadiusFactor * x_.norm() > bound_radius_) {
+    res_.bound = -1e300;
+    res_.certified = false;
+  }
   const Eigen::VectorXd r = residual(Y_);
   const double ys = complementarity(Y_);
-  certify(Y_, r, ys);
+  certify(Y_, r, complementarity(Y_, true));
   Blocks Yp = Y_;
   for (int round = 0; round < 2; ++round) {
     const Eigen::VectorXd g = gram_.solve(-residual(Yp));
@@ -363,15 +414,18 @@ double Endgame::certify_current() {
     psd = op_.block_is_diagonal(j) ? (y.col(0).array() >= 0.0).all()
                                    : Eigen::LLT<Eigen::MatrixXd>(y).info() == Eigen::Success;
   }
-  if (psd) certify(Yp, residual(Yp), complementarity(Yp));
-  gaps_.push_back(res_.objective - res_.bound);
+  if (psd) certify(Yp, residual(Yp), complementarity(Yp, true));
+  // An infeasible x has no gap: its c'x bounds nothing.
+  gaps_.push_back(feasible_ ? res_.objective - res_.bound : kInf);
   if (o_.verbosity >= 1) {
-    double ynorm = 0.0;
+    double ynorm = 0.0, pres = 0.0;
     for (const auto& y : Y_) ynorm = std::max(ynorm, y.norm());
+    for (const auto& rp : rP_) pres = std::max(pres, rp.norm());
     std::fprintf(stderr,
-                 "endgame %2d  obj %+.12e  gap %.3e  mu %.3e  dual-res %.2e  |x| %.2e  |Y| %.2e\n",
-                 res_.iterations, c_.dot(x_), gaps_.back(), ys / (n_ + (has_ball_ ? 1 : 0)),
-                 r.norm(), x_.norm(), ynorm);
+                 "endgame %2d  obj %+.12e  bound %+.6e  mu %.3e  dual-res %.2e  primal-res %.2e  "
+                 "|x| %.2e  |Y| %.2e\n",
+                 res_.iterations, c_.dot(x_), res_.bound, ys / (n_ + (has_ball_ ? 1 : 0)), r.norm(),
+                 pres, x_.norm(), ynorm);
   }
   return ys;
 }
@@ -416,9 +470,11 @@ bool Endgame::scale(double mu, double* lo) {
   *lo = l * l / mu;
   if (o_.verbosity >= 2)
     std::fprintf(stderr, "   centrality: eig(YS)/mu in [%.3e, %.3e]\n", *lo, hi * hi / mu);
-  Blocks W(static_cast<size_t>(nb_));
-  for (int j = 0; j < nb_; ++j) W[size_t(j)] = sc_[size_t(j)].W;
-  op_.scaled_hessian(W, &M_);
+  // M as the Gram matrix of vec(G' F_i G): near the optimum of a degenerate LMI the entry-wise
+  // formulas sum terms over W's whole range and lose definiteness first.
+  Blocks G(static_cast<size_t>(nb_));
+  for (int j = 0; j < nb_; ++j) G[size_t(j)] = sc_[size_t(j)].G;
+  op_.scaled_gram(G, &M_);
   if (has_ball_) ball_.add_schur(&M_);
   if (!schur_.factor(M_)) {
     res_.detail = "Schur complement factorisation failed";
@@ -433,12 +489,8 @@ void Endgame::form_dY(const Eigen::VectorXd& dx) {
   for (int j = 0; j < nb_; ++j) {
     const size_t k = size_t(j);
     dS_[k] = -op_.apply(j, dx);
-    if (sc_[k].diagonal) {
-      dY_[k] = Rc_[k].array() - sc_[k].W.array().square() * dS_[k].array();
-    } else {
-      dY_[k] = Rc_[k] - sc_[k].W * dS_[k] * sc_[k].W;
-      dY_[k] = (0.5 * (dY_[k] + dY_[k].transpose())).eval();
-    }
+    if (!feasible_) dS_[k] -= rP_[k];
+    dY_[k] = Rc_[k] - scaled(k, dS_[k]);
   }
 }
 
@@ -456,6 +508,7 @@ Eigen::VectorXd Endgame::defect_of(const Eigen::VectorXd& rD) const {
 Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
   Eigen::VectorXd rhs = rD - adjoint(Rc_);
   if (has_ball_) rhs += tail(rc_ball_);
+  if (!feasible_) rhs -= adjoint(scaled_residual());
   Eigen::VectorXd dx = schur_.solve(rhs);
   form_dY(dx);
   double last = kInf;  // refinement rounds until the defect stops shrinking by half
@@ -568,6 +621,14 @@ bool Endgame::take_step(const Eigen::VectorXd& dx) {
     std::fprintf(stderr, "   steps %.3e %.3e  delta %.1e\n", ap, ad, schur_.delta);
   ap = std::min(1.0, kStepFraction * ap);
   ad = std::min(1.0, kStepFraction * ad);
+  if (!feasible_) {
+    take_infeasible_step(dx, ap);
+    for (int j = 0; j < nb_; ++j) Y_[size_t(j)] += ad * dY_[size_t(j)];
+    res_.x = x_;
+    res_.objective = c_.dot(x_);
+    if (feasible_) res_.iterates.push_back(x_);
+    return ap > 0.0 || ad > 0.0;
+  }
   bool moved = false;
   for (int tries = 0; tries < kStepHalvings && !moved; ++tries, ap *= 0.5) {
     const Eigen::VectorXd xn = x_ + ap * dx;
@@ -595,6 +656,24 @@ bool Endgame::take_step(const Eigen::VectorXd& dx) {
   res_.x = x_;
   res_.objective = c_.dot(x_);
   return true;
+}
+
+// Infeasible start: x and the tracked S move together (S + dS > 0 by the step length), so the
+// residual rP = S + F(x) becomes (1 - ap) rP; the true slack -F(x) is recomputed, and once it is
+// positive definite on every block the run continues feasible from it.
+void Endgame::take_infeasible_step(const Eigen::VectorXd& dx, double ap) {
+  x_ += ap * dx;
+  for (int j = 0; j < nb_; ++j) {
+    const size_t k = size_t(j);
+    S_[k] += ap * dS_[k];
+    Sx_[k] = op_.slack(j, x_);
+    rP_[k] = S_[k] - Sx_[k];
+  }
+  if (!slack_is_positive_definite(Sx_)) return;
+  feasible_ = res_.feasible = true;
+  S_ = std::move(Sx_);
+  rP_.clear();
+  if (o_.verbosity >= 1) std::fprintf(stderr, "endgame %2d  primal feasible\n", res_.iterations);
 }
 
 }  // namespace

@@ -49,19 +49,26 @@ struct EndgameOptions {
   /// Asked at every accepted primal iterate; true ends the run (EndgameResult::stopped), as
   /// phase I does once its margin is clear of the boundary.
   std::function<bool(const Eigen::VectorXd&)> stop;
+  /// Infeasible start (the cold start of SDPT3 and CSDP, docs/solver.md "Primal-dual main
+  /// iteration"): one positive definite slack S_j per block, not tied to x0 (S != -F(x0)). The
+  /// primal residual S + F(x) shrinks by (1 - step) each iteration; from the first iterate with
+  /// -F(x) > 0 on every block the run continues feasible, with S = -F(x). Empty: x0 is strictly
+  /// feasible and S = -F(x0).
+  std::vector<Eigen::MatrixXd> initial_slack;
 };
 
 /// Outcome of the endgame; x and bound are usable whenever `certified` is true.
 struct EndgameResult {
-  bool certified = false;                 ///< Some iterate had a PSD dual point (finite gap).
-  bool converged = false;                 ///< gap <= gap_target reached.
-  bool stopped = false;                   ///< The stop predicate fired at `x`.
-  Eigen::VectorXd x;                      ///< Last accepted primal iterate (strictly feasible).
-  double objective = 0.0;                 ///< c'x at `x`.
-  double bound = -1e300;                  ///< Best certified lower bound over all iterates.
-  double floor = 0.0;                     ///< Rounding level of the gap at the best bound.
-  int iterations = 0;                     ///< Predictor-corrector iterations taken.
-  std::vector<Eigen::VectorXd> iterates;  ///< Every accepted primal iterate, in order.
+  bool certified = false;  ///< Some iterate had a PSD dual point (finite gap).
+  bool converged = false;  ///< gap <= gap_target reached.
+  bool stopped = false;    ///< The stop predicate fired at `x`.
+  bool feasible = false;   ///< `x` is strictly feasible (always, unless infeasible start).
+  Eigen::VectorXd x;       ///< Last accepted primal iterate (strictly feasible).
+  double objective = 0.0;  ///< c'x at `x`.
+  double bound = -1e300;   ///< Best certified lower bound over all iterates.
+  double floor = 0.0;      ///< Rounding level of the gap at the best bound.
+  int iterations = 0;      ///< Predictor-corrector iterations taken.
+  std::vector<Eigen::VectorXd> iterates;  ///< Every strictly feasible primal iterate, in order.
   std::string detail;                     ///< Why it stopped.
 };
 

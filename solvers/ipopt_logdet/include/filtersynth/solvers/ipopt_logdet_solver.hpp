@@ -69,7 +69,12 @@ class IpoptLogDetSolver final : public SdpSolver {
     /// tolerance, path following resumes from their last point. false: barrier path only.
     bool primal_dual_endgame = true;
     int max_endgame_iterations = 80;  ///< Predictor-corrector iterations of the endgame.
-    int verbosity = 0;                ///< 0 silent, 1 one line per centering, 2 plus Ipopt output.
+    /// Start with the infeasible-start primal-dual iteration from a cold start (as CSDP and
+    /// SDPT3 do; docs/solver.md, "Primal-dual main iteration"); if it does not reach the gap
+    /// target at a strictly feasible point, the barrier path (phase I, phase II) solves from
+    /// scratch. Needs primal_dual_endgame. false: the barrier path from the start.
+    bool primal_dual_start = true;
+    int verbosity = 0;  ///< 0 silent, 1 one line per centering, 2 plus Ipopt output.
 
     /// @return true if every field is in range; otherwise false, with `error` naming the field.
     bool is_valid(std::string* error) const;
