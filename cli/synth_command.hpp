@@ -1,5 +1,5 @@
 #pragma once
-// `filtersynth synth`, `filtersynth export-sdpa` and `filtersynth certify`: Theorem 1 from a YAML
+// `filtersynth synth`, `search`, `export-sdpa` and `certify`: Theorem 1 from a YAML
 // problem file to a self-contained result JSON, and its independent re-check.
 
 #include "filtersynth/io/problem_file.hpp"
@@ -10,7 +10,8 @@
 
 namespace filtersynth::cli {
 
-/// Registers synth, export-sdpa and certify; callbacks store their exit status in *exit_code.
+/// Registers synth, search, export-sdpa and certify; callbacks store their exit status in
+/// *exit_code.
 void add_synth_commands(CLI::App& app, int* exit_code);
 
 }  // namespace filtersynth::cli
