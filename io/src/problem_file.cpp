@@ -250,75 +250,84 @@ int index_of(const YAML::Node& n, const std::string& key, int size, const Ctx& c
   return int(v);
 }
 
+// The blocks of `blocks`, side by side (one block row) or stacked (the block rows): the other
+// dimension must agree, `mismatch` says which; counted against the limits at `n` before the
+// result is allocated.
+Matrix concatenate(const std::vector<Matrix>& parts, bool side_by_side, const YAML::Node& n,
+                   const std::string& key, const char* mismatch, const Ctx& c) {
+  const Eigen::Index fixed = side_by_side ? parts[0].rows() : parts[0].cols();
+  Eigen::Index total = 0;
+  for (const auto& m : parts) {
+    const Eigen::Index d = side_by_side ? m.rows() : m.cols();
+    if (d != fixed)
+      c.fail(key, std::string(mismatch) + " (" + std::to_string(fixed) + " and " +
+                      std::to_string(d) + " found)");
+    total += side_by_side ? m.cols() : m.rows();
+  }
+  const Eigen::Index rows = side_by_side ? fixed : total, cols = side_by_side ? total : fixed;
+  c.reserve(n, key, rows, cols);
+  Matrix out(rows, cols);
+  Eigen::Index off = 0;
+  for (const auto& m : parts) {
+    if (side_by_side)
+      out.middleCols(off, m.cols()) = m, off += m.cols();
+    else
+      out.middleRows(off, m.rows()) = m, off += m.rows();
+  }
+  return out;
+}
+
+// The `blocks` helper: a list of block rows, each a list of matrices.
+Matrix blocks_matrix(const YAML::Node& a, const std::string& key, const Ctx& c) {
+  if (!a.IsSequence() || a.size() == 0) c.fail(key + ".blocks", "a list of block rows expected");
+  std::vector<Matrix> rows;
+  for (size_t r = 0; r < a.size(); ++r) {
+    const std::string kr = key + ".blocks[" + std::to_string(r) + "]";
+    if (!a[r].IsSequence() || a[r].size() == 0) c.fail(kr, "a list of blocks expected");
+    std::vector<Matrix> parts;
+    for (size_t q = 0; q < a[r].size(); ++q)
+      parts.push_back(matrix(a[r][q], kr + "[" + std::to_string(q) + "]", c));
+    rows.push_back(
+        concatenate(parts, true, a[r], kr, "blocks in one row must have equal heights", c));
+  }
+  return concatenate(rows, false, a, key + ".blocks", "block rows must have equal widths", c);
+}
+
+// A mapping with one helper key: diag, identity, zeros, scaled or blocks.
+Matrix helper_matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
+  if (n.size() != 1)
+    c.fail_at(n, key,
+              "one helper key (diag, identity, zeros, blocks, scaled) expected, " +
+                  std::to_string(n.size()) + " keys found");
+  const std::string h = n.begin()->first.Scalar();
+  const YAML::Node a = n.begin()->second;  // a copy: the iterator yields a temporary
+  if (h == "diag") return vector_of(a, key + ".diag", c).asDiagonal();
+  if (h == "identity") {
+    const int k = count(a, key + ".identity", c);
+    c.reserve(a, key + ".identity", k, k);
+    return Matrix::Identity(k, k);
+  }
+  if (h == "zeros") {
+    if (!a.IsSequence() || a.size() != 2)
+      c.fail_at(a, key + ".zeros", "[rows, cols] expected, " + kind_of(a) + " found");
+    const int r = count(a[0], key + ".zeros[0]", c), q = count(a[1], key + ".zeros[1]", c);
+    c.reserve(a, key + ".zeros", r, q);
+    return Matrix::Zero(r, q);
+  }
+  if (h == "scaled") {
+    if (!a.IsSequence() || a.size() != 2)
+      c.fail_at(a, key + ".scaled", "[factor, matrix] expected, " + kind_of(a) + " found");
+    return scalar(a[0], key + ".scaled[0]", c) * matrix(a[1], key + ".scaled[1]", c);
+  }
+  if (h == "blocks") return blocks_matrix(a, key, c);
+  c.fail_at(n.begin()->first, key,
+            "a matrix helper (diag, identity, zeros, blocks, scaled) expected, " + quoted_token(h) +
+                " found");
+}
+
 Matrix matrix(const YAML::Node& n, const std::string& key, const Ctx& c) {
   if (n.IsScalar()) return Matrix::Constant(1, 1, scalar(n, key, c));
-  if (n.IsMap()) {
-    if (n.size() != 1)
-      c.fail_at(n, key,
-                "one helper key (diag, identity, zeros, blocks, scaled) expected, " +
-                    std::to_string(n.size()) + " keys found");
-    const std::string h = n.begin()->first.Scalar();
-    const YAML::Node a = n.begin()->second;  // a copy: the iterator yields a temporary
-    if (h == "diag") return vector_of(a, key + ".diag", c).asDiagonal();
-    if (h == "identity") {
-      const int k = count(a, key + ".identity", c);
-      c.reserve(a, key + ".identity", k, k);
-      return Matrix::Identity(k, k);
-    }
-    if (h == "zeros") {
-      if (!a.IsSequence() || a.size() != 2)
-        c.fail_at(a, key + ".zeros", "[rows, cols] expected, " + kind_of(a) + " found");
-      const int r = count(a[0], key + ".zeros[0]", c), q = count(a[1], key + ".zeros[1]", c);
-      c.reserve(a, key + ".zeros", r, q);
-      return Matrix::Zero(r, q);
-    }
-    if (h == "scaled") {
-      if (!a.IsSequence() || a.size() != 2)
-        c.fail_at(a, key + ".scaled", "[factor, matrix] expected, " + kind_of(a) + " found");
-      return scalar(a[0], key + ".scaled[0]", c) * matrix(a[1], key + ".scaled[1]", c);
-    }
-    if (h == "blocks") {
-      if (!a.IsSequence() || a.size() == 0)
-        c.fail(key + ".blocks", "a list of block rows expected");
-      std::vector<Matrix> rows;
-      for (size_t r = 0; r < a.size(); ++r) {
-        const std::string kr = key + ".blocks[" + std::to_string(r) + "]";
-        if (!a[r].IsSequence() || a[r].size() == 0) c.fail(kr, "a list of blocks expected");
-        std::vector<Matrix> parts;
-        for (size_t q = 0; q < a[r].size(); ++q)
-          parts.push_back(matrix(a[r][q], kr + "[" + std::to_string(q) + "]", c));
-        Eigen::Index cols = 0;
-        for (const auto& m : parts) {
-          if (m.rows() != parts[0].rows())
-            c.fail(kr, "blocks in one row must have equal heights (" +
-                           std::to_string(parts[0].rows()) + " and " + std::to_string(m.rows()) +
-                           " found)");
-          cols += m.cols();
-        }
-        c.reserve(a[r], kr, parts[0].rows(), cols);
-        Matrix row(parts[0].rows(), cols);
-        Eigen::Index off = 0;
-        for (const auto& m : parts) row.middleCols(off, m.cols()) = m, off += m.cols();
-        rows.push_back(row);
-      }
-      Eigen::Index total = 0;
-      for (const auto& m : rows) {
-        if (m.cols() != rows[0].cols())
-          c.fail(key + ".blocks", "block rows must have equal widths (" +
-                                      std::to_string(rows[0].cols()) + " and " +
-                                      std::to_string(m.cols()) + " found)");
-        total += m.rows();
-      }
-      c.reserve(a, key + ".blocks", total, rows[0].cols());
-      Matrix out(total, rows[0].cols());
-      Eigen::Index off = 0;
-      for (const auto& m : rows) out.middleRows(off, m.rows()) = m, off += m.rows();
-      return out;
-    }
-    c.fail_at(n.begin()->first, key,
-              "a matrix helper (diag, identity, zeros, blocks, scaled) expected, " +
-                  quoted_token(h) + " found");
-  }
+  if (n.IsMap()) return helper_matrix(n, key, c);
   if (!n.IsSequence())
     c.fail_at(n, key, "a matrix (list of rows) expected, " + kind_of(n) + " found");
   if (n.size() == 0) return Matrix(0, 0);
@@ -517,14 +526,11 @@ ProblemFile parse_problem_file(const std::string& text, const std::string& path,
 
 namespace {
 
-ProblemFile parse_problem_document(const std::string& text, const std::string& path,
-                                   const InputLimits& limits) {
-  ProblemFile pf;
-  pf.path = path;
-  pf.sha256 = sha256_hex(text);
-  long numbers = 0;
-  Ctx c{path, &pf.constants, &limits, &numbers};
-  const YAML::Node root = load_document(text, c);
+// ---------- The sections of a problem file, each read by one function, in the order
+// parse_problem_document calls them (the first error found is the one reported).
+
+// `description` is a line of text; no key outside the known sections.
+void check_top_level(const YAML::Node& root, const Ctx& c) {
   if (root["description"] && !root["description"].IsScalar())
     c.fail_at(root["description"], "description",
               "a line of text expected, " + kind_of(root["description"]) + " found");
@@ -541,61 +547,45 @@ ProblemFile parse_problem_document(const std::string& text, const std::string& p
                 "unknown key (known: constants, plant, supply, tuning, objective, decay_rate, "
                 "gain_bound, units, nonlinearity, labels, region, h2, observability)");
   }
-  // Constants are evaluated in file order, each may use the earlier ones.
-  if (root["constants"]) {
-    if (!root["constants"].IsMap())
-      c.fail_at(root["constants"], "constants",
-                "a mapping name: expression expected, " + kind_of(root["constants"]) + " found");
-    for (const auto& kv : root["constants"]) {
-      const std::string name = kv.first.Scalar();
-      const bool variable = name.size() > 1 && name[0] == 'x' &&
-                            name.find_first_not_of("0123456789", 1) == std::string::npos;
-      if (!is_name(name) || variable)
-        c.fail_at(kv.first, "constants." + name,
-                  "a name (a letter or '_', then letters, digits, '_'; not x1, x2, ...) "
-                  "expected, " +
-                      quoted_token(name) + " found");
-      pf.constants[name] = scalar(kv.second, "constants." + name, c);
-    }
+}
+
+// `constants`: evaluated in file order, each may use the earlier ones (c.symbols is *constants).
+void read_constants(const YAML::Node& root, const Ctx& c,
+                    std::map<std::string, double>* constants) {
+  if (!root["constants"]) return;
+  if (!root["constants"].IsMap())
+    c.fail_at(root["constants"], "constants",
+              "a mapping name: expression expected, " + kind_of(root["constants"]) + " found");
+  for (const auto& kv : root["constants"]) {
+    const std::string name = kv.first.Scalar();
+    const bool variable = name.size() > 1 && name[0] == 'x' &&
+                          name.find_first_not_of("0123456789", 1) == std::string::npos;
+    if (!is_name(name) || variable)
+      c.fail_at(kv.first, "constants." + name,
+                "a name (a letter or '_', then letters, digits, '_'; not x1, x2, ...) "
+                "expected, " +
+                    quoted_token(name) + " found");
+    (*constants)[name] = scalar(kv.second, "constants." + name, c);
   }
-  const YAML::Node pl = root["plant"];
-  if (!pl || !pl.IsMap())
-    c.fail_at(pl, "plant", "a mapping with A, C, Cd, ... expected, " + kind_of(pl) + " found");
-  Plant& p = pf.plant;
-  auto get = [&](const char* name, bool required) -> Matrix {
-    if (!pl[name]) {
-      if (required) c.fail(std::string("plant.") + name, "missing");
-      return Matrix();
-    }
-    return matrix(pl[name], std::string("plant.") + name, c);
-  };
-  p.A = get("A", true);
-  p.C = get("C", true);
-  const Eigen::Index nx = p.A.rows(), ny = p.C.rows();
-  auto or_empty = [&](const char* name, Eigen::Index rows) {
-    Matrix M = get(name, false);
-    return M.size() || pl[name] ? M : Matrix(rows, 0);
-  };
-  p.G = or_empty("G", nx);
-  p.H = or_empty("H", ny);
-  p.B = or_empty("B", nx);
-  p.D = or_empty("D", ny);
-  p.W = get("W", false);
-  if (!pl["W"]) p.W = Matrix(p.B.cols(), p.B.cols());
-  p.E = get("E", false);
-  if (!pl["E"]) p.E = Matrix(p.W.rows(), 0);
-  p.B1 = or_empty("B1", nx);
-  p.D1 = or_empty("D1", ny);
-  p.Bf = or_empty("Bf", nx);
-  p.Df = or_empty("Df", ny);
-  p.U1 = get("U1", false);
-  if (!pl["U1"]) p.U1 = Matrix(p.G.cols(), nx);
-  p.U2 = get("U2", false);
-  if (!pl["U2"]) p.U2 = Matrix(p.H.cols(), nx);
-  p.Cd = get("Cd", true);
-  p.C2 = get("C2", false);
-  if (!pl["C2"]) p.C2 = Matrix(0, nx + p.W.rows() + p.Bf.cols());
-  if (pl["X0"]) p.X0 = vector_of(pl["X0"], "plant.X0", c);
+}
+
+// plant.NAME, or an empty matrix when the key is absent (an error when it is required).
+Matrix plant_matrix(const YAML::Node& pl, const char* name, bool required, const Ctx& c) {
+  if (!pl[name]) {
+    if (required) c.fail(std::string("plant.") + name, "missing");
+    return Matrix();
+  }
+  return matrix(pl[name], std::string("plant.") + name, c);
+}
+
+// An optional input or output matrix: absent, it has `rows` rows and no columns.
+Matrix plant_matrix_or_empty(const YAML::Node& pl, const char* name, Eigen::Index rows,
+                             const Ctx& c) {
+  Matrix M = plant_matrix(pl, name, false, c);
+  return M.size() || pl[name] ? M : Matrix(rows, 0);
+}
+
+void check_plant_keys(const YAML::Node& pl, const Ctx& c) {
   for (const auto& kv : pl) {
     const std::string k = kv.first.as<std::string>();
     static const char* known[] = {"A",  "G",  "B",  "C",  "H",  "D",  "W",  "E", "B1",
@@ -606,160 +596,253 @@ ProblemFile parse_problem_document(const std::string& text, const std::string& p
       c.fail_at(kv.first, "plant." + k,
                 "unknown matrix (A, G, B, C, H, D, W, E, B1, D1, Bf, Df, U1, U2, Cd, C2, X0)");
   }
+}
+
+// `plant`: the matrices of the model (docs/problem_files.md), absent ones sized from the others
+// in this order, then Plant::validate.
+Plant read_plant(const YAML::Node& root, const Ctx& c) {
+  const YAML::Node pl = root["plant"];
+  if (!pl || !pl.IsMap())
+    c.fail_at(pl, "plant", "a mapping with A, C, Cd, ... expected, " + kind_of(pl) + " found");
+  Plant p;
+  p.A = plant_matrix(pl, "A", true, c);
+  p.C = plant_matrix(pl, "C", true, c);
+  const Eigen::Index nx = p.A.rows(), ny = p.C.rows();
+  p.G = plant_matrix_or_empty(pl, "G", nx, c);
+  p.H = plant_matrix_or_empty(pl, "H", ny, c);
+  p.B = plant_matrix_or_empty(pl, "B", nx, c);
+  p.D = plant_matrix_or_empty(pl, "D", ny, c);
+  p.W = plant_matrix(pl, "W", false, c);
+  if (!pl["W"]) p.W = Matrix(p.B.cols(), p.B.cols());
+  p.E = plant_matrix(pl, "E", false, c);
+  if (!pl["E"]) p.E = Matrix(p.W.rows(), 0);
+  p.B1 = plant_matrix_or_empty(pl, "B1", nx, c);
+  p.D1 = plant_matrix_or_empty(pl, "D1", ny, c);
+  p.Bf = plant_matrix_or_empty(pl, "Bf", nx, c);
+  p.Df = plant_matrix_or_empty(pl, "Df", ny, c);
+  p.U1 = plant_matrix(pl, "U1", false, c);
+  if (!pl["U1"]) p.U1 = Matrix(p.G.cols(), nx);
+  p.U2 = plant_matrix(pl, "U2", false, c);
+  if (!pl["U2"]) p.U2 = Matrix(p.H.cols(), nx);
+  p.Cd = plant_matrix(pl, "Cd", true, c);
+  p.C2 = plant_matrix(pl, "C2", false, c);
+  if (!pl["C2"]) p.C2 = Matrix(0, nx + p.W.rows() + p.Bf.cols());
+  if (pl["X0"]) p.X0 = vector_of(pl["X0"], "plant.X0", c);
+  check_plant_keys(pl, c);
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + ": " + e.what());
+    throw std::invalid_argument(c.file + ": " + e.what());
   }
-  const int N = p.n_aug(), nz = int(p.Cd.rows()), nd = int(p.B1.cols() + p.Bf.cols());
+  return p;
+}
 
-  DesignOptions& o = pf.options;
-  if (const YAML::Node t = root["tuning"]) {
-    allowed_keys(t, "tuning", c, {"alpha", "lambda1", "lambda2", "lambdas_free"});
-    if (t["alpha"]) o.alpha = scalar(t["alpha"], "tuning.alpha", c);
-    if (t["lambda1"]) o.lambda1 = scalar(t["lambda1"], "tuning.lambda1", c);
-    if (t["lambda2"]) o.lambda2 = scalar(t["lambda2"], "tuning.lambda2", c);
-    if (t["lambdas_free"])
-      o.theorem.lambdas_free = boolean(t["lambdas_free"], "tuning.lambdas_free", c);
-  }
+// `tuning`: alpha, lambda1, lambda2 and whether the lambdas are decision variables.
+void read_tuning(const YAML::Node& root, const Ctx& c, DesignOptions* o) {
+  const YAML::Node t = root["tuning"];
+  if (!t) return;
+  allowed_keys(t, "tuning", c, {"alpha", "lambda1", "lambda2", "lambdas_free"});
+  if (t["alpha"]) o->alpha = scalar(t["alpha"], "tuning.alpha", c);
+  if (t["lambda1"]) o->lambda1 = scalar(t["lambda1"], "tuning.lambda1", c);
+  if (t["lambda2"]) o->lambda2 = scalar(t["lambda2"], "tuning.lambda2", c);
+  if (t["lambdas_free"])
+    o->theorem.lambdas_free = boolean(t["lambdas_free"], "tuning.lambdas_free", c);
+}
+
+// `supply`: a custom Q, S, R0, Rg (zero where absent), or a preset (hinf when the section is
+// absent) made by make_supply_rate for nz performance outputs and nd disturbance inputs.
+void read_supply(const YAML::Node& root, const Ctx& c, int nz, int nd, DesignOptions* o) {
   std::string setting = "hinf";
   double theta = 1.0;
   Matrix S0;
   if (const YAML::Node s = root["supply"]) {
     supply_keys(s, c);
     if (s["Q"] || s["S"] || s["R0"] || s["Rg"]) {
-      o.supply.setting = "custom";
-      o.supply.Q = s["Q"] ? matrix(s["Q"], "supply.Q", c) : Matrix::Zero(nz, nz);
-      o.supply.S = s["S"] ? matrix(s["S"], "supply.S", c) : Matrix::Zero(nz, nd);
-      o.supply.R0 = s["R0"] ? matrix(s["R0"], "supply.R0", c) : Matrix::Zero(nd, nd);
-      o.supply.Rg = s["Rg"] ? matrix(s["Rg"], "supply.Rg", c) : Matrix::Zero(nd, nd);
-      setting = "";
-    } else {
-      if (s["setting"]) setting = text_of(s["setting"], "supply.setting", c, "a setting name");
-      if (s["theta"]) theta = scalar(s["theta"], "supply.theta", c);
-      if (s["S0"]) S0 = matrix(s["S0"], "supply.S0", c);
+      o->supply.setting = "custom";
+      o->supply.Q = s["Q"] ? matrix(s["Q"], "supply.Q", c) : Matrix::Zero(nz, nz);
+      o->supply.S = s["S"] ? matrix(s["S"], "supply.S", c) : Matrix::Zero(nz, nd);
+      o->supply.R0 = s["R0"] ? matrix(s["R0"], "supply.R0", c) : Matrix::Zero(nd, nd);
+      o->supply.Rg = s["Rg"] ? matrix(s["Rg"], "supply.Rg", c) : Matrix::Zero(nd, nd);
+      return;
     }
+    if (s["setting"]) setting = text_of(s["setting"], "supply.setting", c, "a setting name");
+    if (s["theta"]) theta = scalar(s["theta"], "supply.theta", c);
+    if (s["S0"]) S0 = matrix(s["S0"], "supply.S0", c);
   }
-  if (!setting.empty()) {
-    try {
-      o.supply = make_supply_rate(setting, theta, nz, nd, S0);
-    } catch (const std::invalid_argument& e) {
-      c.fail_at(root["supply"], "supply", e.what());
-    }
+  try {
+    o->supply = make_supply_rate(setting, theta, nz, nd, S0);
+  } catch (const std::invalid_argument& e) {
+    c.fail_at(root["supply"], "supply", e.what());
   }
-  if (const YAML::Node ob = root["objective"]) {
-    allowed_keys(ob, "objective", c, {"type", "weight_gamma", "weight_cost", "weight_h2"});
-    try {
-      o.objective = parse_objective(
-          ob["type"] ? text_of(ob["type"], "objective.type", c, "gamma, cost or weighted")
-                     : std::string("gamma"));
-    } catch (const std::invalid_argument& e) {
-      c.fail_at(ob["type"], "objective.type", e.what());
-    }
-    if (ob["weight_gamma"])
-      o.weight_gamma = scalar(ob["weight_gamma"], "objective.weight_gamma", c);
-    if (ob["weight_cost"]) o.weight_cost = scalar(ob["weight_cost"], "objective.weight_cost", c);
-    if (ob["weight_h2"]) o.weight_h2 = scalar(ob["weight_h2"], "objective.weight_h2", c);
+}
+
+// `objective`: its type (gamma when absent) and the weights of the weighted objective.
+void read_objective(const YAML::Node& root, const Ctx& c, DesignOptions* o) {
+  const YAML::Node ob = root["objective"];
+  if (!ob) return;
+  allowed_keys(ob, "objective", c, {"type", "weight_gamma", "weight_cost", "weight_h2"});
+  try {
+    o->objective = parse_objective(
+        ob["type"] ? text_of(ob["type"], "objective.type", c, "gamma, cost or weighted")
+                   : std::string("gamma"));
+  } catch (const std::invalid_argument& e) {
+    c.fail_at(ob["type"], "objective.type", e.what());
   }
-  if (const YAML::Node rg = root["region"]) {
-    if (rg.IsSequence())
-      for (size_t i = 0; i < rg.size(); ++i)
-        o.regions.push_back(region_of(rg[i], "region[" + std::to_string(i) + "]", c));
+  if (ob["weight_gamma"]) o->weight_gamma = scalar(ob["weight_gamma"], "objective.weight_gamma", c);
+  if (ob["weight_cost"]) o->weight_cost = scalar(ob["weight_cost"], "objective.weight_cost", c);
+  if (ob["weight_h2"]) o->weight_h2 = scalar(ob["weight_h2"], "objective.weight_h2", c);
+}
+
+// `region`: one region mapping or a list of them.
+void read_regions(const YAML::Node& root, const Ctx& c, DesignOptions* o) {
+  const YAML::Node rg = root["region"];
+  if (!rg) return;
+  if (rg.IsSequence())
+    for (size_t i = 0; i < rg.size(); ++i)
+      o->regions.push_back(region_of(rg[i], "region[" + std::to_string(i) + "]", c));
+  else
+    o->regions.push_back(region_of(rg, "region", c));
+}
+
+// `observability`: the PBH thresholds and whether only the observable part is designed.
+void read_observability(const YAML::Node& root, const Ctx& c, DesignOptions* o) {
+  const YAML::Node ob = root["observability"];
+  if (!ob) return;
+  if (!ob.IsMap())
+    c.fail("observability", "a mapping {unobservable, weak, observable_part_only} expected");
+  for (const auto& kv : ob) {
+    const std::string k = kv.first.as<std::string>();
+    if (k == "unobservable")
+      o->observability.unobservable = scalar(kv.second, "observability.unobservable", c);
+    else if (k == "weak")
+      o->observability.weak = scalar(kv.second, "observability.weak", c);
+    else if (k == "observable_part_only")
+      o->observable_part_only = kv.second.as<bool>();
     else
-      o.regions.push_back(region_of(rg, "region", c));
+      c.fail("observability." + k, "unknown key (unobservable, weak, observable_part_only)");
   }
+}
+
+// `units`: the physical unit of each augmented state and output (ones when absent), checked
+// against the plant, and the states whose settling time is reported (indices into 0..N-1).
+void read_units(const YAML::Node& root, const Ctx& c, const Plant& p, DesignOptions* o) {
+  const YAML::Node u = root["units"];
+  if (!u) return;
+  const int N = p.n_aug();
+  allowed_keys(u, "units", c, {"state", "output", "settle_states"});
+  o->units.state = u["state"] ? vector_of(u["state"], "units.state", c) : Vector::Ones(N);
+  o->units.output = u["output"] ? vector_of(u["output"], "units.output", c) : Vector::Ones(p.p());
+  try {
+    o->units.validate(augment(p));
+  } catch (const std::invalid_argument& e) {
+    c.fail_at(u, "units", e.what());
+  }
+  if (const YAML::Node st = u["settle_states"]) {
+    if (!st.IsSequence())
+      c.fail_at(st, "units.settle_states",
+                "a list of state indices expected, " + kind_of(st) + " found");
+    for (size_t i = 0; i < st.size(); ++i)
+      o->settle_states.push_back(
+          index_of(st[i], "units.settle_states[" + std::to_string(i) + "]", N, c));
+  }
+}
+
+// nonlinearity.KEY: a list of expression texts (empty when the key is absent).
+std::vector<std::string> expression_texts(const YAML::Node& nl, const char* k, const Ctx& c) {
+  std::vector<std::string> v;
+  const std::string key = std::string("nonlinearity.") + k;
+  if (nl[k] && !nl[k].IsSequence())
+    c.fail_at(nl[k], key, "a list of expressions expected, " + kind_of(nl[k]) + " found");
+  if (nl[k])
+    for (size_t i = 0; i < nl[k].size(); ++i)
+      v.push_back(text_of(nl[k][i], key + "[" + std::to_string(i) + "]", c, "an expression"));
+  return v;
+}
+
+// `nonlinearity`: g and h as expressions of x1..xn (one per column of G and of H), compiled, and
+// the box |x_i| <= r_i over which their Lipschitz ratios are sampled.
+void read_nonlinearity(const YAML::Node& root, const Ctx& c, ProblemFile* pf) {
+  const YAML::Node nl = root["nonlinearity"];
+  if (!nl) return;
+  const Plant& p = pf->plant;
+  const Eigen::Index nx = p.A.rows();
+  allowed_keys(nl, "nonlinearity", c, {"g", "h", "region"});
+  pf->g_text = expression_texts(nl, "g", c), pf->h_text = expression_texts(nl, "h", c);
+  if (Eigen::Index(pf->g_text.size()) != p.G.cols())
+    c.fail("nonlinearity.g", std::to_string(p.G.cols()) + " entries expected (columns of G)");
+  if (Eigen::Index(pf->h_text.size()) != p.H.cols())
+    c.fail("nonlinearity.h", std::to_string(p.H.cols()) + " entries expected (columns of H)");
+  try {
+    pf->g = compile_vector_function(pf->g_text, int(nx), pf->constants);
+    pf->h = compile_vector_function(pf->h_text, int(nx), pf->constants);
+  } catch (const std::invalid_argument& e) {
+    c.fail("nonlinearity", e.what());
+  }
+  if (nl["region"]) {
+    const Vector r = vector_of(nl["region"], "nonlinearity.region", c);
+    if (r.size() != nx)
+      c.fail_at(nl["region"], "nonlinearity.region",
+                std::to_string(nx) + " half-widths expected (|x_i| <= r_i), " +
+                    std::to_string(r.size()) + " found");
+    if (!(r.array() > 0.0).all())
+      c.fail_at(nl["region"], "nonlinearity.region", "half-widths > 0 expected");
+    pf->region_lower = -r, pf->region_upper = r;
+  }
+}
+
+// labels.KEY: the block's name and one name per entry (`size` of them), both optional.
+void read_label_block(const YAML::Node& lb, const char* key, int size, const Ctx& c,
+                      std::string* name, std::vector<std::string>* entries) {
+  const YAML::Node b = lb[key];
+  if (!b) return;
+  const std::string k = std::string("labels.") + key;
+  allowed_keys(b, k, c, {"block", "entries"});
+  if (b["block"]) *name = text_of(b["block"], k + ".block", c);
+  if (const YAML::Node e = b["entries"]) {
+    if (!e.IsSequence() || int(e.size()) != size)
+      c.fail(k + ".entries", std::to_string(size) + " names expected, found " +
+                                 std::to_string(e.IsSequence() ? e.size() : 0));
+    for (size_t i = 0; i < e.size(); ++i)
+      entries->push_back(text_of(e[i], k + ".entries[" + std::to_string(i) + "]", c));
+  }
+}
+
+// `labels`: names of the state, disturbance and fault blocks and of their entries (codegen).
+void read_labels(const YAML::Node& root, const Ctx& c, const Plant& p, StateLabels* labels) {
+  const YAML::Node lb = root["labels"];
+  if (!lb) return;
+  if (!lb.IsMap()) c.fail("labels", "a mapping with state, disturbance, fault expected");
+  allowed_keys(lb, "labels", c, {"state", "disturbance", "fault"});
+  read_label_block(lb, "state", p.nx(), c, &labels->state_block, &labels->state);
+  read_label_block(lb, "disturbance", p.nw(), c, &labels->disturbance_block, &labels->disturbance);
+  read_label_block(lb, "fault", p.nf(), c, &labels->fault_block, &labels->fault);
+}
+
+ProblemFile parse_problem_document(const std::string& text, const std::string& path,
+                                   const InputLimits& limits) {
+  ProblemFile pf;
+  pf.path = path;
+  pf.sha256 = sha256_hex(text);
+  long numbers = 0;
+  Ctx c{path, &pf.constants, &limits, &numbers};
+  const YAML::Node root = load_document(text, c);
+  check_top_level(root, c);
+  read_constants(root, c, &pf.constants);
+  pf.plant = read_plant(root, c);
+  const Plant& p = pf.plant;
+  const int nz = int(p.Cd.rows()), nd = int(p.B1.cols() + p.Bf.cols());
+  DesignOptions& o = pf.options;
+  read_tuning(root, c, &o);
+  read_supply(root, c, nz, nd, &o);
+  read_objective(root, c, &o);
+  read_regions(root, c, &o);
   if (const YAML::Node h = root["h2"]) o.h2 = h2_of(h, p, c);
-  if (const YAML::Node ob = root["observability"]) {
-    if (!ob.IsMap())
-      c.fail("observability", "a mapping {unobservable, weak, observable_part_only} expected");
-    for (const auto& kv : ob) {
-      const std::string k = kv.first.as<std::string>();
-      if (k == "unobservable")
-        o.observability.unobservable = scalar(kv.second, "observability.unobservable", c);
-      else if (k == "weak")
-        o.observability.weak = scalar(kv.second, "observability.weak", c);
-      else if (k == "observable_part_only")
-        o.observable_part_only = kv.second.as<bool>();
-      else
-        c.fail("observability." + k, "unknown key (unobservable, weak, observable_part_only)");
-    }
-  }
+  read_observability(root, c, &o);
   if (root["decay_rate"]) o.decay_rate = scalar(root["decay_rate"], "decay_rate", c);
   if (root["gain_bound"]) o.theorem.gain_bound = scalar(root["gain_bound"], "gain_bound", c);
-  if (const YAML::Node u = root["units"]) {
-    allowed_keys(u, "units", c, {"state", "output", "settle_states"});
-    o.units.state = u["state"] ? vector_of(u["state"], "units.state", c) : Vector::Ones(N);
-    o.units.output = u["output"] ? vector_of(u["output"], "units.output", c) : Vector::Ones(p.p());
-    try {
-      o.units.validate(augment(p));
-    } catch (const std::invalid_argument& e) {
-      c.fail_at(u, "units", e.what());
-    }
-    if (const YAML::Node st = u["settle_states"]) {
-      if (!st.IsSequence())
-        c.fail_at(st, "units.settle_states",
-                  "a list of state indices expected, " + kind_of(st) + " found");
-      for (size_t i = 0; i < st.size(); ++i)
-        o.settle_states.push_back(
-            index_of(st[i], "units.settle_states[" + std::to_string(i) + "]", N, c));
-    }
-  }
-  if (const YAML::Node nl = root["nonlinearity"]) {
-    allowed_keys(nl, "nonlinearity", c, {"g", "h", "region"});
-    auto texts = [&](const char* k) {
-      std::vector<std::string> v;
-      const std::string key = std::string("nonlinearity.") + k;
-      if (nl[k] && !nl[k].IsSequence())
-        c.fail_at(nl[k], key, "a list of expressions expected, " + kind_of(nl[k]) + " found");
-      if (nl[k])
-        for (size_t i = 0; i < nl[k].size(); ++i)
-          v.push_back(text_of(nl[k][i], key + "[" + std::to_string(i) + "]", c, "an expression"));
-      return v;
-    };
-    pf.g_text = texts("g"), pf.h_text = texts("h");
-    if (Eigen::Index(pf.g_text.size()) != p.G.cols())
-      c.fail("nonlinearity.g", std::to_string(p.G.cols()) + " entries expected (columns of G)");
-    if (Eigen::Index(pf.h_text.size()) != p.H.cols())
-      c.fail("nonlinearity.h", std::to_string(p.H.cols()) + " entries expected (columns of H)");
-    try {
-      pf.g = compile_vector_function(pf.g_text, int(nx), pf.constants);
-      pf.h = compile_vector_function(pf.h_text, int(nx), pf.constants);
-    } catch (const std::invalid_argument& e) {
-      c.fail("nonlinearity", e.what());
-    }
-    if (nl["region"]) {
-      const Vector r = vector_of(nl["region"], "nonlinearity.region", c);
-      if (r.size() != nx)
-        c.fail_at(nl["region"], "nonlinearity.region",
-                  std::to_string(nx) + " half-widths expected (|x_i| <= r_i), " +
-                      std::to_string(r.size()) + " found");
-      if (!(r.array() > 0.0).all())
-        c.fail_at(nl["region"], "nonlinearity.region", "half-widths > 0 expected");
-      pf.region_lower = -r, pf.region_upper = r;
-    }
-  }
-  if (const YAML::Node lb = root["labels"]) {
-    if (!lb.IsMap()) c.fail("labels", "a mapping with state, disturbance, fault expected");
-    auto block = [&](const char* key, int size, std::string* name,
-                     std::vector<std::string>* entries) {
-      const YAML::Node b = lb[key];
-      if (!b) return;
-      const std::string k = std::string("labels.") + key;
-      allowed_keys(b, k, c, {"block", "entries"});
-      if (b["block"]) *name = text_of(b["block"], k + ".block", c);
-      if (const YAML::Node e = b["entries"]) {
-        if (!e.IsSequence() || int(e.size()) != size)
-          c.fail(k + ".entries", std::to_string(size) + " names expected, found " +
-                                     std::to_string(e.IsSequence() ? e.size() : 0));
-        for (size_t i = 0; i < e.size(); ++i)
-          entries->push_back(text_of(e[i], k + ".entries[" + std::to_string(i) + "]", c));
-      }
-    };
-    allowed_keys(lb, "labels", c, {"state", "disturbance", "fault"});
-    block("state", p.nx(), &pf.labels.state_block, &pf.labels.state);
-    block("disturbance", p.nw(), &pf.labels.disturbance_block, &pf.labels.disturbance);
-    block("fault", p.nf(), &pf.labels.fault_block, &pf.labels.fault);
-  }
+  read_units(root, c, p, &o);
+  read_nonlinearity(root, c, &pf);
+  read_labels(root, c, p, &pf.labels);
   o.state_labels = augmented_state_labels(pf.labels, p.nx(), p.nw(), p.nf());
   try {
     o.validate();
