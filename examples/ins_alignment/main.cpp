@@ -105,19 +105,325 @@ WindowStats window_stats(filters::Estimator& f, const models::InsRecord& rec, in
   return w;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"INS fine alignment: ADFT filter vs UKF on the scenarios of Table 1"};
+// The command line: --out DIR, Monte Carlo seeds, simulated duration, IMU rate, problem file.
+struct Options {
   std::string out;
   int seeds = 20;
   double duration = 300.0, rate = 100.0;
   std::string problem = FILTERSYNTH_INS_PROBLEM;
-  app.add_option("--out", out, "output directory")->required();
-  app.add_option("--seeds", seeds, "Monte Carlo runs per scenario")->check(CLI::Range(1, 10000));
-  app.add_option("--duration", duration, "simulated seconds")->check(CLI::Range(31.0, 1e5));
-  app.add_option("--rate", rate, "IMU rate, Hz")->check(CLI::Range(1.0, 1e4));
-  app.add_option("--problem", problem,
+};
+
+// The closed-loop error poles eig(Abar - L Cbar) of a gain, as [re, im] pairs.
+json poles_json(const synthesis::AugmentedSystem& sys, const Eigen::MatrixXd& L) {
+  const Eigen::VectorXcd ev =
+      Eigen::EigenSolver<Eigen::MatrixXd>(sys.Abar - L * sys.Cbar, false).eigenvalues();
+  json a = json::array();
+  for (auto e : ev) a.push_back({e.real(), e.imag()});
+  return a;
+}
+
+json theorem1_json(const synthesis::Design& thm1) {
+  return {{"status", synthesis::to_string(thm1.status)},
+          {"message", thm1.message},
+          {"seconds", thm1.seconds},
+          {"feasible_point", thm1.feasible},
+          {"certificates_passed", thm1.certificates.passed},
+          {"gamma", thm1.gamma},
+          {"cost_bound", thm1.certificates.cost_bound},
+          {"j2", thm1.certificates.j2},
+          {"hinf_squared", thm1.certificates.hinf_squared},
+          {"slowest_pole", thm1.certificates.slowest_pole},
+          {"settling_time_5pct", thm1.certificates.settling_time},
+          {"lmi_max_eigenvalue_jacobi_scaled", thm1.certificates.lmi_max_eigenvalue}};
+}
+
+json shipped_json(const std::string& problem, const synthesis::Design& tuned) {
+  return {{"path", problem},
+          {"status", synthesis::to_string(tuned.status)},
+          {"usable", tuned.is_usable()},
+          {"h2_squared", tuned.certificates.h2.squared},
+          {"h2_bound_trace_Z", tuned.h2_bound},
+          {"gamma", tuned.gamma},
+          {"slowest_pole", tuned.certificates.slowest_pole},
+          {"observability_notes", tuned.observability.notes}};
+}
+
+// Writes a usable design's result JSON to `path` and reads the runtime filter back from it, as a
+// deployment would.
+io::FilterData filter_from_result(const nlohmann::json& result, const std::string& path) {
+  cli::write_file_atomically(path, result.dump(2) + "\n");
+  return io::filter_data_from_result(nlohmann::json::parse(result.dump()));
+}
+
+// The gains of the experiment and the "design" member of tables.json that records them.
+struct Gains {
+  synthesis::Plant plant;              // the INS model with the gyro-down fault channel
+  synthesis::Design thm1;              // Theorem 1 on the paper's problem (paper_design_options)
+  Eigen::MatrixXd standin;             // the Kalman stand-in gain, on `plant`
+  Eigen::MatrixXd gain, literal_gain;  // the gain used, and the paper-literal one
+  synthesis::Plant adft_plant, literal_plant;  // the plants their filters run on
+  std::string gain_source, literal_source;
+  json design;
+};
+
+// The gain: Theorem 1 first (paper's alpha, lambda; H-infinity preset; min gamma, physical
+// units); if it does not solve, the Kalman stand-in, labelled as such. The shipped design (issue
+// 12: the problem file's H2 channel and regions) replaces it when usable; the paper-literal one
+// stays beside it as adft_paper_literal. The printed gain is recorded with its closed-loop poles
+// (it is unstable in this model: see tables.md).
+Gains design_gains(const Options& opt, const models::InsModelConfig& mcfg) {
+  Gains g;
+  g.plant = models::ins_plant(mcfg);
+  const synthesis::AugmentedSystem sys = synthesis::augment(g.plant);
+  g.design["paper_gain"] = {{"Lbar", io::to_json(examples::paper_gain())},
+                            {"poles", poles_json(sys, examples::paper_gain())}};
+  const synthesis::DesignOptions dopt = examples::paper_design_options();
+  synthesis::IpoptLogDetSolver::Options sopt;
+  sopt.time_limit = 100;
+  g.thm1 = synthesis::synthesize(sys, dopt, synthesis::IpoptLogDetSolver(sopt));
+  g.design["theorem1"] = theorem1_json(g.thm1);
+  const synthesis::ProblemFile pf = synthesis::read_problem_file(opt.problem);
+  const synthesis::AugmentedSystem psys = synthesis::augment(pf.plant);
+  const synthesis::Design tuned =
+      synthesis::synthesize(psys, pf.options, synthesis::IpoptLogDetSolver(sopt));
+  g.design["problem_file"] = shipped_json(opt.problem, tuned);
+  int standin_iterations = 0;
+  g.standin = examples::kalman_standin_gain(g.plant, 1.0 / opt.rate, examples::kStandinAngleDensity,
+                                            std::pow(1.0 * models::kDegPerHour, 2) / 30.0,
+                                            &standin_iterations);
+  g.design["kalman_standin"] = {{"iterations", standin_iterations},
+                                {"Lbar", io::to_json(g.standin)},
+                                {"poles", poles_json(sys, g.standin)}};
+  g.adft_plant = g.plant, g.gain = g.standin, g.gain_source = "kalman-standin";
+  if (g.thm1.is_usable()) {
+    const io::FilterData fd = filter_from_result(
+        io::design_to_json(g.thm1, sys, dopt, "examples::paper_design_options()", ""),
+        opt.out + "/design.json");
+    g.adft_plant = fd.plant, g.gain = fd.Lbar, g.gain_source = "theorem1";
+  }
+  g.literal_gain = g.gain, g.literal_plant = g.adft_plant, g.literal_source = g.gain_source;
+  if (tuned.is_usable()) {
+    const io::FilterData fd =
+        filter_from_result(io::design_to_json(tuned, psys, pf.options, pf.path, pf.sha256),
+                           opt.out + "/design_shipped.json");
+    g.adft_plant = fd.plant, g.gain = fd.Lbar, g.gain_source = "theorem1+h2 (" + opt.problem + ")";
+  }
+  g.design["used"] = {{"source", g.gain_source},
+                      {"Lbar", io::to_json(g.gain)},
+                      {"poles", poles_json(sys, g.gain)},
+                      {"fault_channel", "eps_D (gyro down)"}};
+  if (sys.X0)
+    g.design["used"]["settling_time_5pct"] =
+        synthesis::settling_time(sys.Abar - g.gain * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);
+  return g;
+}
+
+// The head of tables.md: which gain is used, Theorem 1's outcome, the printed gain's pole.
+void write_md_header(const Gains& g, int seeds, std::ostringstream& md) {
+  const synthesis::Design& thm1 = g.thm1;
+  md << "# INS fine alignment: ADFT filter vs UKF\n\n";
+  md << "ADFT gain used: **" << g.gain_source
+     << "**. Theorem 1 (alpha 20, lambda 0.013211, hinf preset, objective min X(0)'P1 X(0), "
+     << "units rad / 0.05 deg/h / 50 ug / 1 deg/h): status " << synthesis::to_string(thm1.status)
+     << (thm1.feasible ? ", strictly feasible point of LMI (29) (independently re-checked)" : "")
+     << (thm1.certificates.passed ? ", all certificates passed" : "") << ". gamma = " << thm1.gamma
+     << ", J2 = " << thm1.certificates.j2 << " <= X(0)'P1X(0) = " << thm1.certificates.cost_bound
+     << ".\n";
+  double mx = -1e300;
+  for (const auto& e : g.design["paper_gain"]["poles"]) mx = std::max(mx, e[0].get<double>());
+  md << "The gain printed in Section 4 gives a closed-loop error pole at Re = " << mx
+     << " 1/s in this model (unstable), so it cannot stand in.\n";
+  // "null" when the model has no X(0) (no settling time is recorded then).
+  const json& used = g.design["used"];
+  md << "Settling of the angle part of the linear error system to 5 % from X(0): "
+     << (used.contains("settling_time_5pct") ? used["settling_time_5pct"].dump() : "null")
+     << " s (-1: not within 1800 s).\n\n";
+  md << "STD / mean / RMS of the estimation error after the 30th second, in 1e-5 rad, Monte "
+        "Carlo mean over "
+     << seeds << " seeds (+- the spread over seeds). Paper: Tables 2-5.\n\n";
+}
+
+// The filters of the experiment, built afresh for every run.
+struct FilterModels {
+  filters::UkfModel ukf;
+  filters::StateFunction g, h;  // the INS nonlinearities of the angle states
+};
+
+// What the Monte Carlo runs of one scenario gather: error statistics of the four filters (the
+// ADFT with the used gain, the UKF, the ADFT with the stand-in and with the paper-literal gain),
+// the fault estimate and azimuth figures (means over seeds), seed 0's curves, per-seed entries.
+struct ScenarioRuns {
+  Accum adft, ukf, standin, literal;
+  double fault_sum = 0.0, az_ms = 0.0, static_ms = 0.0;
+  examples::Curve c_adft, c_ukf;
+  json per_seed_adft = json::array(), per_seed_ukf = json::array(), per_seed_std = json::array();
+};
+
+json seed_json(std::uint64_t seed, const examples::ErrorStats& e) {
+  return {{"seed", seed}, {"std", arr(e.std)}, {"mean", arr(e.mean)}, {"rms", arr(e.rms)}};
+}
+
+// One seed of one scenario: the four filters on the same simulated record.
+void run_seed(const examples::Scenario& sc, const Options& opt, const Gains& gains,
+              const FilterModels& fm, int s, models::InsSimConfig scfg, ScenarioRuns* r) {
+  scfg.faults = sc.faults;
+  scfg.seed = std::uint64_t(1000 + s);
+  const models::InsRecord rec = models::simulate_ins(scfg);
+  filters::AdftFilter adft(gains.adft_plant, gains.gain, fm.g, fm.h),
+      adft_std(gains.plant, gains.standin, fm.g, fm.h);
+  filters::Ukf ukf(fm.ukf);
+  const int every = std::max(1, int(opt.rate / 10));
+  const auto ea = examples::run_filter(adft, rec, 30.0, every, s == 0 ? &r->c_adft : nullptr);
+  const auto eu = examples::run_filter(ukf, rec, 30.0, every, s == 0 ? &r->c_ukf : nullptr);
+  const auto es = examples::run_filter(adft_std, rec, 30.0, every, nullptr);
+  filters::AdftFilter adft_lit(gains.literal_plant, gains.literal_gain, fm.g, fm.h);
+  r->literal.runs.push_back(examples::run_filter(adft_lit, rec, 30.0, every, nullptr));
+  // Fault estimate (state wf) after it settles, and the fault-free final azimuth against
+  // the static limit eps_E / (Omega cos L) of this seed.
+  const bool gyro = sc.name == "gyro_z";
+  const WindowStats ws =
+      window_stats(adft, rec, 8, gyro ? 250.0 : opt.duration - 60.0, gyro ? 300.0 : opt.duration);
+  const double om = 7.292115e-5 * std::cos(scfg.latitude_deg * models::kDeg);
+  r->fault_sum += ws.state_mean / double(opt.seeds), r->az_ms += ws.azimuth_ms / double(opt.seeds);
+  r->static_ms += std::pow(ws.eps_east / om, 2) / double(opt.seeds);
+  r->adft.runs.push_back(ea), r->ukf.runs.push_back(eu), r->standin.runs.push_back(es);
+  r->per_seed_std.push_back(seed_json(scfg.seed, es));
+  r->per_seed_adft.push_back(seed_json(scfg.seed, ea));
+  json u = seed_json(scfg.seed, eu);
+  u["healthy"] = ukf.healthy(), u["cholesky_repairs"] = ukf.cholesky_repairs();
+  r->per_seed_ukf.push_back(u);
+}
+
+// One filter's entry of a scenario in tables.json: Monte Carlo means, spreads, per-seed entries.
+json accum_json(const Accum& a, const json& per_seed) {
+  using ES = examples::ErrorStats;
+  return json{{"std", arr(a.mean_of(&ES::std))},
+              {"mean", arr(a.mean_of(&ES::mean))},
+              {"rms", arr(a.mean_of(&ES::rms))},
+              {"std_spread", arr(a.spread_of(&ES::std))},
+              {"mean_spread", arr(a.spread_of(&ES::mean))},
+              {"rms_spread", arr(a.spread_of(&ES::rms))},
+              {"per_seed", per_seed}};
+}
+
+json scenario_json(const ScenarioRuns& r, const Gains& gains) {
+  json t = {{"adft", accum_json(r.adft, r.per_seed_adft)},
+            {"ukf", accum_json(r.ukf, r.per_seed_ukf)},
+            {"adft_kalman_standin", accum_json(r.standin, r.per_seed_std)},
+            {"adft_paper_literal", accum_json(r.literal, json::array())}};
+  t["adft"]["gain"] = gains.gain_source;
+  t["adft_paper_literal"]["gain"] = gains.literal_source;
+  return t;
+}
+
+// The scenario's own figures: the fault estimate (gyro_z) and the final azimuth against the
+// static limit (fault_free), into its tables.json entry and tables.md.
+void add_scenario_figures(const std::string& name, const ScenarioRuns& r, json* t,
+                          std::ostringstream& md) {
+  if (name == "gyro_z") {
+    // Table 1's fault, +1 deg/h on the down gyro, is eps_D = -1 deg/h in the model's sign.
+    const double injected = -1.0 * models::kDegPerHour;
+    (*t)["adft"]["fault_estimate"] = {{"window_s", {250, 300}},
+                                      {"estimate", r.fault_sum},
+                                      {"injected", injected},
+                                      {"ratio", r.fault_sum / injected}};
+    md << "Fault estimate (ADFT state wf, mean over 250-300 s and seeds): "
+       << r.fault_sum / models::kDegPerHour << " deg/h against " << injected / models::kDegPerHour
+       << " deg/h injected (ratio " << r.fault_sum / injected << ").\n\n";
+  }
+  if (name == "fault_free") {
+    (*t)["adft"]["final_azimuth_rms"] = std::sqrt(r.az_ms);
+    (*t)["adft"]["static_limit_rms"] = std::sqrt(r.static_ms);
+    md << "Final azimuth RMS (last 60 s, over seeds): " << std::sqrt(r.az_ms) * 1e5
+       << "e-5 rad; static limit eps_E / (Omega cos L) RMS: " << std::sqrt(r.static_ms) * 1e5
+       << "e-5 rad (ratio " << std::sqrt(r.az_ms / r.static_ms) << ").\n\n";
+  }
+}
+
+// The scenario's table in tables.md (1e-5 rad), with the paper's rows where it has them.
+void write_md_table(const std::string& name, const ScenarioRuns& r, std::ostringstream& md) {
+  using ES = examples::ErrorStats;
+  md << "## " << name
+     << "\n\n| filter | metric | level x | level y | azimuth |\n|---|---|---|---|---|\n";
+  char buf[256];
+  for (auto [fname, acc] : {std::pair{"ADFT", &r.adft}, std::pair{"UKF", &r.ukf},
+                            std::pair{"ADFT (Kalman stand-in gain)", &r.standin},
+                            std::pair{"ADFT (paper-literal design)", &r.literal}}) {
+    for (auto [mname, f] :
+         {std::pair{"std", &ES::std}, std::pair{"mean", &ES::mean}, std::pair{"rms", &ES::rms}}) {
+      const auto m = acc->mean_of(f), sp = acc->spread_of(f);
+      std::snprintf(buf, sizeof buf, "| %s | %s | %.3f +- %.3f | %.3f +- %.3f | %.3f +- %.3f |\n",
+                    fname, mname, m[0] * 1e5, sp[0] * 1e5, m[1] * 1e5, sp[1] * 1e5, m[2] * 1e5,
+                    sp[2] * 1e5);
+      md << buf;
+    }
+  }
+  if (kPaper.count(name)) {
+    const auto& p = kPaper.at(name);
+    std::snprintf(buf, sizeof buf,
+                  "| ADFT (paper) | std | %.5g | %.5g | %.5g |\n| UKF (paper) | std | %.5g | "
+                  "%.5g | %.5g |\n",
+                  p[0], p[1], p[2], p[3], p[4], p[5]);
+    md << buf;
+  }
+  md << "\n";
+}
+
+// Seed 0's error curves of the ADFT filter and the UKF: DIR/curves_NAME.csv and DIR/NAME.png.
+void write_curves(const std::string& out, const std::string& name, const ScenarioRuns& r) {
+  std::ostringstream csv;
+  csv << "t,adft_x,adft_y,adft_az,ukf_x,ukf_y,ukf_az\n";
+  const examples::Curve &a = r.c_adft, &u = r.c_ukf;
+  for (size_t k = 0; k < a.t.size(); ++k)
+    csv << a.t[k] << ',' << a.error[k][0] << ',' << a.error[k][1] << ',' << a.error[k][2] << ','
+        << u.error[k][0] << ',' << u.error[k][1] << ',' << u.error[k][2] << '\n';
+  const std::string csv_path = out + "/curves_" + name + ".csv";
+  cli::write_file_atomically(csv_path, csv.str());
+  plot_scenario(csv_path, out + "/" + name + ".png", name);
+}
+
+int run(const Options& opt) {
+  std::filesystem::create_directories(opt.out);
+  models::InsModelConfig mcfg;
+  mcfg.fault_channels = {int(models::SensorChannel::kGyroD)};
+  const Gains gains = design_gains(opt, mcfg);
+  const FilterModels fm{
+      examples::paper_ukf_model(mcfg),
+      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
+      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); }};
+  models::InsSimConfig scfg;
+  scfg.duration = opt.duration, scfg.rate = opt.rate;
+  const double g = models::normal_gravity(scfg.latitude_deg * models::kDeg);
+  json tables;
+  tables["design"] = gains.design;
+  std::ostringstream md;
+  write_md_header(gains, opt.seeds, md);
+  for (const auto& sc : examples::paper_scenarios(g)) {
+    ScenarioRuns r;
+    for (int s = 0; s < opt.seeds; ++s) run_seed(sc, opt, gains, fm, s, scfg, &r);
+    tables[sc.name] = scenario_json(r, gains);
+    add_scenario_figures(sc.name, r, &tables[sc.name], md);
+    write_md_table(sc.name, r, md);
+    write_curves(opt.out, sc.name, r);
+    std::cerr << "ins_alignment: " << sc.name << " done\n";
+  }
+  cli::write_file_atomically(opt.out + "/tables.json", tables.dump(2) + "\n");
+  cli::write_file_atomically(opt.out + "/tables.md", md.str());
+  std::cout << md.str();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"INS fine alignment: ADFT filter vs UKF on the scenarios of Table 1"};
+  Options opt;
+  app.add_option("--out", opt.out, "output directory")->required();
+  app.add_option("--seeds", opt.seeds, "Monte Carlo runs per scenario")
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--duration", opt.duration, "simulated seconds")->check(CLI::Range(31.0, 1e5));
+  app.add_option("--rate", opt.rate, "IMU rate, Hz")->check(CLI::Range(1.0, 1e4));
+  app.add_option("--problem", opt.problem,
                  "problem file of the shipped ADFT design (default examples/ins_alignment/"
                  "paper.yaml: H2 channel, docs/regions_h2.md)");
   try {
@@ -126,242 +432,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    std::filesystem::create_directories(out);
-    models::InsModelConfig mcfg;
-    mcfg.fault_channels = {int(models::SensorChannel::kGyroD)};
-    const synthesis::Plant plant = models::ins_plant(mcfg);
-    // The gain: Theorem 1 first (paper's alpha, lambda; H-infinity preset; min gamma, physical
-    // units); if it does not solve, the Kalman stand-in, labelled as such. The printed gain is
-    // recorded with its closed-loop poles (it is unstable in this model: see tables.md).
-    const synthesis::AugmentedSystem sys = synthesis::augment(plant);
-    json design;
-    auto poles_json = [&](const Eigen::MatrixXd& L) {
-      const Eigen::VectorXcd ev =
-          Eigen::EigenSolver<Eigen::MatrixXd>(sys.Abar - L * sys.Cbar, false).eigenvalues();
-      json a = json::array();
-      for (auto e : ev) a.push_back({e.real(), e.imag()});
-      return a;
-    };
-    design["paper_gain"] = {{"Lbar", io::to_json(examples::paper_gain())},
-                            {"poles", poles_json(examples::paper_gain())}};
-    const synthesis::DesignOptions dopt = examples::paper_design_options();
-    synthesis::IpoptLogDetSolver::Options sopt;
-    sopt.time_limit = 100;
-    const synthesis::Design thm1 =
-        synthesis::synthesize(sys, dopt, synthesis::IpoptLogDetSolver(sopt));
-    design["theorem1"] = {
-        {"status", synthesis::to_string(thm1.status)},
-        {"message", thm1.message},
-        {"seconds", thm1.seconds},
-        {"feasible_point", thm1.feasible},
-        {"certificates_passed", thm1.certificates.passed},
-        {"gamma", thm1.gamma},
-        {"cost_bound", thm1.certificates.cost_bound},
-        {"j2", thm1.certificates.j2},
-        {"hinf_squared", thm1.certificates.hinf_squared},
-        {"slowest_pole", thm1.certificates.slowest_pole},
-        {"settling_time_5pct", thm1.certificates.settling_time},
-        {"lmi_max_eigenvalue_jacobi_scaled", thm1.certificates.lmi_max_eigenvalue}};
-    // The shipped design (issue 12): the problem file's H2 channel and regions. The paper-literal
-    // design above stays beside it as adft_paper_literal.
-    const synthesis::ProblemFile pf = synthesis::read_problem_file(problem);
-    const synthesis::AugmentedSystem psys = synthesis::augment(pf.plant);
-    const synthesis::Design tuned =
-        synthesis::synthesize(psys, pf.options, synthesis::IpoptLogDetSolver(sopt));
-    design["problem_file"] = {{"path", problem},
-                              {"status", synthesis::to_string(tuned.status)},
-                              {"usable", tuned.is_usable()},
-                              {"h2_squared", tuned.certificates.h2.squared},
-                              {"h2_bound_trace_Z", tuned.h2_bound},
-                              {"gamma", tuned.gamma},
-                              {"slowest_pole", tuned.certificates.slowest_pole},
-                              {"observability_notes", tuned.observability.notes}};
-    Eigen::MatrixXd gain;
-    std::string gain_source;
-    int standin_iterations = 0;
-    const Eigen::MatrixXd standin = examples::kalman_standin_gain(
-        plant, 1.0 / rate, examples::kStandinAngleDensity,
-        std::pow(1.0 * models::kDegPerHour, 2) / 30.0, &standin_iterations);
-    design["kalman_standin"] = {{"iterations", standin_iterations},
-                                {"Lbar", io::to_json(standin)},
-                                {"poles", poles_json(standin)}};
-    synthesis::Plant adft_plant = plant;
-    if (thm1.is_usable()) {
-      // The runtime filter is built from the result JSON, as a deployment would be.
-      const nlohmann::json result =
-          io::design_to_json(thm1, sys, dopt, "examples::paper_design_options()", "");
-      cli::write_file_atomically(out + "/design.json", result.dump(2) + "\n");
-      const io::FilterData fd = io::filter_data_from_result(nlohmann::json::parse(result.dump()));
-      adft_plant = fd.plant, gain = fd.Lbar, gain_source = "theorem1";
-    } else {
-      gain = standin, gain_source = "kalman-standin";
-    }
-    // The paper-literal gain (or its stand-in) is kept; the shipped one replaces it when usable.
-    const Eigen::MatrixXd literal_gain = gain;
-    const synthesis::Plant literal_plant = adft_plant;
-    const std::string literal_source = gain_source;
-    if (tuned.is_usable()) {
-      const nlohmann::json result = io::design_to_json(tuned, psys, pf.options, pf.path, pf.sha256);
-      cli::write_file_atomically(out + "/design_shipped.json", result.dump(2) + "\n");
-      const io::FilterData fd = io::filter_data_from_result(nlohmann::json::parse(result.dump()));
-      adft_plant = fd.plant, gain = fd.Lbar, gain_source = "theorem1+h2 (" + problem + ")";
-    }
-    design["used"] = {{"source", gain_source},
-                      {"Lbar", io::to_json(gain)},
-                      {"poles", poles_json(gain)},
-                      {"fault_channel", "eps_D (gyro down)"}};
-    if (sys.X0)
-      design["used"]["settling_time_5pct"] =
-          synthesis::settling_time(sys.Abar - gain * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);
-    const auto ukf_model = examples::paper_ukf_model(mcfg);
-    const auto gfun = [](const Eigen::VectorXd& x) {
-      return Eigen::VectorXd(models::ins_g(x.head<3>()));
-    };
-    const auto hfun = [](const Eigen::VectorXd& x) {
-      return Eigen::VectorXd(models::ins_h(x.head<3>()));
-    };
-
-    models::InsSimConfig scfg;
-    scfg.duration = duration, scfg.rate = rate;
-    const double g = models::normal_gravity(scfg.latitude_deg * models::kDeg);
-    json tables;
-    tables["design"] = design;
-    std::ostringstream md;
-    md << "# INS fine alignment: ADFT filter vs UKF\n\n";
-    md << "ADFT gain used: **" << gain_source
-       << "**. Theorem 1 (alpha 20, lambda 0.013211, hinf preset, objective min X(0)'P1 X(0), "
-       << "units rad / 0.05 deg/h / 50 ug / 1 deg/h): status " << synthesis::to_string(thm1.status)
-       << (thm1.feasible ? ", strictly feasible point of LMI (29) (independently re-checked)" : "")
-       << (thm1.certificates.passed ? ", all certificates passed" : "")
-       << ". gamma = " << thm1.gamma << ", J2 = " << thm1.certificates.j2
-       << " <= X(0)'P1X(0) = " << thm1.certificates.cost_bound << ".\n";
-    {
-      double mx = -1e300;
-      for (const auto& e : design["paper_gain"]["poles"]) mx = std::max(mx, e[0].get<double>());
-      md << "The gain printed in Section 4 gives a closed-loop error pole at Re = " << mx
-         << " 1/s in this model (unstable), so it cannot stand in.\n";
-      md << "Settling of the angle part of the linear error system to 5 % from X(0): "
-         << design["used"]["settling_time_5pct"].dump() << " s (-1: not within 1800 s).\n\n";
-    }
-    md << "STD / mean / RMS of the estimation error after the 30th second, in 1e-5 rad, Monte "
-          "Carlo mean over "
-       << seeds << " seeds (+- the spread over seeds). Paper: Tables 2-5.\n\n";
-    for (const auto& sc : examples::paper_scenarios(g)) {
-      Accum acc_adft, acc_ukf, acc_std, acc_lit;
-      double fault_sum = 0.0, az_ms = 0.0, static_ms = 0.0;
-      examples::Curve c_adft, c_ukf;
-      json per_seed_adft = json::array(), per_seed_ukf = json::array(),
-           per_seed_std = json::array();
-      for (int s = 0; s < seeds; ++s) {
-        scfg.faults = sc.faults;
-        scfg.seed = std::uint64_t(1000 + s);
-        const models::InsRecord rec = models::simulate_ins(scfg);
-        filters::AdftFilter adft(adft_plant, gain, gfun, hfun),
-            adft_std(plant, standin, gfun, hfun);
-        filters::Ukf ukf(ukf_model);
-        const int every = std::max(1, int(rate / 10));
-        const auto ea = examples::run_filter(adft, rec, 30.0, every, s == 0 ? &c_adft : nullptr);
-        const auto eu = examples::run_filter(ukf, rec, 30.0, every, s == 0 ? &c_ukf : nullptr);
-        const auto es = examples::run_filter(adft_std, rec, 30.0, every, nullptr);
-        filters::AdftFilter adft_lit(literal_plant, literal_gain, gfun, hfun);
-        acc_lit.runs.push_back(examples::run_filter(adft_lit, rec, 30.0, every, nullptr));
-        // Fault estimate (state wf) after it settles, and the fault-free final azimuth against
-        // the static limit eps_E / (Omega cos L) of this seed.
-        const WindowStats ws =
-            window_stats(adft, rec, 8, sc.name == "gyro_z" ? 250.0 : duration - 60.0,
-                         sc.name == "gyro_z" ? 300.0 : duration);
-        const double om = 7.292115e-5 * std::cos(scfg.latitude_deg * models::kDeg);
-        fault_sum += ws.state_mean / double(seeds), az_ms += ws.azimuth_ms / double(seeds);
-        static_ms += std::pow(ws.eps_east / om, 2) / double(seeds);
-        acc_adft.runs.push_back(ea), acc_ukf.runs.push_back(eu), acc_std.runs.push_back(es);
-        per_seed_std.push_back({{"seed", scfg.seed},
-                                {"std", arr(es.std)},
-                                {"mean", arr(es.mean)},
-                                {"rms", arr(es.rms)}});
-        per_seed_adft.push_back({{"seed", scfg.seed},
-                                 {"std", arr(ea.std)},
-                                 {"mean", arr(ea.mean)},
-                                 {"rms", arr(ea.rms)}});
-        per_seed_ukf.push_back({{"seed", scfg.seed},
-                                {"std", arr(eu.std)},
-                                {"mean", arr(eu.mean)},
-                                {"rms", arr(eu.rms)},
-                                {"healthy", ukf.healthy()},
-                                {"cholesky_repairs", ukf.cholesky_repairs()}});
-      }
-      using ES = examples::ErrorStats;
-      auto obj = [&](const Accum& a, const json& ps) {
-        return json{{"std", arr(a.mean_of(&ES::std))},
-                    {"mean", arr(a.mean_of(&ES::mean))},
-                    {"rms", arr(a.mean_of(&ES::rms))},
-                    {"std_spread", arr(a.spread_of(&ES::std))},
-                    {"mean_spread", arr(a.spread_of(&ES::mean))},
-                    {"rms_spread", arr(a.spread_of(&ES::rms))},
-                    {"per_seed", ps}};
-      };
-      tables[sc.name] = {{"adft", obj(acc_adft, per_seed_adft)},
-                         {"ukf", obj(acc_ukf, per_seed_ukf)},
-                         {"adft_kalman_standin", obj(acc_std, per_seed_std)},
-                         {"adft_paper_literal", obj(acc_lit, json::array())}};
-      tables[sc.name]["adft"]["gain"] = gain_source;
-      tables[sc.name]["adft_paper_literal"]["gain"] = literal_source;
-      if (sc.name == "gyro_z") {
-        // Table 1's fault, +1 deg/h on the down gyro, is eps_D = -1 deg/h in the model's sign.
-        const double injected = -1.0 * models::kDegPerHour;
-        tables[sc.name]["adft"]["fault_estimate"] = {{"window_s", {250, 300}},
-                                                     {"estimate", fault_sum},
-                                                     {"injected", injected},
-                                                     {"ratio", fault_sum / injected}};
-        md << "Fault estimate (ADFT state wf, mean over 250-300 s and seeds): "
-           << fault_sum / models::kDegPerHour << " deg/h against " << injected / models::kDegPerHour
-           << " deg/h injected (ratio " << fault_sum / injected << ").\n\n";
-      }
-      if (sc.name == "fault_free") {
-        tables[sc.name]["adft"]["final_azimuth_rms"] = std::sqrt(az_ms);
-        tables[sc.name]["adft"]["static_limit_rms"] = std::sqrt(static_ms);
-        md << "Final azimuth RMS (last 60 s, over seeds): " << std::sqrt(az_ms) * 1e5
-           << "e-5 rad; static limit eps_E / (Omega cos L) RMS: " << std::sqrt(static_ms) * 1e5
-           << "e-5 rad (ratio " << std::sqrt(az_ms / static_ms) << ").\n\n";
-      }
-      md << "## " << sc.name
-         << "\n\n| filter | metric | level x | level y | azimuth |\n|---|---|---|---|---|\n";
-      char buf[256];
-      for (auto [fname, acc] : {std::pair{"ADFT", &acc_adft}, std::pair{"UKF", &acc_ukf},
-                                std::pair{"ADFT (Kalman stand-in gain)", &acc_std},
-                                std::pair{"ADFT (paper-literal design)", &acc_lit}}) {
-        for (auto [mname, f] : {std::pair{"std", &ES::std}, std::pair{"mean", &ES::mean},
-                                std::pair{"rms", &ES::rms}}) {
-          const auto m = acc->mean_of(f), sp = acc->spread_of(f);
-          std::snprintf(buf, sizeof buf,
-                        "| %s | %s | %.3f +- %.3f | %.3f +- %.3f | %.3f +- %.3f |\n", fname, mname,
-                        m[0] * 1e5, sp[0] * 1e5, m[1] * 1e5, sp[1] * 1e5, m[2] * 1e5, sp[2] * 1e5);
-          md << buf;
-        }
-      }
-      if (kPaper.count(sc.name)) {
-        const auto& p = kPaper.at(sc.name);
-        std::snprintf(buf, sizeof buf,
-                      "| ADFT (paper) | std | %.5g | %.5g | %.5g |\n| UKF (paper) | std | %.5g | "
-                      "%.5g | %.5g |\n",
-                      p[0], p[1], p[2], p[3], p[4], p[5]);
-        md << buf;
-      }
-      md << "\n";
-      std::ostringstream csv;
-      csv << "t,adft_x,adft_y,adft_az,ukf_x,ukf_y,ukf_az\n";
-      for (size_t k = 0; k < c_adft.t.size(); ++k)
-        csv << c_adft.t[k] << ',' << c_adft.error[k][0] << ',' << c_adft.error[k][1] << ','
-            << c_adft.error[k][2] << ',' << c_ukf.error[k][0] << ',' << c_ukf.error[k][1] << ','
-            << c_ukf.error[k][2] << '\n';
-      const std::string csv_path = out + "/curves_" + sc.name + ".csv";
-      cli::write_file_atomically(csv_path, csv.str());
-      plot_scenario(csv_path, out + "/" + sc.name + ".png", sc.name);
-      std::cerr << "ins_alignment: " << sc.name << " done\n";
-    }
-    cli::write_file_atomically(out + "/tables.json", tables.dump(2) + "\n");
-    cli::write_file_atomically(out + "/tables.md", md.str());
-    std::cout << md.str();
-    return 0;
+    return run(opt);
   } catch (const std::exception& e) {
     std::cerr << "ins_alignment: error: " << e.what() << "\n";
     return 2;
