@@ -38,6 +38,14 @@ Eigen::VectorXcd poles(const Matrix& A) {
   return Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
 }
 
+// Every pole strictly in the left half-plane (a NaN pole counts as not): the norms and
+// costs below are finite only then.
+bool hurwitz(const Eigen::VectorXcd& lam) {
+  for (auto l : lam)
+    if (!(l.real() < 0)) return false;
+  return true;
+}
+
 // Grid used as a guard: pole magnitudes and a log grid spanning them.
 std::vector<double> guard_frequencies(const Eigen::VectorXcd& lam, int per_decade) {
   double lo = kInf, hi = 0.0;
@@ -72,11 +80,10 @@ HinfNorm hinf_norm(const Matrix& A, const Matrix& B, const Matrix& C, const Matr
   HinfNorm out;
   const auto n = A.rows(), m = B.cols(), p = C.rows();
   const Eigen::VectorXcd lam = poles(A);
-  for (auto l : lam)
-    if (!(l.real() < 0)) {
-      out.stable = false, out.value = out.lower = out.upper = kInf;
-      return out;
-    }
+  if (!hurwitz(lam)) {
+    out.stable = false, out.value = out.lower = out.upper = kInf;
+    return out;
+  }
   const double dnorm = D.size() ? Eigen::JacobiSVD<Matrix>(D).singularValues()(0) : 0.0;
   if (n == 0 || m == 0 || p == 0) {
     out.value = out.lower = out.upper = dnorm;
@@ -184,8 +191,7 @@ double guaranteed_cost(const Matrix& A, const Matrix& C2, const Vector& x0) {
   const auto n = A.rows();
   if (A.cols() != n || C2.cols() != n || x0.size() != n)
     throw std::invalid_argument("guaranteed_cost: A must be n x n, C2 k x n and x0 of length n");
-  for (auto l : poles(A))
-    if (!(l.real() < 0)) return kInf;
+  if (!hurwitz(poles(A))) return kInf;
   // vec(A'W + WA) = (I kron A' + A' kron I) vec(W).
   const Matrix I = Matrix::Identity(n, n);
   Matrix K(n * n, n * n);
@@ -202,8 +208,7 @@ double h2_norm_squared(const Matrix& A, const Matrix& B, const Matrix& C) {
   const auto n = A.rows();
   if (A.cols() != n || B.rows() != n || C.cols() != n)
     throw std::invalid_argument("h2_norm_squared: A must be n x n, B n x m and C p x n");
-  for (auto l : poles(A))
-    if (!(l.real() < 0)) return kInf;
+  if (!hurwitz(poles(A))) return kInf;
   // Wc of (A, B) is the observability Gramian of (A', B'): one guaranteed_cost solve per row of C.
   double total = 0.0;
   for (Eigen::Index i = 0; i < C.rows(); ++i)
