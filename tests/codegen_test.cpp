@@ -9,6 +9,7 @@
 
 #include "codegen_command.hpp"
 #include "filtersynth/io/result_json.hpp"
+#include "filtersynth/testing/error_message.hpp"
 #include "filtersynth/testing/reference_solvers.hpp"
 #include "ins_experiment.hpp"
 #include "synth_command.hpp"
@@ -366,13 +367,9 @@ filters::CodegenInput ins_input() {
                                         "ins_result.json");
 }
 
+// The generator and the result reader refuse bad input with std::invalid_argument only.
 std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return testing::error_message<std::invalid_argument>(f, "(no error)");
 }
 
 TEST(CodegenErrors, ClassAndNamespaceMustBeIdentifiers) {

@@ -5,6 +5,7 @@
 #include "filtersynth/codegen/codegen.hpp"
 #include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/io/result_json.hpp"
+#include "filtersynth/testing/error_message.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using filtersynth::cli::check_output_path;
 using filtersynth::cli::write_file_atomically;
+using filtersynth::testing::error_message;
 using ::testing::HasSubstr;
 
 std::string dir() {
@@ -34,15 +36,6 @@ std::string slurp(const std::string& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(AtomicFile, ReplacesARegularFileWithTheUmaskModeAndLeavesNothingElse) {
@@ -72,14 +65,15 @@ TEST(AtomicFile, RefusesLinksFifosDirectoriesDevicesAndInputs) {
   fs::create_directory(d + "/sub");
   std::ofstream(d + "/input.yaml") << "plant: 1";
   fs::create_hard_link(d + "/input.yaml", d + "/hard.yaml");
-  for (const std::string t : {d + "/link", d + "/fifo", d + "/sub", std::string("/dev/null")})
-    EXPECT_THAT(error_of([&] { write_file_atomically(t, "x"); }), HasSubstr("found")) << t;
+  for (const std::string& t : {d + "/link", d + "/fifo", d + "/sub", std::string("/dev/null")})
+    EXPECT_THAT(error_message([&] { write_file_atomically(t, "x"); }), HasSubstr("found")) << t;
   EXPECT_EQ(slurp(d + "/victim"), "keep");
-  EXPECT_THAT(error_of([&] { check_output_path(d + "/hard.yaml", {d + "/input.yaml"}); }),
+  EXPECT_THAT(error_message([&] { check_output_path(d + "/hard.yaml", {d + "/input.yaml"}); }),
               HasSubstr("overwrite the input"));
-  EXPECT_THAT(error_of([&] { check_output_path(d + "/sub/../input.yaml", {d + "/input.yaml"}); }),
-              HasSubstr("overwrite the input"));
-  EXPECT_THAT(error_of([&] { check_output_path(d + "/missing/out.json"); }),
+  EXPECT_THAT(
+      error_message([&] { check_output_path(d + "/sub/../input.yaml", {d + "/input.yaml"}); }),
+      HasSubstr("overwrite the input"));
+  EXPECT_THAT(error_message([&] { check_output_path(d + "/missing/out.json"); }),
               HasSubstr("does not exist"));
   fs::remove_all(d);
 }
@@ -101,11 +95,13 @@ TEST(Codegen, ProvenanceCannotInjectCodeAndTheClassNameCannotBeAMember) {
   for (std::string line; std::getline(lines, line);) {
     EXPECT_NE(line.rfind("#error", 0), 0u) << line;
     EXPECT_NE(line.rfind("#define", 0), 0u) << line;
-    if (line.rfind("//", 0) == 0) EXPECT_NE(line.back(), '\\') << line;
+    if (line.rfind("//", 0) == 0) {
+      EXPECT_NE(line.back(), '\\') << line;
+    }
   }
   for (const char* member : {"step", "reset", "state", "kStates", "kLbar", "power", "residual"}) {
     o.class_name = member;
-    EXPECT_THAT(error_of([&] { filtersynth::filters::generate_filter_header(in, o); }),
+    EXPECT_THAT(error_message([&] { filtersynth::filters::generate_filter_header(in, o); }),
                 HasSubstr("member"))
         << member;
   }
@@ -113,14 +109,14 @@ TEST(Codegen, ProvenanceCannotInjectCodeAndTheClassNameCannotBeAMember) {
 
 TEST(Readers, RecursionAndExpansionAreBounded) {
   using filtersynth::synthesis::evaluate_expression;
-  EXPECT_THAT(error_of([] { evaluate_expression(std::string(300000, '(') + "1"); }),
+  EXPECT_THAT(error_message([] { evaluate_expression(std::string(300000, '(') + "1"); }),
               HasSubstr("nesting deeper than 200"));
-  EXPECT_THAT(error_of([] { evaluate_expression(std::string(300000, '-') + "1"); }),
+  EXPECT_THAT(error_message([] { evaluate_expression(std::string(300000, '-') + "1"); }),
               HasSubstr("nesting deeper than 200"));
   std::string sum = "1";
   for (int i = 0; i < 100000; ++i) sum += "+1";
-  EXPECT_THAT(error_of([&] { evaluate_expression(sum); }), HasSubstr("nesting deeper"));
-  EXPECT_THAT(error_of([] { evaluate_expression("0x3"); }), HasSubstr("a number expected"));
+  EXPECT_THAT(error_message([&] { evaluate_expression(sum); }), HasSubstr("nesting deeper"));
+  EXPECT_THAT(error_message([] { evaluate_expression("0x3"); }), HasSubstr("a number expected"));
   EXPECT_DOUBLE_EQ(evaluate_expression("2e3 - .5"), 1999.5);
   std::string bomb = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
   for (int k = 1; k < 9; ++k) {
@@ -128,16 +124,16 @@ TEST(Readers, RecursionAndExpansionAreBounded) {
     for (int r = 0; r < 10; ++r) bomb += std::string(r ? ", " : "") + "*a" + std::to_string(k - 1);
     bomb += "]\n";
   }
-  EXPECT_THAT(error_of([&] { filtersynth::synthesis::parse_problem_file(bomb, "bomb.yaml"); }),
+  EXPECT_THAT(error_message([&] { filtersynth::synthesis::parse_problem_file(bomb, "bomb.yaml"); }),
               HasSubstr("max_nodes"));
-  EXPECT_THAT(error_of([] {
+  EXPECT_THAT(error_message([] {
                 filtersynth::synthesis::parse_problem_file("plant: 1\nplant: 2\n", "dup.yaml");
               }),
               HasSubstr("dup.yaml:2: plant: each key once expected"));
   EXPECT_THAT(
-      error_of([] { filtersynth::io::parse_json_text("{\"a\": 1, \"a\": 2}", "dup.json"); }),
+      error_message([] { filtersynth::io::parse_json_text("{\"a\": 1, \"a\": 2}", "dup.json"); }),
       HasSubstr("duplicate key"));
-  EXPECT_THAT(error_of([] { filtersynth::io::parse_json_text("[1e400]", "big.json"); }),
+  EXPECT_THAT(error_message([] { filtersynth::io::parse_json_text("[1e400]", "big.json"); }),
               HasSubstr("big.json: a finite number expected"));
 }
 
