@@ -11,6 +11,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cmath>
+
 using namespace filtersynth::synthesis;
 using filtersynth::testing::small_plant;
 
@@ -19,6 +21,17 @@ namespace {
 Design solve_small(const DesignOptions& o) {
   IpoptLogDetSolver solver;
   return synthesize(augment(small_plant()), o, solver);
+}
+
+// Both solved, to the same objective within 1e-6 relative: for exact reformulations.
+::testing::AssertionResult SameOptimum(const Design& a, const Design& b) {
+  if (!a.is_success() || !b.is_success())
+    return ::testing::AssertionFailure() << "not both solved: " << a.message << " / " << b.message;
+  if (!(std::abs(a.objective - b.objective) <= 1e-6 * a.objective))
+    return ::testing::AssertionFailure()
+           << "objectives " << a.objective << " and " << b.objective << " (" << to_string(a.status)
+           << " / " << to_string(b.status) << ")";
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace
@@ -51,10 +64,7 @@ TEST(Design, UnitsDoNotChangeTheOptimum) {
   o.units.state << 10.0, 0.1, 3.0, 0.5;
   o.units.output = Vector(2);
   o.units.output << 0.01, 100.0;
-  const Design b = solve_small(o);
-  ASSERT_TRUE(a.is_success() && b.is_success()) << a.message << " / " << b.message;
-  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective)
-      << to_string(a.status) << " / " << to_string(b.status);
+  EXPECT_TRUE(SameOptimum(a, solve_small(o)));
 }
 
 // The supply scaling kappa is an exact reformulation (design.hpp): gamma must not change.
@@ -64,10 +74,7 @@ TEST(Design, SupplyScaleDoesNotChangeTheOptimum) {
   o.objective = Objective::kWeighted;
   const Design a = solve_small(o);
   o.supply_scale = 16.0;
-  const Design b = solve_small(o);
-  ASSERT_TRUE(a.is_success() && b.is_success()) << a.message << " / " << b.message;
-  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective)
-      << to_string(a.status) << " / " << to_string(b.status);
+  EXPECT_TRUE(SameOptimum(a, solve_small(o)));
 }
 
 // Decay rate sigma: every closed-loop pole left of -sigma.
