@@ -30,6 +30,9 @@ constexpr double kBallSlack = 30.0;
 constexpr double kBallShrinkTo = 3.0;
 // A certified gap above this (relative) is no answer at all: numerical error, not inaccuracy.
 constexpr double kLooseGap = 1e-4;
+// A stalled primal-dual main iteration whose iterate has grown this many times in norm since its
+// first feasible iterate drifts along a flat direction of an unbounded optimal face.
+constexpr double kDrift = 2.0;
 // Relative slack on the gap target when classifying (the target is met up to rounding).
 constexpr double kGapSlack = 1e-7;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
@@ -482,10 +485,13 @@ Eigen::VectorXd LogDetRun::start_point(const Eigen::VectorXd& hint) const {
 }
 
 // The infeasible-start primal-dual iteration from the cold start (docs/solver.md, "Primal-dual
-// main iteration"). true: it ended at a strictly feasible point with a certified gap, at the
-// target or at most kLooseGap (relative) when it stalled short of it (the bound holds over a ball
-// of ten times the iterate's norm, Endgame::certify); *out then holds it for classification
-// (solved, or solved-inaccurate with the gap reported). false: the barrier path takes over.
+// main iteration"). true: it ended at a strictly feasible point with a certified gap (the bound
+// holds over a ball of ten times the iterate's norm, Endgame::certify), at the target, or at most
+// kLooseGap (relative: solved-inaccurate) when it stalled short of it while drifting along a
+// direction of flat objective (||x|| grown kDrift-fold since its first feasible iterate: an
+// unbounded optimal face, on which the barrier path measured no better); *out then holds it for
+// classification. false: the barrier path solves from scratch (infeasible, unbounded, or a stall
+// without drift).
 bool LogDetRun::primal_dual_main(Path* out) {
   internal::BarrierOptions bopt = barrier_options();
   bopt.radius = 0.0;
@@ -507,8 +513,10 @@ bool LogDetRun::primal_dual_main(Path* out) {
                  eg.detail.c_str(), eg.iterations, int(eg.feasible));
   const double gap = (eg.objective - eg.bound) / sc_.sigma,
                objective = eg.objective / sc_.sigma + user_.c0;
-  const bool usable = eg.feasible && eg.certified && !eg.iterates.empty() &&
-                      (eg.converged || gap <= kLooseGap * std::max(1.0, std::abs(objective)));
+  const bool drift = !eg.iterates.empty() && eg.x.norm() > kDrift * eg.iterates.front().norm();
+  const bool usable =
+      eg.feasible && eg.certified && !eg.iterates.empty() &&
+      (eg.converged || (drift && gap <= kLooseGap * std::max(1.0, std::abs(objective))));
   if (!usable) return false;
   details_->interior = to_user(eg.iterates.front());  // its first strictly feasible iterate
   out->kind = Path::kCentre;
@@ -842,11 +850,14 @@ SdpResult LogDetRun::classify_certified(const Path& ph2) {
   const bool near_zero = margins.near_zero;
   const bool gap_ok =
       ph2.certified && res_.suboptimality <= gap_target(ph2.objective) * (1.0 + kGapSlack);
-  if (!ph2.certified || res_.suboptimality > kLooseGap * std::max(1.0, std::abs(res_.objective)))
-    return finish(
-        SolutionStatus::kNumericalError,
-        "no dual certificate: the suboptimality of the returned point is unknown (best bound " +
-            std::to_string(res_.dual_bound) + ")");
+  if (!ph2.certified)
+    return finish(SolutionStatus::kNumericalError,
+                  "no dual certificate: the suboptimality of the returned point is unknown");
+  if (res_.suboptimality > kLooseGap * std::max(1.0, std::abs(res_.objective)))
+    return finish(SolutionStatus::kNumericalError,
+                  "the certified suboptimality " + std::to_string(res_.suboptimality) +
+                      " of this strictly feasible point is above 1e-4 relative (best bound " +
+                      std::to_string(res_.dual_bound) + ")");
   if (gap_ok && !near_zero && !gave_up_certificate_ && !ph2.at_ball)
     return finish(SolutionStatus::kSolved, "solved");
   std::string why =

@@ -28,6 +28,8 @@ constexpr double kStaticDelta = 1e-14;
 constexpr int kRefinements = 8;
 // The certificate's ball: ||x|| <= R with R = kRadiusFactor ||x|| (at least min_radius).
 constexpr double kRadiusFactor = 10.0;
+// A best bound is dropped once an iterate lies beyond this fraction of the bound's ball radius.
+constexpr double kStaleBound = 0.5;
 // Halvings of a primal step whose slack fails its Cholesky factorisation, at most.
 constexpr int kStepHalvings = 30;
 
@@ -393,9 +395,10 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
 // leave (their Schur complement loses accuracy like 1/mu) when it keeps Y positive
 // semidefinite. Returns tr(Y S) + z'u of the current pair.
 double Endgame::certify_current() {
-  // A bound holds over the ball it was computed for; an iterate that has left a tenth of it (the
-  // rule that set its radius) makes it stale, and only the current pair's certificates count.
-  if (kRadiusFactor * x_.norm() > bound_radius_) {
+  // A bound holds over the ball it was computed for (radius 10 ||x|| at its iterate); an iterate
+  // beyond half that radius has moved far along a direction the ball may cut off, which makes the
+  // bound stale: only the current pair's certificates count.
+  if (x_.norm() > kStaleBound * bound_radius_) {
     res_.bound = -1e300;
     res_.certified = false;
   }
