@@ -71,4 +71,26 @@ void SdpProblem::validate() const {
   }
 }
 
+SdpProblem margin_problem(const SdpProblem& p) {
+  const int m = p.num_variables();
+  SdpProblem q;
+  q.c = Eigen::VectorXd::Zero(m + 1);
+  q.c[m] = 1.0;
+  for (const auto& b : p.blocks) {
+    SdpBlock nb;
+    nb.name = b.name;
+    nb.size = b.size;
+    nb.diagonal = b.diagonal;
+    std::vector<Eigen::Triplet<double>> t;
+    for (int col = 0; col <= m; ++col)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, col); it; ++it)
+        t.emplace_back(int(it.row()), col == m ? m + 1 : col, it.value());
+    for (int r = 0; r < b.size; ++r) t.emplace_back(int(SdpBlock::packed_index(r, r)), m, -1.0);
+    nb.data.resize(b.data.rows(), m + 2);
+    nb.data.setFromTriplets(t.begin(), t.end());
+    q.blocks.push_back(std::move(nb));
+  }
+  return q;
+}
+
 }  // namespace filtersynth::synthesis

@@ -242,29 +242,6 @@ void evaluate(const SdpProblem& p, const Eigen::VectorXd& x_csdp, const Eigen::V
   d->relative_dual_infeasibility = std::sqrt(dres) / (1.0 + std::sqrt(f0));
 }
 
-// min s s.t. F_j(x) - s I <= 0: its optimum -s* is the largest margin any x achieves.
-SdpProblem phase1_problem(const SdpProblem& p) {
-  const int m = p.num_variables();
-  SdpProblem q;
-  q.c = Eigen::VectorXd::Zero(m + 1);
-  q.c[m] = 1.0;
-  for (const auto& b : p.blocks) {
-    SdpBlock nb;
-    nb.name = b.name;
-    nb.size = b.size;
-    nb.diagonal = b.diagonal;
-    std::vector<Eigen::Triplet<double>> t;
-    for (int col = 0; col <= m; ++col)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, col); it; ++it)
-        t.emplace_back(int(it.row()), col == m ? m + 1 : col, it.value());
-    for (int r = 0; r < b.size; ++r) t.emplace_back(int(SdpBlock::packed_index(r, r)), m, -1.0);
-    nb.data.resize(b.data.rows(), m + 2);
-    nb.data.setFromTriplets(t.begin(), t.end());
-    q.blocks.push_back(std::move(nb));
-  }
-  return q;
-}
-
 Outcome run_and_classify(const SdpProblem& p, const std::vector<int>& kept,
                          const CsdpSolver::Options& o, Clock::time_point deadline,
                          CsdpSolverDetails* d, SdpResult* res, bool allow_phase1);
@@ -282,7 +259,7 @@ Outcome phase1(const SdpProblem& p, const std::vector<int>& kept, const CsdpSolv
   kept1.push_back(m);
   SdpResult r1;
   CsdpSolverDetails d1;
-  const Outcome o1 = run_and_classify(phase1_problem(p), kept1, o, deadline, &d1, &r1, false);
+  const Outcome o1 = run_and_classify(margin_problem(p), kept1, o, deadline, &d1, &r1, false);
   res->iterations += r1.iterations;
   if (r1.x.size() != m + 1) return {};
   if (pull_into_interior(p, {Eigen::VectorXd(r1.x.head(m))}, x, d)) return {};

@@ -529,25 +529,6 @@ bool LogDetRun::primal_dual_main(Path* out) {
   return true;
 }
 
-// Phase I: minimise s subject to F_j(x) - s I <= 0 (variable s appended), from x, s = lambda0+1.
-SdpProblem phase1_problem(const SdpProblem& ps) {
-  const int mr = ps.num_variables();
-  SdpProblem p1 = ps;
-  p1.c = Eigen::VectorXd::Zero(mr + 1);
-  p1.c[mr] = 1.0;
-  p1.variable_names.clear();
-  for (auto& b : p1.blocks) {
-    std::vector<Eigen::Triplet<double>> t;
-    for (int k = 0; k <= mr; ++k)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it)
-        t.emplace_back(int(it.row()), k == mr ? mr + 1 : k, it.value());
-    for (int a = 0; a < b.size; ++a) t.emplace_back(int(SdpBlock::packed_index(a, a)), mr, -1.0);
-    b.data.resize(b.data.rows(), mr + 2);
-    b.data.setFromTriplets(t.begin(), t.end());
-  }
-  return p1;
-}
-
 // Phase I. A warm start skips it only when it is clear of the boundary (phase I's own target);
 // one closer in is pushed inside from there. false: the solve ended (infeasible, limits, error).
 bool LogDetRun::phase1(Eigen::VectorXd& x) {
@@ -556,7 +537,7 @@ bool LogDetRun::phase1(Eigen::VectorXd& x) {
   const double skip_below = x.squaredNorm() > 0.0 ? -kPhase1Target : 0.0;
   if (lambda0_ < skip_below) return true;
   const int mr = ps_.num_variables();
-  const SdpProblem p1 = phase1_problem(ps_);
+  const SdpProblem p1 = margin_problem(ps_);  // phase I: from x, s = lambda0 + 1
   Eigen::VectorXd x1 = Eigen::VectorXd::Zero(mr + 1);
   x1.head(mr) = x;
   x1[mr] = std::max(lambda0_, 0.0) + 1.0;

@@ -57,4 +57,9 @@ struct SdpProblem {
   void validate() const;
 };
 
+/// The phase-I (largest-margin) problem of p: minimise s subject to F_j(x) - s I <= 0, with s
+/// appended after x (cost 1, every other cost 0; blocks keep their names). Its optimum -s* is
+/// the largest margin any x achieves: < 0 means strictly feasible.
+SdpProblem margin_problem(const SdpProblem& p);
+
 }  // namespace filtersynth::synthesis
