@@ -306,6 +306,15 @@ class Endgame {
     for (size_t k = 0; k < out.size(); ++k) out[k] = scaled(k, rP_[k]);
     return out;
   }
+  // Every block's ||rP||_F within kRoundingFactor N eps of the size of the terms of F(x).
+  bool primal_residual_at_rounding() const {
+    for (int j = 0; j < nb_; ++j) {
+      const double level = kRoundingFactor * op_.block_size(j) *
+                           std::numeric_limits<double>::epsilon() * op_.block_scale(j, x_);
+      if (rP_[size_t(j)].norm() > level) return false;
+    }
+    return true;
+  }
   bool slack_is_positive_definite(const Blocks& S) const {
     for (int j = 0; j < nb_; ++j) {
       const bool pd = op_.block_is_diagonal(j)
@@ -448,6 +457,10 @@ bool Endgame::finished() {
   } else if (int(gaps_.size()) > kStallWindow &&
              best_gap > kStallFactor * gaps_[gaps_.size() - 1 - kStallWindow]) {
     res_.detail = "stalled";
+  } else if (!feasible_ && primal_residual_at_rounding()) {
+    // The interior is thinner than rounding where the iteration looks: a path that scales the
+    // variables up (the barrier's phase I) has to find it.
+    res_.detail = "primal residual at rounding level without a strictly feasible iterate";
   } else {
     return false;
   }
