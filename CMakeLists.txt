@@ -15,6 +15,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(CHOLMOD REQUIRED)
+find_package(SLICOT REQUIRED)  # the certificates' reference library (analysis/src/slicot.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -77,6 +78,6 @@ write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfigV
 install(EXPORT filtersynthTargets NAMESPACE filtersynth::
   DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/filtersynth")
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfig.cmake"
-  "${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfigVersion.cmake" cmake/FindCHOLMOD.cmake
+  "${CMAKE_CURRENT_BINARY_DIR}/filtersynthConfigVersion.cmake" cmake/FindCHOLMOD.cmake cmake/FindSLICOT.cmake
   cmake/FiltersynthLibrary.cmake
   DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/filtersynth")

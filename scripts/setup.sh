@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config
   coinor-libipopt-dev libnlopt-cxx-dev libsuitesparse-dev libeigen3-dev
   libgtest-dev libbenchmark-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  libopenblas0-pthread
+  libopenblas0-pthread libslicot-dev
   libopenmpi-dev openmpi-bin
   coinor-csdp libsdp-dev sdpa dsdp gnuplot-nox clang-format-14 clang-14 libclang-rt-14-dev
 )

@@ -1,5 +1,7 @@
 #include "filtersynth/analysis/lti_analysis.hpp"
 
+#include "detail.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -14,54 +16,11 @@ namespace filtersynth::synthesis {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-void check_system(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D) {
-  const auto n = A.rows();
-  if (A.cols() != n || B.rows() != n || C.cols() != n || D.rows() != C.rows() ||
-      D.cols() != B.cols()) {
-    throw std::invalid_argument("system (A, B, C, D): inconsistent sizes A " +
-                                std::to_string(A.rows()) + "x" + std::to_string(A.cols()) + ", B " +
-                                std::to_string(B.rows()) + "x" + std::to_string(B.cols()) + ", C " +
-                                std::to_string(C.rows()) + "x" + std::to_string(C.cols()) + ", D " +
-                                std::to_string(D.rows()) + "x" + std::to_string(D.cols()));
-  }
-  if (!A.allFinite() || !B.allFinite() || !C.allFinite() || !D.allFinite())
-    throw std::invalid_argument("system (A, B, C, D): NaN or Inf entry");
-}
-
-double sigma_max(const Eigen::MatrixXcd& G) {
-  if (G.size() == 0) return 0.0;
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(G).singularValues()(0);
-}
-
-Eigen::VectorXcd poles(const Matrix& A) {
-  return Eigen::EigenSolver<Matrix>(A, false).eigenvalues();
-}
-
-// Every pole strictly in the left half-plane (a NaN pole counts as not): the norms and
-// costs below are finite only then.
-bool hurwitz(const Eigen::VectorXcd& lam) {
-  for (auto l : lam)
-    if (!(l.real() < 0)) return false;
-  return true;
-}
-
-// Grid used as a guard: pole magnitudes and a log grid spanning them.
-std::vector<double> guard_frequencies(const Eigen::VectorXcd& lam, int per_decade) {
-  double lo = kInf, hi = 0.0;
-  std::vector<double> w{0.0};
-  for (auto l : lam) {
-    const double m = std::abs(l);
-    if (m > 0) lo = std::min(lo, m), hi = std::max(hi, m);
-    w.push_back(m);
-    w.push_back(std::abs(l.imag()));
-  }
-  if (!(hi > 0)) lo = hi = 1.0;
-  const double a = std::log10(lo) - 3, b = std::log10(hi) + 3;
-  const int k = std::max(2, int(std::ceil((b - a) * per_decade)));
-  for (int i = 0; i <= k; ++i) w.push_back(std::pow(10.0, a + (b - a) * i / k));
-  return w;
-}
+using detail::check_system;
+using detail::guard_frequencies;
+using detail::hurwitz;
+using detail::poles;
+using detail::sigma_max;
 
 }  // namespace
 
@@ -108,6 +67,21 @@ HinfNorm hinf_norm(const Matrix& A, const Matrix& B, const Matrix& C, const Matr
     if (gp > lb) lb = gp, wpk = wp;
   }
 
+  // Guard before every exit: the axis test can miss an eigenvalue that rounding pushed off the
+  // axis, and is unreliable when g is close to ||D|| (R and S nearly singular: found by the
+  // cross-check against SLICOT AB13DD in tests/slicot_test.cpp, a MIMO system with feedthrough
+  // whose peak 0.2436 at 8.6 rad/s was missed for ||D|| = 0.2427). Raises lb when the grid
+  // beats g.
+  auto guard_raises = [&](double g) {
+    double gmax = lb, wmax = wpk;
+    for (double w : guard_frequencies(lam, 40)) {
+      const double gw = gain(w);
+      if (gw > gmax) gmax = gw, wmax = w;
+    }
+    if (!(gmax > g)) return false;
+    lb = gmax, wpk = wmax;
+    return true;
+  };
   const Matrix I_m = Matrix::Identity(m, m), I_p = Matrix::Identity(p, p);
   const double scale = 1.0 + A.norm();
   for (int it = 0; it < 100; ++it) {
@@ -125,16 +99,7 @@ HinfNorm hinf_norm(const Matrix& A, const Matrix& B, const Matrix& C, const Matr
       if (std::abs(e.real()) <= 1e-10 * hs && e.imag() >= 0) ws.push_back(e.imag());
     std::sort(ws.begin(), ws.end());
     if (ws.empty()) {
-      // Guard: the axis test can miss an eigenvalue that rounding pushed off the axis.
-      double gmax = lb, wmax = wpk;
-      for (double w : guard_frequencies(lam, 40)) {
-        const double gw = gain(w);
-        if (gw > gmax) gmax = gw, wmax = w;
-      }
-      if (gmax > g) {
-        lb = gmax, wpk = wmax;
-        continue;
-      }
+      if (guard_raises(g)) continue;
       out.lower = lb, out.upper = g, out.value = lb, out.peak_frequency = wpk;
       return out;
     }
@@ -151,7 +116,8 @@ HinfNorm hinf_norm(const Matrix& A, const Matrix& B, const Matrix& C, const Matr
       if (gw > best) best = gw, wbest = w;
     }
     if (best <= lb) {
-      // No progress: the crossings are within tol of the peak.
+      // No progress: the crossings are within tol of the peak, or spurious (g near ||D||).
+      if (guard_raises(g)) continue;
       out.lower = lb, out.upper = g, out.value = lb, out.peak_frequency = wpk;
       return out;
     }
