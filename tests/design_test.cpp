@@ -1,7 +1,8 @@
 // Theorem 1 designs on small plants: every design reported solved (or feasible) passes checks
-// computed here from the closed loop alone (eigenvalues, the H-infinity norm routine tested
-// against closed forms in certificates_test, the exact J2), and exact reformulations (units,
-// supply scaling) give the same gamma.
+// computed here from the closed loop alone (eigenvalues, the project's own H-infinity norm routine
+// tested against closed forms in certificates_test, the exact J2; both also cross-check the
+// SLICOT-computed certificates), and exact reformulations (units, supply scaling) give the same
+// gamma.
 
 #include "filtersynth/theorem1/design.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
@@ -49,7 +50,11 @@ TEST(Design, HinfDesignPassesIndependentChecks) {
   EXPECT_LT(Eigen::EigenSolver<Matrix>(Acl).eigenvalues().real().maxCoeff(), 0.0);
   const HinfNorm h = hinf_norm(Acl, Bcl, s.Cd, Matrix::Zero(1, Bcl.cols()));
   EXPECT_LE(h.value * h.value, d.gamma * (1 + 1e-6)) << "squared H-infinity norm above gamma";
-  EXPECT_LE(guaranteed_cost(Acl, s.C2, *s.X0), s.X0->dot(d.P1 * *s.X0) * (1 + 1e-6));
+  const double j2 = guaranteed_cost(Acl, s.C2, *s.X0);
+  EXPECT_LE(j2, s.X0->dot(d.P1 * *s.X0) * (1 + 1e-6));
+  // The certificates are SLICOT's (AB13DD, SB03MD); the own routines above agree with them.
+  EXPECT_NEAR(d.certificates.hinf.value, h.value, 1e-8 * h.value);
+  EXPECT_NEAR(d.certificates.j2, j2, 1e-9 * j2);
   EXPECT_TRUE(d.certificates.passed);
   EXPECT_LT(d.certificates.lmi_max_eigenvalue, 0.0);
 }

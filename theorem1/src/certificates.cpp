@@ -1,5 +1,6 @@
 #include "filtersynth/theorem1/certificates.hpp"
 
+#include "filtersynth/analysis/slicot.hpp"
 #include "filtersynth/lmi/jacobi.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -62,13 +63,17 @@ Certificates certify(const AugmentedSystem& sys, const DesignOptions& opt, const
   c.gain_norm = Eigen::JacobiSVD<Matrix>(Lbar).singularValues()(0);
   const Matrix Dz = Matrix::Zero(s.Cd.rows(), Bcl.cols());
   if (c.stable) {
-    c.hinf = hinf_norm(Acl, Bcl, s.Cd, Dz, 1e-9);
+    // The H-infinity norm and J2 on SLICOT (AB13DD, SB03MD); the project's own routines
+    // cross-check both in tests/slicot_test.cpp and tests/design_test.cpp.
+    c.hinf = slicot::hinf_norm(Acl, Bcl, s.Cd, Dz, 1e-9);
     c.hinf_squared = c.hinf.value * c.hinf.value;
     c.hinf_within_gamma = c.hinf_squared <= gamma * (1.0 + 1e-6);
+    std::vector<double> extra;
+    if (std::isfinite(c.hinf.peak_frequency)) extra.push_back(c.hinf.peak_frequency);
     c.dissipativity = check_dissipativity(Acl, Bcl, s.Cd, supply.Q, supply.S,
-                                          r_minus_gamma(supply, gamma), {c.hinf.peak_frequency});
+                                          r_minus_gamma(supply, gamma), extra);
     if (s.X0) {
-      c.j2 = guaranteed_cost(Acl, s.C2, *s.X0);
+      c.j2 = slicot::guaranteed_cost(Acl, s.C2, *s.X0);
       c.cost_bound = sys.X0->dot(P1 * *sys.X0);
       c.j2_within_bound = c.j2 <= c.cost_bound * (1.0 + 1e-6);
       if (!opt.settle_states.empty())

@@ -1,6 +1,6 @@
 #include "filtersynth/theorem1/h2.hpp"
 
-#include "filtersynth/analysis/lti_analysis.hpp"
+#include "filtersynth/analysis/slicot.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -128,7 +128,8 @@ H2Variables add_h2_lmis(Theorem1Program& t, const Matrix& Abar, const Matrix& Cb
 }
 
 double closed_loop_h2_squared(const AugmentedSystem& sys, const Matrix& Lbar, const H2Channel& r) {
-  return h2_norm_squared(sys.Abar - Lbar * sys.Cbar, h2_noise_matrix(r, Lbar), r.output);
+  // SLICOT SB03MD (controllability Gramian); h2_norm_squared (lti_analysis.hpp) cross-checks it.
+  return slicot::h2_norm_squared(sys.Abar - Lbar * sys.Cbar, h2_noise_matrix(r, Lbar), r.output);
 }
 
 }  // namespace filtersynth::synthesis

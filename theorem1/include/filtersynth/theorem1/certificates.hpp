@@ -2,7 +2,8 @@
 // The certificates of a design, computed from the gain alone and independently of the LMI
 // solver: closed-loop poles, the H-infinity norm against gamma, (Q, S, R)-dissipativity, the
 // guaranteed cost J2 against X(0)'P1 X(0), the settling time and LMI (29) re-evaluated from its
-// formula (docs/theorem1.md, "Certificates").
+// formula. The norm and the Lyapunov solves are SLICOT's (analysis/slicot.hpp); the project's
+// own routines cross-check them in the tests (docs/theorem1.md, "Certificates").
 
 #include "filtersynth/analysis/lti_analysis.hpp"
 #include "filtersynth/theorem1/design_options.hpp"
@@ -16,11 +17,11 @@ struct Certificates {
   Vector poles_real, poles_imag;  ///< Eigenvalues of Abar - Lbar Cbar.
   double slowest_pole = 0.0;      ///< max Re (1/s); < 0 means stable.
   bool stable = false;
-  HinfNorm hinf;  ///< Of the linear error system dbar -> z_d.
+  HinfNorm hinf;  ///< Of the linear error system dbar -> z_d (SLICOT AB13DD).
   double hinf_squared = 0.0;
   bool hinf_within_gamma = false;  ///< hinf^2 <= gamma (meaningful for "hinf").
   DissipativityCheck dissipativity;
-  double j2 = 0.0;          ///< Exact J2 from X(0) (linear part), or 0 without X(0).
+  double j2 = 0.0;          ///< Exact J2 from X(0) (linear part; SLICOT SB03MD), or 0 without X(0).
   double cost_bound = 0.0;  ///< X(0)' P1 X(0).
   bool j2_within_bound = false;
   double settling_time = -1.0;      ///< s; -1 if not settled within the horizon.

@@ -52,7 +52,8 @@ H2Variables add_h2_lmis(Theorem1Program& t, const Matrix& Abar, const Matrix& Cb
                         const H2Channel& scaled, double eps);
 
 /// Exact ||T_h||_2^2 = tr(Cz Sigma Cz') of the closed loop with gain Lbar (A_c Sigma + Sigma A_c'
-/// + Bw Bw' = 0), in the units of sys and the channel; +inf if A_c is not Hurwitz.
+/// + Bw Bw' = 0, solved by SLICOT SB03MD), in the units of sys and the channel; +inf if A_c is
+/// not Hurwitz.
 double closed_loop_h2_squared(const AugmentedSystem& sys, const Matrix& Lbar,
                               const H2Channel& resolved);
 
