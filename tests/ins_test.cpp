@@ -127,3 +127,34 @@ TEST(InsFilters, FaultsMoveTheEstimatesInThePhysicalDirection) {
     }
   }
 }
+
+// The Kalman stand-in by two codes: SLICOT SB02OD (the DARE, used by ins_alignment) and the
+// project's own Riccati recursion, for the configuration ins_alignment ships (100 Hz, gyro-D fault
+// channel) and the classical one without fault state. Agreement to 1e-8 (relative, ||.||_F;
+// measured 6e-10 with the fault state): the recursion's floor, which stops when K moves by less
+// than 1e-10 over 1000 steps. The sensor-error rows are exactly 0 in both.
+TEST(InsFilters, KalmanStandinDareAgreesWithTheRiccatiRecursion) {
+  for (bool fault : {true, false}) {
+    models::InsModelConfig m;
+    if (fault)
+      m.fault_channels = {int(models::SensorChannel::kGyroD)};
+    else
+      m.fault_channels.clear();
+    const auto plant = models::ins_plant(m);
+    const double fd = fault ? std::pow(1.0 * models::kDegPerHour, 2) / 30.0 : 0.0;
+    int steps = -1, none = -1;
+    const Eigen::MatrixXd own = examples::kalman_standin_gain_iterated(
+        plant, 0.01, examples::kStandinAngleDensity, fd, &steps);
+    const Eigen::MatrixXd ref =
+        examples::kalman_standin_gain(plant, 0.01, examples::kStandinAngleDensity, fd, &none);
+    const double diff = (ref - own).norm() / own.norm();
+    std::printf(
+        "stand-in (fault state %d): SB02OD vs %d-step recursion: relative difference %.2e\n",
+        int(fault), steps, diff);
+    EXPECT_EQ(none, 0);
+    EXPECT_LT(diff, 1e-8);
+    const int nx = int(plant.nx()), nw = int(plant.nw());
+    EXPECT_EQ(ref.middleRows(nx, nw).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(own.middleRows(nx, nw).cwiseAbs().maxCoeff(), 0.0);
+  }
+}

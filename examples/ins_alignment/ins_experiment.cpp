@@ -98,46 +98,109 @@ ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, doubl
 
 }  // namespace filtersynth::examples
 
+#include "filtersynth/analysis/slicot.hpp"
 #include "filtersynth/theorem1/plant.hpp"
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-namespace filtersynth::examples {
+#include <algorithm>
+#include <stdexcept>
 
-Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density,
-                                    double fault_density, int* iterations) {
+namespace filtersynth::examples {
+namespace {
+
+// The stand-in's sampled model: Phi = expm(Abar dt), per-sample process noise Qd (diagonal) and
+// measurement covariance R, and the states that carry covariance ("kept": the angles and the
+// fault states with process noise).
+struct StandinModel {
+  Eigen::MatrixXd Phi, Qd, R, C;
+  std::vector<int> kept;
+  int nx = 0, nw = 0;
+};
+
+StandinModel standin_model(const synthesis::Plant& plant, double dt, double angle_density,
+                           double fault_density) {
   const synthesis::AugmentedSystem s = synthesis::augment(plant);
   const auto N = s.Abar.rows(), p = s.Cbar.rows();
   const int nx = s.nx, nw = s.nw, nf = s.nf;
-  const Eigen::MatrixXd Phi = (s.Abar * dt).exp();
+  StandinModel m;
+  m.nx = nx, m.nw = nw;
+  m.Phi = (s.Abar * dt).exp();
+  m.C = s.Cbar;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(N);
-  const double gyro = 0.05 * kDegPerHour, accel = 50e-6 * 9.8;
   for (int i = 0; i < nx; ++i) q[i] = angle_density;
   // The Gauss-Markov sensor errors get no process noise in the design: at a stationary base the
   // level biases cannot be told from tilt, nor the east drift from azimuth (notes, section 4), so
   // a gain that estimates them only moves error between states (measured: with their densities
   // 2 sigma^2 / tau, 40 % of a tilt ends up in nabla_N after 1500 s).
-  (void)gyro, (void)accel;
   for (int i = 0; i < nf; ++i) q[nx + nw + i] = fault_density;
-  const Eigen::MatrixXd Qd = Eigen::MatrixXd(q.asDiagonal()) * dt;
-  const Eigen::MatrixXd R = Eigen::Vector3d(std::pow(50e-6 * 9.8, 2), std::pow(50e-6 * 9.8, 2),
-                                            std::pow(0.05 * kDegPerHour, 2))
-                                .head(p)
-                                .asDiagonal();
+  m.Qd = Eigen::MatrixXd(q.asDiagonal()) * dt;
+  m.R = Eigen::Vector3d(std::pow(50e-6 * 9.8, 2), std::pow(50e-6 * 9.8, 2),
+                        std::pow(0.05 * kDegPerHour, 2))
+            .head(p)
+            .asDiagonal();
+  for (int i = 0; i < N; ++i)
+    if (i < nx || q[i] > 0) m.kept.push_back(i);
+  // The other states have no process noise and start with zero variance; they stay exactly known
+  // (so their gain rows are exactly 0) as long as no kept state drives them.
+  for (int i = 0; i < N; ++i)
+    if (std::find(m.kept.begin(), m.kept.end(), i) == m.kept.end())
+      for (int j : m.kept)
+        if (s.Abar(i, j) != 0.0)
+          throw std::invalid_argument(
+              "kalman_standin_gain: a noise-free state is driven by state " + std::to_string(j));
+  return m;
+}
+
+Eigen::MatrixXd rows_cols(const Eigen::MatrixXd& M, const std::vector<int>& r,
+                          const std::vector<int>& c) {
+  Eigen::MatrixXd out(r.size(), c.size());
+  for (size_t i = 0; i < r.size(); ++i)
+    for (size_t j = 0; j < c.size(); ++j) out(Eigen::Index(i), Eigen::Index(j)) = M(r[i], c[j]);
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density,
+                                    double fault_density, int* iterations) {
+  const StandinModel m = standin_model(plant, dt, angle_density, fault_density);
+  std::vector<int> all_out(size_t(m.C.rows()));
+  for (size_t i = 0; i < all_out.size(); ++i) all_out[i] = int(i);
+  const Eigen::MatrixXd Phi = rows_cols(m.Phi, m.kept, m.kept),
+                        Qd = rows_cols(m.Qd, m.kept, m.kept);
+  const Eigen::MatrixXd C = rows_cols(m.C, all_out, m.kept);
+  // A-priori steady-state covariance: the filtering DARE, solved by SLICOT SB02OD.
+  const Eigen::MatrixXd Pm = synthesis::slicot::dare(Phi.transpose(), C.transpose(), Qd, m.R);
+  const Eigen::MatrixXd Kk = Pm * C.transpose() * (C * Pm * C.transpose() + m.R).inverse();
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(m.Phi.rows(), m.C.rows());
+  for (size_t i = 0; i < m.kept.size(); ++i) K.row(m.kept[i]) = Kk.row(Eigen::Index(i));
+  if (iterations) *iterations = 0;
+  return K / dt;
+}
+
+Eigen::MatrixXd kalman_standin_gain_iterated(const synthesis::Plant& plant, double dt,
+                                             double angle_density, double fault_density,
+                                             int* iterations) {
+  const StandinModel m = standin_model(plant, dt, angle_density, fault_density);
+  const auto N = m.Phi.rows(), p = m.C.rows();
   // Sensor-error states start with zero variance: without process noise they stay exactly
   // known, so K1 = 0 exactly (an iteration-count-independent gain).
   Eigen::MatrixXd P = Eigen::MatrixXd::Identity(N, N) * 1e-6, K = Eigen::MatrixXd::Zero(N, p);
-  P.block(nx, nx, nw, nw).setZero();
+  P.block(m.nx, m.nx, m.nw, m.nw).setZero();
+  // Converged when K moved by less than 1e-10 (relative) over a window of 1000 steps: a
+  // per-step test stopped 6e-4 short of the limit on the INS model, where the fault state
+  // converges slowly (found by the cross-check against SLICOT in tests/ins_test.cpp).
+  Eigen::MatrixXd K_window = K;
   int it = 0;
   for (; it < 400000; ++it) {
-    const Eigen::MatrixXd Pm = Phi * P * Phi.transpose() + Qd;
-    const Eigen::MatrixXd Kn =
-        Pm * s.Cbar.transpose() * (s.Cbar * Pm * s.Cbar.transpose() + R).inverse();
-    P = (Eigen::MatrixXd::Identity(N, N) - Kn * s.Cbar) * Pm;
+    const Eigen::MatrixXd Pm = m.Phi * P * m.Phi.transpose() + m.Qd;
+    K = Pm * m.C.transpose() * (m.C * Pm * m.C.transpose() + m.R).inverse();
+    P = (Eigen::MatrixXd::Identity(N, N) - K * m.C) * Pm;
     P = 0.5 * (P + P.transpose()).eval();
-    const double change = (Kn - K).norm() / std::max(1e-300, Kn.norm());
-    K = Kn;
-    if (it > 1000 && change < 1e-10) break;
+    if ((it + 1) % 1000 != 0) continue;
+    if ((K - K_window).norm() < 1e-10 * K.norm()) break;
+    K_window = K;
   }
   if (iterations) *iterations = it;
   return K / dt;

@@ -60,11 +60,22 @@ namespace filtersynth::examples {
 /// A stand-in gain for the filter (21) when no Theorem 1 design is available: the steady-state
 /// Kalman gain of the linear augmented model (23) sampled at dt (Phi = expm(Abar dt), process
 /// noise angle_density ((rad/s)^2 s) on the angles, fault_density on the fault states and none on
-/// the Gauss-Markov sensor errors (see the .cpp), measurement covariance R per sample), iterated to
-/// convergence, then Lbar = K / dt (the continuous gain whose exponential-Euler step matches K to
-/// O(dt)). It is a classical design, not Theorem 1: ins_alignment labels it as such.
+/// the Gauss-Markov sensor errors (see the .cpp), measurement covariance R per sample), then
+/// Lbar = K / dt (the continuous gain whose exponential-Euler step matches K to O(dt)). The
+/// filtering DARE is solved by SLICOT SB02OD on the states that carry covariance (the others stay
+/// exactly known: their rows of K are exactly 0); *iterations (if given) is set to 0, SB02OD
+/// being a direct (Schur) method. It is a classical design, not Theorem 1: ins_alignment labels
+/// it as such. @throws synthesis::slicot::SlicotError if SB02OD finds no stabilising solution.
 Eigen::MatrixXd kalman_standin_gain(const synthesis::Plant& plant, double dt, double angle_density,
                                     double fault_density, int* iterations);
+
+/// The same gain by the project's own code: the Kalman filter's Riccati recursion from
+/// P0 = 1e-6 I (zero on the sensor errors), iterated until K changes by less than 1e-10
+/// (relative) over 1000 steps; *iterations receives the steps taken. Kept as the independent
+/// cross-check of kalman_standin_gain (tests/ins_test.cpp).
+Eigen::MatrixXd kalman_standin_gain_iterated(const synthesis::Plant& plant, double dt,
+                                             double angle_density, double fault_density,
+                                             int* iterations);
 
 }  // namespace filtersynth::examples
 
