@@ -202,6 +202,53 @@ TEST(SlicotLyapunov, AgreesWithKroneckerOnRandomSystems) {
   std::printf("H2, SLICOT SB03MD vs own: worst relative difference %.2e\n", worst_h2);
 }
 
+// A diagonal change of state coordinates x = S x~ leaves every certificate unchanged but makes a
+// stiff system badly scaled, as the solver's units do to the INS error system (poles from -792 to
+// -1/3600 1/s). Stiff here: poles -10^-3.5 ... -10^2.9. SLICOT must keep the values of the unscaled
+// system to kScaledAgreement (above the conditioning of the stiff system itself, measured 1.5e-8)
+// with S from 1e-4 to 1e4; without balancing, AB13DD (EQUIL = 'N') changed by 3e-7 here, and it
+// and SB03MD were 6e-6 and 4e-8 off a long-double solve on the INS design. The own code keeps them
+// with S from 1e-2 to 1e2; at 1e-4 its unbalanced eigenvalue test can call A unstable (+inf).
+TEST(SlicotScaling, DiagonalSimilarityKeepsTheCertificatesOfAStiffSystem) {
+  constexpr double kScaledAgreement = 1e-7;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 6;
+  for (const double decades : {2.0, 4.0}) {
+    double worst_slicot = 0.0, worst_own = 0.0;
+    for (int k = 0; k < 50; ++k) {
+      System s = random_system(rng, n, 2, 2, false);
+      Vector p(n), d(n);
+      for (int i = 0; i < n; ++i)
+        p[i] = -std::pow(10.0, -3.5 + 6.4 * i / (n - 1)),
+        d[i] = std::pow(10.0, decades * (-1.0 + 2.0 * i / (n - 1)));
+      const Matrix T =
+          Matrix::Identity(n, n) + 0.5 * Matrix::NullaryExpr(n, n, [&] { return u(rng); });
+      s.A = T * p.asDiagonal() * T.inverse();
+      const Vector x0 = Vector::NullaryExpr(n, [&] { return u(rng); });
+      const Matrix A = d.cwiseInverse().asDiagonal() * s.A * d.asDiagonal();
+      const Matrix B = d.cwiseInverse().asDiagonal() * s.B, C = s.C * d.asDiagonal();
+      const Vector x = d.cwiseInverse().asDiagonal() * x0;
+      const double h = slicot::hinf_norm(s.A, s.B, s.C, s.D).value;
+      const double j2 = slicot::guaranteed_cost(s.A, s.C, x0);
+      const double h2 = slicot::h2_norm_squared(s.A, s.B, s.C);
+      const double es = std::max({rel(slicot::hinf_norm(A, B, C, s.D).value, h),
+                                  rel(slicot::guaranteed_cost(A, C, x), j2),
+                                  rel(slicot::h2_norm_squared(A, B, C), h2)});
+      worst_slicot = std::max(worst_slicot, es);
+      EXPECT_LT(es, kScaledAgreement) << "SLICOT, system " << k << ", S over " << 2 * decades;
+      if (decades > 2.0) continue;
+      const double eo =
+          std::max({rel(hinf_norm(A, B, C, s.D).value, h), rel(guaranteed_cost(A, C, x), j2),
+                    rel(h2_norm_squared(A, B, C), h2)});
+      worst_own = std::max(worst_own, eo);
+      EXPECT_LT(eo, kScaledAgreement) << "own code, system " << k;
+    }
+    std::printf("stiff, S over %g decades: worst relative change SLICOT %.2e, own %.2e\n",
+                2 * decades, worst_slicot, worst_own);
+  }
+}
+
 // SLICOT's SB02OD example program (double integrator, Q = I, R = 1): the published solution is
 // X = [sqrt 3, 1; 1, sqrt 3], also the closed form of this LQR Riccati equation.
 TEST(SlicotRiccati, Sb02odDocumentationExampleIsTheClosedForm) {

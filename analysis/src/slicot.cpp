@@ -13,8 +13,8 @@
 // The Fortran ABI of Debian's libslicot (gfortran): trailing underscore, every argument by
 // pointer, arrays column-major (Eigen's default), INTEGER and LOGICAL as int, and one hidden
 // CHARACTER length per character argument, passed by value after the others. The argument lists
-// are those of the SLICOT documentation (AB13DD, SB03MD, SB02OD; unchanged from SLICOT 5.0, the
-// version Debian packages, to the reference repository's).
+// are those of the SLICOT documentation (AB13DD, SB03MD, SB02OD, TB01ID; unchanged from SLICOT 5.0,
+// the version Debian packages, to the reference repository's).
 namespace {
 using FortranLength = std::size_t;
 }  // namespace
@@ -31,6 +31,9 @@ void sb03md_(const char* dico, const char* job, const char* fact, const char* tr
              double* scale, double* sep, double* ferr, double* wr, double* wi, int* iwork,
              double* dwork, const int* ldwork, int* info, FortranLength, FortranLength,
              FortranLength, FortranLength);
+void tb01id_(const char* job, const int* n, const int* m, const int* p, double* maxred, double* a,
+             const int* lda, double* b, const int* ldb, double* c, const int* ldc, double* scale,
+             int* info, FortranLength);
 void sb02od_(const char* dico, const char* jobb, const char* fact, const char* uplo,
              const char* jobl, const char* sort, const int* n, const int* m, const int* p,
              double* a, const int* lda, double* b, const int* ldb, double* q, const int* ldq,
@@ -139,6 +142,24 @@ LyapunovSolve sb03md(const Matrix& A, const Matrix& C, char trana) {
   return LyapunovSolve{0.5 * (x + x.transpose()) / scale, wr, info};
 }
 
+// Balances (A, B, C) in place by TB01ID (JOB = 'A'): A <- D^-1 A D, B <- D^-1 B, C <- C D with D
+// diagonal (powers of the radix, so exact). The Gramian certificates are invariant under it; it
+// matters for error systems in the solver's scaled units (measured on the INS design: J2 by
+// SB03MD 4e-8 off a long-double solve unbalanced, 4e-13 balanced).
+void balance(Matrix& A, Matrix& B, Matrix& C) {
+  const int n = to_int(A.rows()), m = to_int(B.cols()), p = to_int(C.rows());
+  if (n == 0) return;
+  Matrix b = padded(B, n, m), c = padded(C, p, n);
+  const int ldc = int(c.rows());
+  double maxred = 0.0;  // 10, SLICOT's default
+  Vector scale(n);
+  int info = 0;
+  tb01id_("A", &n, &m, &p, &maxred, A.data(), &n, b.data(), &n, c.data(), &ldc, scale.data(), &info,
+          1);
+  if (info != 0) throw SlicotError("TB01ID", info, illegal_argument(info));
+  B = b.topLeftCorner(n, m), C = c.topLeftCorner(p, n);
+}
+
 // The Gramian of a Lyapunov solve as a certificate: +inf unless A is Hurwitz and SB03MD solved
 // without perturbing (INFO = n + 1 means eigenvalues of A and -A' (nearly) coincide, i.e. A is
 // numerically on the imaginary axis).
@@ -226,7 +247,7 @@ HinfNorm hinf_norm(const Matrix& A, const Matrix& B, const Matrix& C, const Matr
   }
   const char* jobd = D.isZero(0.0) ? "Z" : "D";
   int info = 0;
-  ab13dd_("C", "I", "N", jobd, &n, &m, &p, fpeak, a.data(), &lda, &e, &lde, b.data(), &lda,
+  ab13dd_("C", "I", "S", jobd, &n, &m, &p, fpeak, a.data(), &lda, &e, &lde, b.data(), &lda,
           c.data(), &ldc, d.data(), &ldc, gpeak, &tol, iwork.data(), dwork.data(), &ldwork,
           cwork.data(), &lcwork, &info, 1, 1, 1, 1);
   if (info != 0) throw SlicotError("AB13DD", info, ab13dd_meaning(info));
@@ -249,16 +270,20 @@ double guaranteed_cost(const Matrix& A, const Matrix& C2, const Vector& x0) {
   if (A.cols() != n || C2.cols() != n || x0.size() != n)
     throw std::invalid_argument(
         "slicot::guaranteed_cost: A must be n x n, C2 k x n and x0 of length n");
-  const LyapunovSolve s = sb03md(A, -(C2.transpose() * C2), 'N');
-  return gramian_finite(s, n) ? x0.dot(s.X * x0) : kInf;
+  Matrix a = A, x = x0, c = C2;  // x0 balanced as a column of B: D^-1 x0
+  balance(a, x, c);
+  const LyapunovSolve s = sb03md(a, -(c.transpose() * c), 'N');
+  return gramian_finite(s, n) ? x.col(0).dot(s.X * x.col(0)) : kInf;
 }
 
 double h2_norm_squared(const Matrix& A, const Matrix& B, const Matrix& C) {
   const auto n = A.rows();
   if (A.cols() != n || B.rows() != n || C.cols() != n)
     throw std::invalid_argument("slicot::h2_norm_squared: A must be n x n, B n x m and C p x n");
-  const LyapunovSolve s = sb03md(A, -(B * B.transpose()), 'T');
-  return gramian_finite(s, n) ? (C * s.X * C.transpose()).trace() : kInf;
+  Matrix a = A, b = B, c = C;
+  balance(a, b, c);
+  const LyapunovSolve s = sb03md(a, -(b * b.transpose()), 'T');
+  return gramian_finite(s, n) ? (c * s.X * c.transpose()).trace() : kInf;
 }
 
 Matrix dare(const Matrix& A, const Matrix& B, const Matrix& Q, const Matrix& R) {

@@ -30,7 +30,8 @@ class SlicotError : public std::runtime_error {
   int info_;
 };
 
-/// ||G||_inf of G(s) = C (sI - A)^-1 B + D by AB13DD (DICO = 'C', JOBE = 'I', EQUIL = 'N'),
+/// ||G||_inf of G(s) = C (sI - A)^-1 B + D by AB13DD (DICO = 'C', JOBE = 'I', EQUIL = 'S':
+/// balanced first, which the solver's scaled units need),
 /// to relative accuracy tol; same contract as synthesis::hinf_norm: +inf with stable = false if
 /// A has an eigenvalue with Re >= 0. lower = value (attained at peak_frequency, rad/s; +inf when
 /// the supremum is reached only as w -> inf), upper = (1 + tol) value (AB13DD's stopping rule),
@@ -45,14 +46,15 @@ HinfNorm hinf_norm(const Matrix& A, const Matrix& B, const Matrix& C, const Matr
 /// SlicotError otherwise (INFO = n + 1: A and -A' have (nearly) common eigenvalues).
 Matrix lyapunov(const Matrix& A, const Matrix& Q);
 
-/// J2 = x0' Wo x0 with A' Wo + Wo A + C2' C2 = 0 (SB03MD): same contract as
+/// J2 = x0' Wo x0 with A' Wo + Wo A + C2' C2 = 0 (SB03MD after TB01ID balancing): same contract as
 /// synthesis::guaranteed_cost (+inf if A is not Hurwitz, also when SB03MD finds A so close to
 /// the imaginary axis that A and -A' share eigenvalues numerically). @throws
 /// std::invalid_argument on bad sizes.
 double guaranteed_cost(const Matrix& A, const Matrix& C2, const Vector& x0);
 
-/// ||G||_2^2 of C (sI - A)^-1 B as tr(C Wc C') with A Wc + Wc A' + B B' = 0 (one SB03MD solve,
-/// TRANA = 'T'): same contract as synthesis::h2_norm_squared (+inf if A is not Hurwitz).
+/// ||G||_2^2 of C (sI - A)^-1 B as tr(C Wc C') with A Wc + Wc A' + B B' = 0 (TB01ID balancing,
+/// then one SB03MD solve, TRANA = 'T'): same contract as synthesis::h2_norm_squared (+inf if A is
+/// not Hurwitz).
 /// @throws std::invalid_argument on bad sizes.
 double h2_norm_squared(const Matrix& A, const Matrix& B, const Matrix& C);
 
