@@ -164,10 +164,7 @@ void balance(Matrix& A, Matrix& B, Matrix& C) {
 // without perturbing (INFO = n + 1 means eigenvalues of A and -A' (nearly) coincide, i.e. A is
 // numerically on the imaginary axis).
 bool gramian_finite(const LyapunovSolve& s, Eigen::Index n) {
-  if (s.info == int(n) + 1) return false;
-  for (Eigen::Index i = 0; i < s.wr.size(); ++i)
-    if (!(s.wr[i] < 0)) return false;
-  return true;
+  return s.info != int(n) + 1 && detail::hurwitz(s.wr.cast<std::complex<double>>());
 }
 
 // SB02OD (JOBB = 'B', FACT = 'N', UPLO = 'U', JOBL = 'Z', SORT = 'S') for dico 'C' or 'D'.
@@ -214,11 +211,10 @@ HinfNorm hinf_norm(const Matrix& A, const Matrix& B, const Matrix& C, const Matr
     throw std::invalid_argument("slicot::hinf_norm: tol must be in [0, 1)");
   HinfNorm out;
   const Eigen::VectorXcd lam = detail::poles(A);
-  for (auto l : lam)
-    if (!(l.real() < 0)) {
-      out.stable = false, out.value = out.lower = out.upper = kInf;
-      return out;
-    }
+  if (!detail::hurwitz(lam)) {
+    out.stable = false, out.value = out.lower = out.upper = kInf;
+    return out;
+  }
   const int n = to_int(A.rows()), m = to_int(B.cols()), p = to_int(C.rows());
   if (m == 0 || p == 0) {
     out.value = out.lower = out.upper = 0.0;
