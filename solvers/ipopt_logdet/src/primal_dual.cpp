@@ -14,8 +14,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Blocks = std::vector<Eigen::MatrixXd>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Fraction of the distance to the boundary a step may cover.
-constexpr double kStepFraction = 0.98;
+// Fraction of the distance to the boundary a step may cover. Measured on thm1_n4..n16 (gap at the
+// stall) and the shared set: 0.98 stalls earliest on Theorem-1 LMIs; 0.7-0.8 stall later but end
+// the region/H2 tests within rounding of their boundary optima (independent check fails).
+constexpr double kStepFraction = 0.9;
 // Gap reductions smaller than this factor over kStallWindow iterations count as a stall.
 constexpr double kStallFactor = 0.5;
 constexpr int kStallWindow = 4;
