@@ -1,6 +1,7 @@
 // Certificates against closed forms and the SLICOT AB13DD documentation example.
 
 #include "filtersynth/analysis/lti_analysis.hpp"
+#include "filtersynth/testing/ab13dd_example.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,13 +14,8 @@ using namespace filtersynth::synthesis;
 // x6' = -2 x5 - c x6: G(jw) = (jw + c)/(2 - w^2 + j c w), at w = sqrt(2): |G| = sqrt(2 + c^2)/(c
 // sqrt 2).
 TEST(HinfNorm, SlicotAb13ddExample) {
-  Matrix A = Matrix::Zero(6, 6);
-  A(0, 1) = 1, A(1, 0) = -0.5, A(1, 1) = -0.0002;
-  A(2, 3) = 1, A(3, 2) = -1, A(3, 3) = -0.00002;
-  A(4, 5) = 1, A(5, 4) = -2, A(5, 5) = -0.000002;
-  Matrix B(6, 1), C(1, 6);
-  B << 1, 0, 1, 0, 1, 0;
-  C << 1, 0, 1, 0, 1, 0;
+  const filtersynth::testing::Ab13ddExample ex;
+  const Matrix &A = ex.A, &B = ex.B, &C = ex.C;
   const HinfNorm h = hinf_norm(A, B, C, Matrix::Zero(1, 1), 1e-12);
   ASSERT_TRUE(h.stable);
   EXPECT_NEAR(h.value, 5.000000001e5, 5.000000001e5 * 1e-9);

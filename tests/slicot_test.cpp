@@ -6,6 +6,7 @@
 
 #include "filtersynth/analysis/slicot.hpp"
 #include "filtersynth/analysis/lti_analysis.hpp"
+#include "filtersynth/testing/ab13dd_example.hpp"
 
 #include <gtest/gtest.h>
 
@@ -61,13 +62,8 @@ double rel(double a, double b) {
 // gain 5.000000001e+05 at 1.414213562 rad/s. Closed form for the dominant mode x5' = x6 + u,
 // x6' = -2 x5 - c x6: |G(j sqrt 2)| = sqrt(2 + c^2) / (c sqrt 2).
 TEST(SlicotHinf, Ab13ddDocumentationExampleBothCodes) {
-  Matrix A = Matrix::Zero(6, 6);
-  A(0, 1) = 1, A(1, 0) = -0.5, A(1, 1) = -0.0002;
-  A(2, 3) = 1, A(3, 2) = -1, A(3, 3) = -0.00002;
-  A(4, 5) = 1, A(5, 4) = -2, A(5, 5) = -0.000002;
-  Matrix B(6, 1), C(1, 6);
-  B << 1, 0, 1, 0, 1, 0;
-  C << 1, 0, 1, 0, 1, 0;
+  const filtersynth::testing::Ab13ddExample ex;
+  const Matrix &A = ex.A, &B = ex.B, &C = ex.C;
   const double c = 0.000002, closed = std::sqrt(2 + c * c) / (c * std::sqrt(2.0));
   const HinfNorm s = slicot::hinf_norm(A, B, C, Matrix::Zero(1, 1), 1e-9);
   const HinfNorm o = hinf_norm(A, B, C, Matrix::Zero(1, 1), 1e-12);
