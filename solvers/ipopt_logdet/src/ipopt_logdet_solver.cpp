@@ -33,6 +33,11 @@ constexpr double kLooseGap = 1e-4;
 // A stalled primal-dual main iteration whose iterate has grown this many times in norm since its
 // first feasible iterate drifts along a flat direction of an unbounded optimal face.
 constexpr double kDrift = 2.0;
+// Such a drifting stall is kept (classified: solved-inaccurate up to kLooseGap, numerical-error
+// with its certified gap beyond) up to this relative gap: from scratch, the barrier path ended
+// numerical-error with a gap of 0.5 to 12 on every Theorem-1 LMI where the stall was above
+// kLooseGap (thm1_n8_1, n8_2, n16_1, n16_2), at 30-70x the time (docs/solver.md, "Limits").
+constexpr double kDriftKeep = 1e-1;
 // Relative slack on the gap target when classifying (the target is met up to rounding).
 constexpr double kGapSlack = 1e-7;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
@@ -487,11 +492,11 @@ Eigen::VectorXd LogDetRun::start_point(const Eigen::VectorXd& hint) const {
 // The infeasible-start primal-dual iteration from the cold start (docs/solver.md, "Primal-dual
 // main iteration"). true: it ended at a strictly feasible point with a certified gap (the bound
 // holds over a ball of ten times the iterate's norm, Endgame::certify), at the target, or at most
-// kLooseGap (relative: solved-inaccurate) when it stalled short of it while drifting along a
-// direction of flat objective (||x|| grown kDrift-fold since its first feasible iterate: an
-// unbounded optimal face, on which the barrier path measured no better); *out then holds it for
-// classification. false: the barrier path solves from scratch (infeasible, unbounded, or a stall
-// without drift).
+// kDriftKeep (relative) when it stalled short of it while drifting along a direction of flat
+// objective (||x|| grown kDrift-fold since its first feasible iterate: an unbounded optimal face,
+// on which the barrier path measured no better); *out then holds it for classification
+// (solved-inaccurate up to kLooseGap, else numerical-error naming the certified gap). false: the
+// barrier path solves from scratch (infeasible, unbounded, thin interior, a stall without drift).
 bool LogDetRun::primal_dual_main(Path* out) {
   internal::BarrierOptions bopt = barrier_options();
   bopt.radius = 0.0;
@@ -516,7 +521,7 @@ bool LogDetRun::primal_dual_main(Path* out) {
   const bool drift = !eg.iterates.empty() && eg.x.norm() > kDrift * eg.iterates.front().norm();
   const bool usable =
       eg.feasible && eg.certified && !eg.iterates.empty() &&
-      (eg.converged || (drift && gap <= kLooseGap * std::max(1.0, std::abs(objective))));
+      (eg.converged || (drift && gap <= kDriftKeep * std::max(1.0, std::abs(objective))));
   if (!usable) return false;
   details_->interior = to_user(eg.iterates.front());  // its first strictly feasible iterate
   out->kind = Path::kCentre;
