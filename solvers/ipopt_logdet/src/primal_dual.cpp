@@ -288,11 +288,11 @@ class Endgame {
     if (has_ball_) rr -= tail(ball_.z);
     return rr;
   }
-  // tr(Y S) + z'u of a dual point, with the iteration's slack S (or the true slack -F(x)).
-  double complementarity(const Blocks& Yc, bool true_slack = false) const {
-    const Blocks& S = true_slack && !feasible_ ? Sx_ : S_;
+  // tr(Y S) + z'u of a dual point.
+  double complementarity(const Blocks& Yc) const {
     double v = has_ball_ ? ball_.z.dot(ball_.u(x_)) : 0.0;
-    for (int j = 0; j < nb_; ++j) v += inner(op_.block_is_diagonal(j), Yc[size_t(j)], S[size_t(j)]);
+    for (int j = 0; j < nb_; ++j)
+      v += inner(op_.block_is_diagonal(j), Yc[size_t(j)], S_[size_t(j)]);
     return v;
   }
   // W X W, the NT scaling of the linearised complementarity (diagonal blocks: w^2 x).
@@ -384,7 +384,7 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   if (!feasible_) return;
   // The bound holds over ||x|| <= radius, at least kRadiusFactor times the iterate's norm. With S =
   // -F(x) it equals tr(F0 Y) - R (z0 + ||r||) (z: the ball's dual, R its radius) whatever x is;
-  // written from x it avoids the cancellation (ys_c is taken with the true slack -F(x)). A ball
+  // written from x it avoids the cancellation. A ball
   // the iterate presses against is thus paid for beyond it: (radius - R)(z0 + ||r||) more.
   const double radius =
       std::max({has_ball_ ? ball_.R : 0.0, o_.min_radius, kRadiusFactor * x_.norm()});
@@ -415,7 +415,7 @@ double Endgame::certify_current() {
   }
   const Eigen::VectorXd r = residual(Y_);
   const double ys = complementarity(Y_);
-  certify(Y_, r, complementarity(Y_, true));
+  certify(Y_, r, complementarity(Y_));
   Blocks Yp = Y_;
   for (int round = 0; round < 2; ++round) {
     const Eigen::VectorXd g = gram_.solve(-residual(Yp));
@@ -428,7 +428,7 @@ double Endgame::certify_current() {
     psd = op_.block_is_diagonal(j) ? (y.col(0).array() >= 0.0).all()
                                    : Eigen::LLT<Eigen::MatrixXd>(y).info() == Eigen::Success;
   }
-  if (psd) certify(Yp, residual(Yp), complementarity(Yp, true));
+  if (psd) certify(Yp, residual(Yp), complementarity(Yp));
   // An infeasible x has no gap: its c'x bounds nothing.
   gaps_.push_back(feasible_ ? res_.objective - res_.bound : kInf);
   if (o_.verbosity >= 1) {

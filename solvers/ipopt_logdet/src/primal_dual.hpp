@@ -1,25 +1,27 @@
 #pragma once
-// Primal-dual endgame of the log-det barrier method (internal; derivation in docs/solver.md,
-// "Primal-dual endgame").
+// Nesterov-Todd primal-dual iteration (internal; derivation in docs/solver.md, "Primal-dual main
+// iteration" and "Primal-dual endgame"). It runs in two roles: from SDPT3's cold start with an
+// infeasible slack (the back-end's main iteration), and from a certified centre of the barrier
+// path (its endgame), where the primal barrier stalls near the optimum of LMIs whose solution
+// makes the slack singular (Theorem 1 is one): NT scaling, W S W = Y, stays as well conditioned as
+// the pair itself where the barrier Hessian sum_j tr(F_i Z F_k Z), Z = S^-1, does not.
 //
-// The primal barrier path stalls near the optimum of LMIs whose solution makes the slack singular
-// (Theorem 1 is one): its Hessian sum_j tr(F_i Z F_k Z), Z = S^{-1}, grows like t^2 in some
-// directions and not in others. The certificate of a centre already gives a strictly feasible
-// pair (x, Y); from there Nesterov-Todd predictor-corrector steps (Mehrotra) scale the Newton
-// system by W, W S W = Y, instead of S^{-1}, which stays as well conditioned as the pair itself.
-//
-//   problem   min c'x  s.t.  S_j = -F_j(x) > 0;   dual  max sum_j tr(F_j0 Y_j)  s.t.  A*(Y) = -c, Y
-//   > 0 Newton    M dx = r_D - A*(R_c),  M_ik = sum_j tr(F_ji W_j F_jk W_j),  r_D = -c - A*(Y)
-//             dS = -A(dx),  dY = R_c - W dS W
+//   problem   min c'x  s.t.  S_j = -F_j(x) > 0;   dual  max sum_j tr(F_j0 Y_j)  s.t.  A*(Y) = -c,
+//             Y > 0
+//   Newton    M dx = r_D - A*(R_c) - A*(W rP W),  M_ik = sum_j tr(F_ji W_j F_jk W_j),
+//             r_D = -c - A*(Y),  rP = S + F(x) (0 once feasible)
+//             dS = -A(dx) - rP,  dY = R_c - W dS W
 //   predictor R_c = -Y;  corrector R_c = G H G' with H_ab = R_ab / (v_a + v_b),
-//             R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^)_predictor  (scaled by G, G'SG = G^-1 Y
-//             G^-T = V)
+//             R = 2 sigma mu I - 2 V^2 - (dY^ dS^ + dS^ dY^)_predictor  (scaled by G, G'SG =
+//             G^-1 Y G^-T = V)
 //
-// Every iterate keeps S = -F(x) > 0 exactly (S is recomputed from x), so each one is a strictly
-// feasible primal point, and each Y a PSD dual point whose bound is certified as in
-// LogDetBarrier::dual_gap: c'x - gap with gap = sum_j tr(Y_j S_j) + x'r + R ||r||, r = c + A*(Y).
-// M is Jacobi-scaled, regularised (1e-10 I) and refined; what the regularisation leaves in the
-// dual equation is projected out with the Gram matrix [tr(F_i F_k)], so r stays at rounding level.
+// From its first strictly feasible iterate on, S = -F(x) > 0 exactly (S is recomputed from x), so
+// each iterate is a strictly feasible primal point and each Y a PSD dual point whose bound is
+// certified as in LogDetBarrier::dual_gap: c'x - gap with gap = sum_j tr(Y_j S_j) + x'r + R ||r||,
+// r = c + A*(Y); infeasible iterates certify nothing. M is formed as a Gram matrix
+// (LogDetBarrier::scaled_gram), Jacobi-scaled, regularised (1e-14 I) and refined; what the
+// regularisation leaves in the dual equation is projected out with the Gram matrix [tr(F_i F_k)],
+// so r stays at rounding level.
 
 #include "barrier.hpp"
 
