@@ -14,6 +14,7 @@ include(FiltersynthLibrary)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(SLICOT REQUIRED)  # analysis/ computes certificates with SLICOT (cmake/FindSLICOT.cmake)
 
 set(sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
 add_library(filtersynth_options INTERFACE)
