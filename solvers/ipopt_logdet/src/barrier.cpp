@@ -133,6 +133,13 @@ LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
     }
     b.start.push_back(int(b.entries.size()));
     const int nv = int(b.vars.size());
+    b.norms.assign(size_t(nv), 0.0);
+    for (int l = 0; l < nv; ++l) {
+      for (int e = b.start[l]; e < b.start[l + 1]; ++e)
+        b.norms[size_t(l)] +=
+            mult(b.entries[e].r, b.entries[e].c) * b.entries[e].v * b.entries[e].v;
+      b.norms[size_t(l)] = std::sqrt(b.norms[size_t(l)]);
+    }
     if (b.diagonal) {
       b.f0 = Eigen::VectorXd::Zero(b.N);
       for (Eigen::SparseMatrix<double>::InnerIterator it(sb.data, m_); it; ++it) {
@@ -451,12 +458,7 @@ void LogDetBarrier::add_hessian_gemm(const Block& b, const Eigen::MatrixXd& Z,
 // sum_i |x_i| ||F_i||_F: the size of the terms that cancel in F(x).
 double LogDetBarrier::magnitude(const Block& b, const Eigen::VectorXd& x) const {
   double m = 0.0;
-  for (size_t l = 0; l < b.vars.size(); ++l) {
-    double n2 = 0.0;
-    for (int e = b.start[l]; e < b.start[l + 1]; ++e)
-      n2 += mult(b.entries[e].r, b.entries[e].c) * b.entries[e].v * b.entries[e].v;
-    m += std::abs(x[b.vars[l]]) * std::sqrt(n2);
-  }
+  for (size_t l = 0; l < b.vars.size(); ++l) m += std::abs(x[b.vars[l]]) * b.norms[l];
   return m;
 }
 
@@ -534,6 +536,14 @@ void LogDetBarrier::add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd
     }
     (*out)[b.vars[l]] += v;
   }
+}
+
+Eigen::VectorXd LogDetBarrier::coefficient_norms(int j) const {
+  const Block& b = blocks_[size_t(j)];
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(m_ + 1);
+  for (size_t l = 0; l < b.vars.size(); ++l) out[b.vars[l]] = b.norms[l];
+  out[m_] = b.diagonal ? b.f0.norm() : b.F0.norm();
+  return out;
 }
 
 double LogDetBarrier::block_scale(int j, const Eigen::VectorXd& x) const {

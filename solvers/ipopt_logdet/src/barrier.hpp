@@ -85,6 +85,8 @@ class LogDetBarrier {
   void add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const;
   /// ||F_j0||_F + sum_i |x_i| ||F_ji||_F: the size of the terms that cancel in F_j(x).
   double block_scale(int j, const Eigen::VectorXd& x) const;
+  /// ||F_ji||_F for i = 0..m-1 (0 where variable i is not in block j), then ||F_j0||_F.
+  Eigen::VectorXd coefficient_norms(int j) const;
   /// M_ik = sum_j tr(F_ji W_j F_jk W_j) for symmetric W_j (diagonal blocks: their diagonal w, an
   /// N x 1 column), full symmetric m x m. With W_j = S_j^{-1} this is the barrier Hessian; with the
   /// Nesterov-Todd scaling it is the primal-dual Schur complement.
@@ -114,6 +116,7 @@ class LogDetBarrier {
     // Variables touching the block, their entries (CSR over local variables).
     std::vector<int> vars;
     std::vector<int> start;
+    std::vector<double> norms;  // ||F_l||_F per local variable
     std::vector<Entry> entries;
     // Hessian plan: local variables in decreasing nnz; per position, dense formula or not.
     std::vector<int> order;

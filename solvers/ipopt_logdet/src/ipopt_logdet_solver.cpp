@@ -446,35 +446,26 @@ bool LogDetRun::presolve_and_scale() {
   return true;
 }
 
-// ||F_i||_F of every column of a block (F0 last), off-diagonal packed entries counted twice.
-Eigen::VectorXd column_norms(const SdpBlock& b) {
-  Eigen::VectorXd sq = Eigen::VectorXd::Zero(b.data.cols());
-  for (int k = 0; k < b.data.outerSize(); ++k)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, k); it; ++it) {
-      const auto [r, c] = SdpBlock::unpack_index(it.index());
-      sq[k] += (r == c ? 1.0 : 2.0) * it.value() * it.value();
-    }
-  return sq.cwiseSqrt();
-}
-
 // Cold start of the infeasible primal-dual iteration, per block (SDPT3's infeaspt, with its
 // primal X in the role of our dual Y and its dual slack Z in the role of our S):
 //   S_j = eta_j I,  eta_j = max(10, sqrt N_j, ||F_j0||_F, max_i ||F_ji||_F),
 //   Y_j = xi_j I,   xi_j = max(10, sqrt N_j, sqrt N_j max_i (1 + |c_i|) / (1 + ||F_ji||_F)).
-void cold_start(const SdpProblem& p, std::vector<Eigen::MatrixXd>* S,
+void cold_start(const LogDetBarrier& bar, const Eigen::VectorXd& c, std::vector<Eigen::MatrixXd>* S,
                 std::vector<Eigen::MatrixXd>* Y) {
   constexpr double kFloor = 10.0;
-  for (const auto& b : p.blocks) {
-    const Eigen::VectorXd norms = column_norms(b);
-    const double rootN = std::sqrt(double(b.size));
+  const Eigen::Index m = c.size();
+  for (int j = 0; j < bar.num_blocks(); ++j) {
+    const Eigen::VectorXd norms = bar.coefficient_norms(j);  // F0 last
+    const int N = bar.block_size(j);
+    const double rootN = std::sqrt(double(N));
     double eta = std::max(kFloor, rootN), ratio = 0.0;
-    for (int i = 0; i <= p.num_variables(); ++i) eta = std::max(eta, norms[i]);
-    for (int i = 0; i < p.num_variables(); ++i)
-      if (norms[i] > 0.0) ratio = std::max(ratio, (1.0 + std::abs(p.c[i])) / (1.0 + norms[i]));
+    for (Eigen::Index i = 0; i <= m; ++i) eta = std::max(eta, norms[i]);
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (norms[i] > 0.0) ratio = std::max(ratio, (1.0 + std::abs(c[i])) / (1.0 + norms[i]));
     const double xi = std::max({kFloor, rootN, rootN * ratio});
-    const Eigen::MatrixXd I = b.diagonal
-                                  ? Eigen::MatrixXd(Eigen::MatrixXd::Ones(b.size, 1))
-                                  : Eigen::MatrixXd(Eigen::MatrixXd::Identity(b.size, b.size));
+    const Eigen::MatrixXd I = bar.block_is_diagonal(j)
+                                  ? Eigen::MatrixXd(Eigen::MatrixXd::Ones(N, 1))
+                                  : Eigen::MatrixXd(Eigen::MatrixXd::Identity(N, N));
     S->push_back(eta * I);
     Y->push_back(xi * I);
   }
@@ -503,7 +494,7 @@ bool LogDetRun::primal_dual_main(Path* out) {
   bar2_ = std::make_unique<LogDetBarrier>(ps_, bopt);
   internal::EndgameOptions eo;
   std::vector<Eigen::MatrixXd> Y;
-  cold_start(ps_, &eo.initial_slack, &Y);
+  cold_start(*bar2_, ps_.c, &eo.initial_slack, &Y);
   eo.gap_target = [&](double obj_scaled) { return sc_.sigma * gap_target(obj_scaled); };
   eo.min_radius = o_.variable_bound;
   eo.max_iterations = o_.max_endgame_iterations;

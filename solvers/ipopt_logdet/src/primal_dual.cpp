@@ -339,7 +339,8 @@ class Endgame {
   double predictor(const Eigen::VectorXd& rD, double ys, double lo);
   void corrector_rhs(double sigma, double mu);
   bool take_step(const Eigen::VectorXd& dx);
-  void take_infeasible_step(const Eigen::VectorXd& dx, double ap);
+  bool take_feasible_step(const Eigen::VectorXd& dx, double ap);
+  bool take_infeasible_step(const Eigen::VectorXd& dx, double ap);
 
   const LogDetBarrier& op_;
   const Eigen::VectorXd& c_;
@@ -415,7 +416,7 @@ double Endgame::certify_current() {
   }
   const Eigen::VectorXd r = residual(Y_);
   const double ys = complementarity(Y_);
-  certify(Y_, r, complementarity(Y_));
+  certify(Y_, r, ys);
   Blocks Yp = Y_;
   for (int round = 0; round < 2; ++round) {
     const Eigen::VectorXd g = gram_.solve(-residual(Yp));
@@ -629,9 +630,8 @@ void Endgame::corrector_rhs(double sigma, double mu) {
   }
 }
 
-// Steps kStepFraction of the way to the boundary. S is recomputed from x (so S = -F(x) holds
-// exactly); a primal step whose recomputed slack fails its Cholesky factorisation (rounding at
-// the boundary) is halved. false: no step was possible.
+// Steps kStepFraction of the way to the boundary, primal (feasible or infeasible start) and dual.
+// false: no step was possible.
 bool Endgame::take_step(const Eigen::VectorXd& dx) {
   double ap = 0.0, ad = 0.0;
   steps(&ap, &ad);
@@ -639,47 +639,40 @@ bool Endgame::take_step(const Eigen::VectorXd& dx) {
     std::fprintf(stderr, "   steps %.3e %.3e  delta %.1e\n", ap, ad, schur_.delta);
   ap = std::min(1.0, kStepFraction * ap);
   ad = std::min(1.0, kStepFraction * ad);
-  if (!feasible_) {
-    take_infeasible_step(dx, ap);
-    for (int j = 0; j < nb_; ++j) Y_[size_t(j)] += ad * dY_[size_t(j)];
-    res_.x = x_;
-    res_.objective = c_.dot(x_);
-    if (feasible_) res_.iterates.push_back(x_);
-    return ap > 0.0 || ad > 0.0;
-  }
-  bool moved = false;
-  for (int tries = 0; tries < kStepHalvings && !moved; ++tries, ap *= 0.5) {
-    const Eigen::VectorXd xn = x_ + ap * dx;
-    Blocks Sn(static_cast<size_t>(nb_));
-    bool pd = !has_ball_ || xn.norm() < ball_.R;
-    for (int j = 0; j < nb_ && pd; ++j) {
-      Sn[size_t(j)] = op_.slack(j, xn);
-      pd = op_.block_is_diagonal(j)
-               ? (Sn[size_t(j)].col(0).array() > 0.0).all()
-               : Eigen::LLT<Eigen::MatrixXd>(Sn[size_t(j)]).info() == Eigen::Success;
-    }
-    if (pd) {
-      x_ = xn;
-      S_ = std::move(Sn);
-      moved = true;
-    }
-  }
+  const bool moved = feasible_ ? take_feasible_step(dx, ap) : take_infeasible_step(dx, ap);
   for (int j = 0; j < nb_; ++j) Y_[size_t(j)] += ad * dY_[size_t(j)];
   if (has_ball_) ball_.z += ad * dz_;
   if (!moved && !(ad > 0.0)) {
     res_.detail = "no step possible";
     return false;
   }
-  res_.iterates.push_back(x_);
+  if (feasible_) res_.iterates.push_back(x_);
   res_.x = x_;
   res_.objective = c_.dot(x_);
   return true;
 }
 
+// A feasible step: S is recomputed from x (so S = -F(x) holds exactly); a primal step whose
+// recomputed slack fails its Cholesky factorisation (rounding at the boundary) is halved.
+// false: not even the smallest step kept S positive definite.
+bool Endgame::take_feasible_step(const Eigen::VectorXd& dx, double ap) {
+  for (int tries = 0; tries < kStepHalvings; ++tries, ap *= 0.5) {
+    const Eigen::VectorXd xn = x_ + ap * dx;
+    if (has_ball_ && !(xn.norm() < ball_.R)) continue;
+    Blocks Sn(static_cast<size_t>(nb_));
+    for (int j = 0; j < nb_; ++j) Sn[size_t(j)] = op_.slack(j, xn);
+    if (!slack_is_positive_definite(Sn)) continue;
+    x_ = xn;
+    S_ = std::move(Sn);
+    return true;
+  }
+  return false;
+}
+
 // Infeasible start: x and the tracked S move together (S + dS > 0 by the step length), so the
 // residual rP = S + F(x) becomes (1 - ap) rP; the true slack -F(x) is recomputed, and once it is
-// positive definite on every block the run continues feasible from it.
-void Endgame::take_infeasible_step(const Eigen::VectorXd& dx, double ap) {
+// positive definite on every block the run continues feasible from it. false: x did not move.
+bool Endgame::take_infeasible_step(const Eigen::VectorXd& dx, double ap) {
   x_ += ap * dx;
   for (int j = 0; j < nb_; ++j) {
     const size_t k = size_t(j);
@@ -687,11 +680,12 @@ void Endgame::take_infeasible_step(const Eigen::VectorXd& dx, double ap) {
     Sx_[k] = op_.slack(j, x_);
     rP_[k] = S_[k] - Sx_[k];
   }
-  if (!slack_is_positive_definite(Sx_)) return;
+  if (!slack_is_positive_definite(Sx_)) return ap > 0.0;
   feasible_ = res_.feasible = true;
   S_ = std::move(Sx_);
   rP_.clear();
   if (o_.verbosity >= 1) std::fprintf(stderr, "endgame %2d  primal feasible\n", res_.iterations);
+  return true;
 }
 
 }  // namespace
