@@ -44,12 +44,31 @@ struct BenchOptions {
   std::vector<std::string> files;
   double time_limit = 300.0;
   bool barrier = true;
+  bool help = false;  ///< --help was given (usage printed)
 };
+
+constexpr const char* kUsage =
+    "usage: sdp_benchmark [--sizes 4,8,16,24,32] [--plants 3] [--random 20x20,50x30,...]\n"
+    "                     [--time-limit SECONDS] [--no-barrier] [--out DIR] [FILE.dat-s ...]\n";
+
+// A whole positive integer, or std::invalid_argument naming the option and what was found.
+int positive_int(const std::string& option, const std::string& text) {
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || v < 1)
+    throw std::invalid_argument(option + ": a positive integer expected, '" + text + "' given");
+  return v;
+}
 
 std::vector<int> int_list(const char* arg) {
   std::vector<int> v;
   std::stringstream ss(arg);
-  for (std::string tok; std::getline(ss, tok, ',');) v.push_back(std::stoi(tok));
+  for (std::string tok; std::getline(ss, tok, ',');) v.push_back(positive_int("--sizes", tok));
   return v;
 }
 
@@ -63,27 +82,50 @@ bool random_list(const char* arg, std::vector<std::pair<int, int>>* out) {
       std::fprintf(stderr, "--random: MxN pairs expected (e.g. 50x30), '%s' given\n", tok.c_str());
       return false;
     }
-    out->emplace_back(std::stoi(tok.substr(0, x)), std::stoi(tok.substr(x + 1)));
+    out->emplace_back(positive_int("--random", tok.substr(0, x)),
+                      positive_int("--random", tok.substr(x + 1)));
   }
   return true;
 }
 
+// false (with a message) on an unknown option, a missing value or a malformed number; --help
+// prints the usage and also returns false (exit status 0, see main).
 bool parse(int argc, char** argv, BenchOptions* o) {
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::fputs(kUsage, stdout);
+      o->help = true;
+      return false;
+    }
     if (!std::strcmp(argv[i], "--sizes") && has_value) {
       o->sizes = int_list(argv[++i]);
     } else if (!std::strcmp(argv[i], "--plants") && has_value) {
-      o->plants = std::stoi(argv[++i]);
+      o->plants = positive_int("--plants", argv[++i]);
     } else if (!std::strcmp(argv[i], "--random") && has_value) {
       if (!random_list(argv[++i], &o->randoms)) return false;
     } else if (!std::strcmp(argv[i], "--time-limit") && has_value) {
-      o->time_limit = std::stod(argv[++i]);
+      const std::string t = argv[++i];
+      size_t used = 0;
+      try {
+        o->time_limit = std::stod(t, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != t.size() || !(o->time_limit > 0.0) || !std::isfinite(o->time_limit))
+        throw std::invalid_argument("--time-limit: seconds > 0 expected, '" + t + "' given");
     } else if (!std::strcmp(argv[i], "--out") && has_value) {
       o->out = argv[++i];
     } else if (!std::strcmp(argv[i], "--no-barrier")) {
       o->barrier = false;
+    } else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "%s: unknown option or missing value\n%s", argv[i], kUsage);
+      return false;
     } else {
+      if (!fs::is_regular_file(argv[i])) {
+        std::fprintf(stderr, "%s: an SDPA file expected, none found there\n", argv[i]);
+        return false;
+      }
       o->files.push_back(argv[i]);
     }
   }
@@ -199,17 +241,22 @@ void print_medians(const std::vector<std::pair<std::string, double>>& family_rat
 
 int main(int argc, char** argv) {
   BenchOptions o;
-  if (!parse(argc, argv, &o)) return 2;
-  write_problems(&o);
-  std::printf("%-22s %6s %6s | %10s %10s | %10s %10s %10s | %8s | %-18s %10s\n", "problem", "vars",
-              "rows", "filtersynth", "barrier", "csdp", "sdpa", "dsdp", "ratio", "status",
-              "max|dobj|");
-  std::vector<std::pair<std::string, double>> family_ratios;
-  for (const auto& f : o.files) {
-    const double ratio = bench_row(f, o);
-    if (std::isfinite(ratio))
-      family_ratios.emplace_back(family_of(fs::path(f).filename().string()), ratio);
+  try {
+    if (!parse(argc, argv, &o)) return o.help ? 0 : 2;
+    write_problems(&o);
+    std::printf("%-22s %6s %6s | %10s %10s | %10s %10s %10s | %8s | %-18s %10s\n", "problem",
+                "vars", "rows", "filtersynth", "barrier", "csdp", "sdpa", "dsdp", "ratio", "status",
+                "max|dobj|");
+    std::vector<std::pair<std::string, double>> family_ratios;
+    for (const auto& f : o.files) {
+      const double ratio = bench_row(f, o);
+      if (std::isfinite(ratio))
+        family_ratios.emplace_back(family_of(fs::path(f).filename().string()), ratio);
+    }
+    print_medians(family_ratios);
+  } catch (const std::exception& e) {  // an unreadable SDPA file, an unwritable --out
+    std::fprintf(stderr, "sdp_benchmark: %s\n", e.what());
+    return 2;
   }
-  print_medians(family_ratios);
   return 0;
 }
