@@ -67,6 +67,7 @@ struct SynthArgs {
   synthesis::InputLimits limits;
   std::vector<std::string> regions;  // --region, added to the problem file's
   double region_epsilon = 0, h2_bound = 0;
+  bool condition_p1 = false;
 };
 
 void add_synth_options(CLI::App* synth, SynthArgs* a) {
@@ -94,6 +95,9 @@ void add_synth_options(CLI::App* synth, SynthArgs* a) {
       ->add_option("--h2-bound", a->h2_bound,
                    "Impose ||T_h||_2^2 < BOUND on the problem file's H2 channel")
       ->check(positive());
+  synth->add_flag("--condition-p1", a->condition_p1,
+                  "Then pick the best-conditioned P1 among points within 1e-6 of the objective "
+                  "(two more solves; docs/theorem1.md)");
   add_limit_option(synth, &a->limits);
 }
 
@@ -122,6 +126,7 @@ void apply_synth_overrides(const SynthArgs& a, const synthesis::Plant& plant,
   if (a.lambda2 > 0) o->lambda2 = a.lambda2;
   for (const auto& r : a.regions) o->regions.push_back(synthesis::parse_region(r));
   if (a.region_epsilon > 0) o->region_epsilon = a.region_epsilon;
+  if (a.condition_p1) o->condition_p1 = true;
   if (a.h2_bound > 0) {
     if (!o->h2.enabled())
       throw std::invalid_argument("--h2-bound: " + a.problem + " has no h2 channel (h2.output)");
@@ -185,7 +190,7 @@ struct SearchArgs {
   std::string problem, json, algorithm = "neldermead";
   int max_evaluations = 60;
   double alpha_min = 1e-2, alpha_max = 1e2, lambda_min = 1e-4, lambda_max = 10, time_limit = 600;
-  bool separate_lambdas = false, warm = false;
+  bool separate_lambdas = false, warm = false, no_condition_p1 = false;
   std::string solver = synthesis::kDefaultSolver;
   synthesis::InputLimits limits;
 };
@@ -214,6 +219,9 @@ void add_search_options(CLI::App* search, SearchArgs* sa) {
       "Start each solve from the last usable design's interior point (default: from scratch)");
   search->add_option("--time-limit", sa->time_limit, "Solver time limit per solve, s")
       ->check(positive());
+  search->add_flag("--no-condition-p1", sa->no_condition_p1,
+                   "Keep the best design's P1 as solved (default: recondition it, two more "
+                   "solves; docs/theorem1.md)");
   add_solver_option(search, &sa->solver);
 }
 
@@ -259,7 +267,8 @@ void run_search(const SearchArgs& sa, int* exit_code) {
   name_input(sa.problem);
   check_search_box(sa);
   check_output_path(sa.json, {sa.problem});
-  const synthesis::ProblemFile pf = synthesis::read_problem_file(sa.problem, sa.limits);
+  synthesis::ProblemFile pf = synthesis::read_problem_file(sa.problem, sa.limits);
+  pf.options.condition_p1 = !sa.no_condition_p1;
   const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
   const synthesis::SearchResult r = synthesis::search_design(
       sys, pf.options, search_options(sa), *make_cli_solver(sa.solver, sa.time_limit, 0));

@@ -3,5 +3,5 @@
 # (solve + gain recovery) and its certificates.
 filtersynth_library(theorem1
   SOURCES src/plant.cpp src/supply_rates.cpp src/lmi29.cpp src/design_options.cpp src/design.cpp
-          src/certificates.cpp src/regions.cpp src/h2.cpp src/observability.cpp
+          src/certificates.cpp src/conditioning.cpp src/regions.cpp src/h2.cpp src/observability.cpp
   PUBLIC filtersynth::lmi filtersynth::analysis)

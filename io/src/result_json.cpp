@@ -1,6 +1,7 @@
 #include "filtersynth/io/result_json.hpp"
 
 #include "filtersynth/io/regions_h2_json.hpp"
+#include "filtersynth/theorem1/conditioning.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -369,6 +370,10 @@ json design_to_json(const synthesis::Design& d, const synthesis::AugmentedSystem
     j["K1"] = to_json(d.K1);
     j["K2"] = to_json(d.K2);
     j["P1"] = to_json(d.P1);
+    // lambda_max / lambda_min of P1 in the user's units; null when a double-precision eigensolver
+    // finds it indefinite (docs/theorem1.md, "A well-conditioned P1").
+    const double cond = synthesis::condition_number(d.P1);
+    j["P1_condition"] = std::isfinite(cond) ? json(cond) : json(nullptr);
     j["P2"] = to_json(d.P2);
     j["R1"] = to_json(d.R1);
     j["certificates"] = certificates_json(d.certificates);

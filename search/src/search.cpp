@@ -1,5 +1,7 @@
 #include "filtersynth/search/search.hpp"
 
+#include "filtersynth/theorem1/conditioning.hpp"
+
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -83,6 +85,7 @@ SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base
   };
   auto f = [&](const std::vector<double>& u) {
     DesignOptions o = base;
+    o.condition_p1 = false;  // only the best design is reconditioned, once, at the end
     decode(u, &o);
     const bool warm = so.warm_start && last_usable.size() > 0;
     const Design d = synthesize(sys, o, solver, warm ? last_usable : Vector());
@@ -132,6 +135,11 @@ SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base
     res.stop_reason = "roundoff limited";
   } catch (const std::runtime_error& e) {
     res.stop_reason = std::string("nlopt failure: ") + e.what();
+  }
+  if (res.found && base.condition_p1) {
+    DesignOptions o = base;
+    o.alpha = res.alpha, o.lambda1 = res.lambda1, o.lambda2 = res.lambda2;
+    res.best = condition_p1(sys, o, solver, res.best);
   }
   return res;
 }

@@ -1,5 +1,7 @@
 #include "filtersynth/theorem1/design.hpp"
 
+#include "filtersynth/theorem1/conditioning.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -10,10 +12,6 @@
 
 namespace filtersynth::synthesis {
 namespace {
-
-Matrix eye(Eigen::Index n) {
-  return Matrix::Identity(n, n);
-}
 
 // The regions (RD) and the H2 channel (H1)-(H3) of docs/regions_h2.md, in solver units (s), on
 // the unshifted Abar; unobservable modes a region excludes are substituted by its interior point.
@@ -127,10 +125,16 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
 Design synthesize(const AugmentedSystem& sys, const DesignOptions& opt_in, const SdpSolver& solver,
                   const Vector& warm_start) {
   DesignProgram dp = build_design_program(sys, opt_in);
+  Design d = design_from_result(sys, dp, solve(dp.theorem->program, solver, warm_start));
+  if (dp.options.condition_p1) d = condition_p1(sys, dp.options, solver, d);
+  return d;
+}
+
+Design design_from_result(const AugmentedSystem& sys, const DesignProgram& dp,
+                          const ProgramResult& r) {
   const DesignOptions& opt = dp.options;
   const double kappa = dp.kappa;
   const auto& t1 = dp.theorem;
-  const ProgramResult r = solve(t1->program, solver, warm_start);
   Design d;
   d.interior_point = r.sdp.warm_start_point();
   d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations,

@@ -58,6 +58,8 @@ void DesignOptions::validate() const {
   require(settle_fraction > 0 && settle_fraction < 1, "settle_fraction must be in (0, 1)");
   require(settle_horizon > 0 && std::isfinite(settle_horizon),
           "settle_horizon must be finite and > 0");
+  require(condition_slack >= 0 && condition_slack < 1,
+          "condition_slack must be in [0, 1), found " + std::to_string(condition_slack));
 }
 
 }  // namespace filtersynth::synthesis

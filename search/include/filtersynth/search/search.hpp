@@ -54,7 +54,9 @@ struct SearchResult {
   std::string algorithm, stop_reason;
 };
 
-/// Runs the search from base.alpha, base.lambda1, base.lambda2 (clamped into the box).
+/// Runs the search from base.alpha, base.lambda1, base.lambda2 (clamped into the box). The
+/// evaluations never recondition P1; with base.condition_p1 the best design is passed through
+/// condition_p1 once at the end (its log entry keeps the unconditioned figures).
 /// @throws std::invalid_argument on invalid options.
 SearchResult search_design(const AugmentedSystem& sys, const DesignOptions& base,
                            const SearchOptions& options, const SdpSolver& solver);

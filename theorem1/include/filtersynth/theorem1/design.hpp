@@ -58,9 +58,17 @@ struct DesignProgram {
 /// Builds the program synthesize solves (for export-sdpa and tests). @throws std::invalid_argument.
 DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptions& options);
 
+/// The design at a solver result of dp's program (or of a program that extends it with more
+/// LMIs and variables, such as condition_p1's): gain recovery Lbar = P2^-1 R1, the variables in the
+/// user's units, the objective recomputed from them, and the certificates. Status and message
+/// are the result's.
+Design design_from_result(const AugmentedSystem& sys, const DesignProgram& dp,
+                          const ProgramResult& r);
+
 /// Builds and solves LMI (29) for sys with the options, recovers the gain and computes the
 /// certificates. Never throws for numerical trouble (see Design::status); throws
-/// std::invalid_argument for invalid input. `warm_start`: a previous Design::interior_point for the
+/// std::invalid_argument for invalid input. With options.condition_p1 the design is then passed
+/// through condition_p1 (conditioning.hpp). `warm_start`: a previous Design::interior_point for the
 /// same plant and units (other alpha, lambdas or supply rate), handed to SdpSolver::solve_from.
 Design synthesize(const AugmentedSystem& sys, const DesignOptions& options, const SdpSolver& solver,
                   const Vector& warm_start = Vector());

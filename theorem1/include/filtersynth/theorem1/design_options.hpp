@@ -59,6 +59,13 @@ struct DesignOptions {
   /// initial norm from X(0), simulated over `settle_horizon` seconds.
   std::vector<int> settle_states;
   double settle_fraction = 0.05, settle_horizon = 600.0;
+  /// After the solve, look among the points within condition_slack (relative) of its objective
+  /// for the best-conditioned P1 in the user's units (condition_p1, docs/theorem1.md "A
+  /// well-conditioned P1"): two more solves. The slack is needed because the set {objective <=
+  /// optimum} has no interior; measured on the INS design, 1e-4 leaves none either, 1e-3 does
+  /// (objective +0.1 %, cond(P1) from indefinite in double to 3.9e11).
+  bool condition_p1 = false;
+  double condition_slack = 1e-3;
   /// @throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
