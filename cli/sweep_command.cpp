@@ -51,6 +51,7 @@ std::vector<std::pair<std::string, double>> parse_settings(const std::string& te
 void add_sweep_command(CLI::App& app, int* exit_code) {
   struct Args {
     std::string problem, out, resume, settings = "hinf,passive,dissipative:0.5";
+    std::string objective = "gamma";
     double alpha_min = 0.1, alpha_max = 100, lambda_min = 1e-3, lambda_max = 1;
     int alphas = 20, lambdas = 5, jobs = 0;
     double time_limit = 300;
@@ -79,6 +80,10 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
           ->check(integer_in(1, 10000)),
       cmd->add_option("--time-limit", a->time_limit, "Solver time limit per point, s")
           ->check(positive()),
+      cmd->add_option("--objective", a->objective,
+                      "What every point minimises: gamma (default; the supply rate's level, so "
+                      "the settings compare on it) or file (the problem file's own objective)")
+          ->check(one_of({"gamma", "file"})),
       add_solver_option(cmd, &a->solver)};
   cmd->add_option(
          "--jobs", a->jobs,
@@ -114,8 +119,12 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
     r.alphas = log_grid(a->alpha_min, a->alpha_max, a->alphas);
     r.lambdas = log_grid(a->lambda_min, a->lambda_max, a->lambdas);
     r.time_limit = a->time_limit;
-    // Passed through to every synth child; the default back-end adds nothing to the plan.
-    if (a->solver != synthesis::kDefaultSolver) r.synth_options = {"--solver", a->solver};
+    // Passed through to every synth child and recorded in the plan. `--objective file` and the
+    // default back-end add nothing, so journals written before --objective existed (which used
+    // the file's objective) resume unchanged.
+    if (a->objective == "gamma") r.synth_options = {"--objective", "gamma"};
+    if (a->solver != synthesis::kDefaultSolver)
+      r.synth_options.insert(r.synth_options.end(), {"--solver", a->solver});
     r.plan_given = !a->problem.empty();
     r.resume = !a->resume.empty();
     r.dir = r.resume ? a->resume : a->out;

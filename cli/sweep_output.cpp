@@ -90,6 +90,7 @@ json plan_summary(const SweepPlan& plan) {
             {"lambdas", plan.lambdas},
             {"time_limit", plan.time_limit},
             {"synth_options", plan.synth_options},
+            {"objective", plan_objective(plan)},
             {"points_planned", point_count(plan)}};
   if (plan.plants.size() == 1) j["problem"] = plan.plants[0].problem;
   return j;
@@ -143,8 +144,12 @@ void plot_gamma_vs_alpha(const SweepPlan& plan, const std::string& dir, const Be
   std::ostringstream gp;
   gp << "set terminal pngcairo size " << (panels ? 600 * cols : 900) << ","
      << (panels ? 450 * rows : 600) << " noenhanced\nset output " << gnuplot_quote(tmp)
-     << "\nset logscale xy\nset grid\n"
-     << "set xlabel 'alpha'\nset ylabel 'gamma (min over lambda, usable designs)'\n";
+     << "\nset logscale xy\nset format y '%.0e'\nset grid\n"
+     << "set xlabel 'alpha'\nset ylabel "
+     << gnuplot_quote(plan_objective(plan) == "gamma"
+                          ? "minimised gamma (min over lambda, usable designs)"
+                          : "gamma of the file's objective (min over lambda, usable designs)")
+     << "\n";
   if (panels)
     gp << "set key top left font ',8'\nset multiplot layout " << rows << "," << cols << "\n";
   else

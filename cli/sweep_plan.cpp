@@ -127,6 +127,13 @@ std::string plan_difference(const SweepPlan& a, const SweepPlan& b) {
   return "";
 }
 
+std::string plan_objective(const SweepPlan& plan) {
+  const auto& o = plan.synth_options;
+  for (size_t i = 0; i + 1 < o.size(); ++i)
+    if (o[i] == "--objective") return o[i + 1] == "gamma" ? "gamma" : "file";
+  return "file";
+}
+
 std::vector<double> log_grid(double a, double b, int n) {
   std::vector<double> v;
   for (int i = 0; i < n; ++i) v.push_back(n == 1 ? a : a * std::pow(b / a, double(i) / (n - 1)));

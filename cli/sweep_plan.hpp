@@ -64,6 +64,10 @@ SweepPlan plan_from_json(const nlohmann::json& j, const std::string& what);
 /// Empty when the plans agree, else which part differs ("alphas", "plants[1].sha256").
 std::string plan_difference(const SweepPlan& a, const SweepPlan& b);
 
+/// What the plan's points minimise: "gamma" when the children get `--objective gamma` (the
+/// sweep's default), else "file" (each problem file's own objective).
+std::string plan_objective(const SweepPlan& plan);
+
 /// n log-spaced values from a to b (a alone when n = 1).
 std::vector<double> log_grid(double a, double b, int n);
 

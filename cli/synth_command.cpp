@@ -61,6 +61,7 @@ struct SynthArgs {
   static constexpr const char* kDescription =
       "Theorem 1: synthesise the ADFT filter gain for a YAML problem file";
   std::string problem, json, setting;
+  std::string objective;  // --objective: empty keeps the problem file's
   double theta = -1, alpha = 0, lambda1 = 0, lambda2 = 0, time_limit = 600;
   int verbosity = 0;
   std::string solver = synthesis::kDefaultSolver;
@@ -80,6 +81,11 @@ void add_synth_options(CLI::App* synth, SynthArgs* a) {
   synth->add_option("--lambda1", a->lambda1, "lambda1 (> 0)")->check(positive());
   synth->add_option("--lambda2", a->lambda2, "lambda2 (> 0)")->check(positive());
   synth->add_option("--time-limit", a->time_limit, "Solver time limit, s")->check(positive());
+  synth
+      ->add_option("--objective", a->objective,
+                   "Minimise gamma, cost (X(0)'P1 X(0)) or h2 (tr Z) instead of the problem "
+                   "file's objective (default: the file's)")
+      ->check(one_of({"gamma", "cost", "h2"}));
   add_solver_option(synth, &a->solver);
   synth->add_option("-v,--verbosity", a->verbosity, "Solver log level")->check(integer_in(0, 12));
   synth->add_option("--region", a->regions,
@@ -107,8 +113,8 @@ void check_theta(const SynthArgs& a) {
                                 " has theta " + (a.setting == "hinf" ? "1" : "0") + ")");
 }
 
-// The command-line options override the problem file's: supply rate, tuning scalars, regions
-// (added to the file's) and the H2 bound (only on a channel the file defines).
+// The command-line options override the problem file's: supply rate, objective, tuning scalars,
+// regions (added to the file's) and the H2 bound (only on a channel the file defines).
 void apply_synth_overrides(const SynthArgs& a, const synthesis::Plant& plant,
                            synthesis::DesignOptions* o) {
   if (!a.setting.empty() || a.theta >= 0) {
@@ -116,6 +122,12 @@ void apply_synth_overrides(const SynthArgs& a, const synthesis::Plant& plant,
     o->supply = synthesis::make_supply_rate(
         a.setting.empty() ? std::string("dissipative") : a.setting, a.theta >= 0 ? a.theta : 1.0,
         int(sys0.Cd.rows()), int(sys0.Bbar1.cols()));
+  }
+  if (!a.objective.empty()) {
+    o->objective = synthesis::parse_objective(a.objective);
+    if (o->objective == synthesis::Objective::kH2 && !o->h2.enabled())
+      throw std::invalid_argument("--objective h2: " + a.problem +
+                                  " has no h2 channel (h2.output)");
   }
   if (a.alpha > 0) o->alpha = a.alpha;
   if (a.lambda1 > 0) o->lambda1 = a.lambda1;

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 using namespace filtersynth::synthesis;
 
@@ -33,6 +35,11 @@ TEST(Expression, VectorFunctions) {
   EXPECT_THROW(compile_vector_function({"x3"}, 2, {}), std::invalid_argument);
 }
 
+// Same size and equal to 1e-12 relative.
+static bool near(const Matrix& a, const Matrix& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() && (a - b).norm() <= 1e-12 * (1 + b.norm());
+}
+
 // The shipped paper.yaml must describe exactly the plant models::ins_plant builds from the
 // printed numbers (two independent routes to the same matrices).
 TEST(ProblemFile, PaperYamlMatchesTheInsModel) {
@@ -40,9 +47,6 @@ TEST(ProblemFile, PaperYamlMatchesTheInsModel) {
       read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
   const Plant q = filtersynth::models::ins_plant({});
   const Plant& p = pf.plant;
-  auto near = [](const Matrix& a, const Matrix& b) {
-    return a.rows() == b.rows() && a.cols() == b.cols() && (a - b).norm() <= 1e-12 * (1 + b.norm());
-  };
   EXPECT_TRUE(near(p.A, q.A));
   EXPECT_TRUE(near(p.C, q.C));
   EXPECT_TRUE(near(p.G, q.G));
@@ -64,4 +68,30 @@ TEST(ProblemFile, PaperYamlMatchesTheInsModel) {
   EXPECT_NEAR(p.A(1, 2), 0.559426e-4, 1e-10);
   EXPECT_DOUBLE_EQ(p.C(0, 1), 9.801609);
   EXPECT_EQ(pf.sha256.size(), 64u);
+}
+
+// The sweep benchmark min_gamma.yaml is paper.yaml's plant; only the performance channel differs
+// (docs/sweeps.md, "The INS benchmark"): d is the sensor white noise (5 columns), the fault state
+// is in units of sf, and Cd, C2, X0 are the paper's.
+TEST(ProblemFile, MinGammaYamlIsThePaperPlantWithSensorNoiseInD) {
+  const ProblemFile pf =
+      read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/min_gamma.yaml");
+  const Plant q = filtersynth::models::ins_plant({});
+  const Plant& p = pf.plant;
+  const std::vector<std::pair<const Matrix*, const Matrix*>> same{
+      {&p.A, &q.A}, {&p.C, &q.C}, {&p.G, &q.G},   {&p.H, &q.H},   {&p.B, &q.B},   {&p.D, &q.D},
+      {&p.W, &q.W}, {&p.E, &q.E}, {&p.U1, &q.U1}, {&p.U2, &q.U2}, {&p.Cd, &q.Cd}, {&p.C2, &q.C2}};
+  for (size_t k = 0; k < same.size(); ++k) EXPECT_TRUE(near(*same[k].first, *same[k].second)) << k;
+  const double deg = M_PI / 180, sg = 0.05 * deg / 3600 / 10, sa = 50e-6 * 9.801609 / 10,
+               sf = 1 * deg / 3600 / std::sqrt(10.0);
+  Matrix B1 = Matrix::Zero(3, 5), D1 = Matrix::Zero(3, 5), Bf = Matrix::Zero(3, 1);
+  B1(0, 0) = B1(1, 1) = B1(2, 2) = sg;
+  D1(0, 3) = D1(1, 4) = sa;
+  D1(2, 1) = sg;  // the east gyro's noise is seen by y3 = w_E, as eps_E is
+  Bf(2, 0) = sf;
+  EXPECT_TRUE(near(p.B1, B1));
+  EXPECT_TRUE(near(p.D1, D1));
+  EXPECT_TRUE(near(p.Bf, Bf));
+  EXPECT_TRUE(near(p.Df, q.Df));
+  EXPECT_EQ(pf.options.objective, filtersynth::synthesis::Objective::kGamma);
 }

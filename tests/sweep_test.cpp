@@ -11,7 +11,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <complex>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -28,6 +31,7 @@ using ::testing::HasSubstr;
 
 const std::string kCli = FILTERSYNTH_CLI_PATH;
 const std::string kPlant = std::string(FS_SWEEP_DATA) + "/small.yaml";
+const std::string kScalar = std::string(FS_SWEEP_DATA) + "/scalar.yaml";
 const std::string kMpiexec = FS_MPIEXEC;  // empty: built without MPI
 // 3 settings x 5 alphas x 4 lambdas = 60 points of the small plant.
 const std::string kGrid =
@@ -259,6 +263,94 @@ TEST(Sweep, PlantFamiliesAreTaggedAndPlotted) {
   const auto bad = run_command(sweep(file, dir + "/bad", " --alphas 1 --lambdas 1"));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.output, HasSubstr("constants.nope: not defined"));
+  EXPECT_FALSE(fs::exists(dir + "/bad"));
+  fs::remove_all(dir);
+}
+
+// The dissipativity level of tests/sweep/scalar.yaml's error system for the gain l, by the
+// frequency-domain inequality (KYP lemma: for a stable system the strict LMI's infimum of gamma
+// equals it), computed here independently of the LMI code: e' = -k e + [1, -2 l] d, k = 1 + l,
+// z_d = -e, so G(jw) = g(w) [1, -2 l] with g = -1 / (jw + k), and Definition 4 with Q = -theta,
+// S = (1 - theta) [1 0], R - gamma I = gamma I needs
+//   gamma I > theta G*G - (1 - theta) (G* S0 + S0' G)   for every w.
+// The largest eigenvalue of that Hermitian 2x2 matrix, maximised over w = k tan(phi) on a grid
+// of phi in [0, pi/2).
+double scalar_level(double l, double theta) {
+  const double k = 1 + l, v[2] = {1, -2 * l};
+  double worst = -INFINITY;
+  for (int i = 0; i < 4000; ++i) {
+    const double w = k * std::tan(i * M_PI / 2 / 4000);
+    const std::complex<double> g = -1.0 / std::complex<double>(k, w);
+    const std::complex<double> G[2] = {g * v[0], g * v[1]};
+    std::complex<double> M[2][2];
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c) M[r][c] = theta * std::conj(G[r]) * G[c];
+    for (int r = 0; r < 2; ++r) {
+      M[r][0] -= (1 - theta) * std::conj(G[r]);
+      M[0][r] -= (1 - theta) * G[r];
+    }
+    const double a = M[0][0].real(), d = M[1][1].real();
+    worst = std::max(worst, (a + d) / 2 + std::hypot((a - d) / 2, std::abs(M[0][1])));
+  }
+  return worst;
+}
+
+// min over stabilising l (> -1) of scalar_level: a coarse scan, then golden-section search.
+double scalar_min_level(double theta) {
+  double best = INFINITY, l0 = 0;
+  for (double l = -0.9; l <= 5; l += 0.05)
+    if (const double v = scalar_level(l, theta); v < best) best = v, l0 = l;
+  double a = l0 - 0.05, b = l0 + 0.05;
+  const double r = (std::sqrt(5.0) - 1) / 2;
+  for (int i = 0; i < 60; ++i) {
+    const double c = b - r * (b - a), d = a + r * (b - a);
+    if (scalar_level(c, theta) < scalar_level(d, theta))
+      b = d;
+    else
+      a = c;
+  }
+  return scalar_level((a + b) / 2, theta);
+}
+
+// The sweep minimises gamma by default, and on tests/sweep/scalar.yaml its three settings reach
+// the optima known in closed form. Golden values, derived by hand from the frequency-domain
+// inequality above (the worst frequency is w = 0 for every setting):
+//  - hinf: gamma = max_w |G|^2 = (1 + 4 l^2) / (1 + l)^2, minimal at l = 1/4: gamma = 4/5;
+//  - passive: gamma (gamma - 2/k) >= 4 l^2 / k^2 at w = 0, so gamma = (1 + sqrt(1 + 4 l^2)) /
+//    (1 + l), minimal at l = 2/3 (sqrt(1 + 16/9) = 5/3): gamma = 8/5;
+//  - dissipative(0.5): 6/5 at l = 3/7 (lambda_max of [[0.945, -0.51], [-0.51, 0.18]]), which
+//    is the chord (4/5 + 8/5) / 2: LMI (29) is jointly affine in the variables and theta, so the
+//    optimum is convex in theta and at most the chord; here it is the chord.
+// scalar_min_level recomputes all three by brute force, as a check of the hand derivation.
+TEST(Sweep, MinimisedGammaMatchesTheClosedForms) {
+  const double golden[3] = {0.8, 1.6, 1.2}, thetas[3] = {1, 0, 0.5};
+  for (int s = 0; s < 3; ++s)
+    EXPECT_NEAR(scalar_min_level(thetas[s]), golden[s], 1e-6) << "theta " << thetas[s];
+  const std::string dir = scratch("closed_form");
+  const std::string grid =
+      " --settings hinf,passive,dissipative:0.5 --alpha-min 0.01 --alpha-max 0.01 --alphas 1"
+      " --lambdas 1 --jobs 2";
+  auto r = run_command(sweep(kScalar, dir + "/gamma", grid));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto csv = read_csv(dir + "/gamma/sweep.csv");
+  ASSERT_EQ(csv.size(), 4u);
+  for (int s = 0; s < 3; ++s) {
+    EXPECT_EQ(csv[s + 1][6], "1") << "usable: " << csv[s + 1].back();
+    EXPECT_NEAR(std::stod(csv[s + 1][7]), golden[s], 2e-3 * golden[s]) << csv[s + 1][1];
+  }
+  EXPECT_THAT(slurp(dir + "/gamma/sweep.json"), HasSubstr("\"objective\": \"gamma\""));
+  // --objective file keeps the file's objective (the guaranteed cost): gamma is then not
+  // minimised, and comes out above the optimum.
+  r = run_command(sweep(kScalar, dir + "/file", grid + " --objective file"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  csv = read_csv(dir + "/file/sweep.csv");
+  ASSERT_EQ(csv.size(), 4u);
+  EXPECT_GT(std::stod(csv[1][7]), 1.01 * golden[0]);
+  // A wrong value: one line naming the option, status 2, nothing written.
+  r = run_command(sweep(kScalar, dir + "/bad", " --objective cost"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--objective"));
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   EXPECT_FALSE(fs::exists(dir + "/bad"));
   fs::remove_all(dir);
 }
