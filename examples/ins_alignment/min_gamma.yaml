@@ -51,9 +51,10 @@ plant:
   Df: [[0], [0], [0]]
   U1: [[0, 0, r], [0, 0, r^2/2], [r, r^2/2, (18*pi + pi^2)/324]]
   U2: [[0, 0, 0], [0, 0, 0], [0, 0, r^2/2]]
-  # z_d: the paper's weights on the angle errors (rad). Scaling Cd up (angles in 1e-5 rad, gamma
-  # O(1)) is exact but made phase I fail (Ipopt: Invalid_Number_Detected); so was expressing the
-  # angles in 1e-5 rad units. The fault state's unit is 1 (a fault of 1 deg/h is 3.2 units of sf).
+  # z_d: the paper's weights on the angle errors (rad). Cd scaled by 1e5 (angles in 1e-5 rad, the
+  # tables' unit: gamma 1e10 times larger, O(1)) made phase I fail (Ipopt: Invalid_Number_Detected)
+  # with solver angle units 1 or 1e-5, so gamma stays O(1e-8..1e-4). The fault state's unit below
+  # is 1 (a fault of 1 deg/h is 3.2 units of sf).
   Cd: [[0.1, 0.1, 0.01, 0, 0, 0, 0, 0]]
   C2: [[1e-6*g, 1e-6*g, 1e-5*g, 0.01*deg, 0.01*deg, 0.01*deg, 0.1*deg, 0.1*deg]]
   X0: [0.5*deg, 0.5*deg, 5*deg, 0, 0, 0, 0, 0]
