@@ -7,7 +7,7 @@ target_include_directories(filtersynth_ins_experiment PUBLIC ${CMAKE_CURRENT_SOU
 target_link_libraries(filtersynth_ins_experiment PUBLIC filtersynth::filters filtersynth::models filtersynth::io)
 add_executable(ins_alignment ins_alignment/main.cpp)
 target_compile_definitions(ins_alignment PRIVATE
-  FILTERSYNTH_INS_PROBLEM="${CMAKE_CURRENT_SOURCE_DIR}/ins_alignment/paper.yaml")
+  FILTERSYNTH_INS_PROBLEM="${CMAKE_CURRENT_SOURCE_DIR}/ins_alignment/tuned.yaml")
 target_link_libraries(ins_alignment PRIVATE filtersynth_ins_experiment filtersynth_cli_lib)
 
 # A measurement CSV from the INS simulator, for the deployment example.

@@ -141,3 +141,11 @@ add_test(NAME InstalledPackage.FindPackageConsumerBuildsAndRuns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer
           ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(InstalledPackage.FindPackageConsumerBuildsAndRuns PROPERTIES LABELS slow TIMEOUT 900)
+
+# scripts/check_ins_criteria.py (issue 12 item 4): verdicts on hand-made tables.json contents.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME InsCriteriaScript.VerdictsOnHandMadeTables
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ins_criteria_test.py
+                   ${PROJECT_SOURCE_DIR}/scripts/check_ins_criteria.py)
+endif()

@@ -158,3 +158,84 @@ TEST(InsFilters, KalmanStandinDareAgreesWithTheRiccatiRecursion) {
     EXPECT_EQ(own.middleRows(nx, nw).cwiseAbs().maxCoeff(), 0.0);
   }
 }
+
+// The tuned UKF (issue 12 item 5) carries the simulator's own noise, checked against the
+// figures written out by hand: P0 = the initial misalignment (0.5, 0.5, 5 deg) squared and the
+// Gauss-Markov variances (0.05 deg/h, 50 ug); Q = 2 sigma^2 / tau on the Markov states (so that
+// the stationary variance Q tau / 2 of b' = -b / tau + w is sigma^2) and (0.05 deg/h)^2 dt on
+// the angles; R = the white noise per sample. The paper-tuned UKF keeps its own figures.
+TEST(InsFilters, TunedUkfCarriesTheSimulatorNoise) {
+  models::InsSimConfig sim;  // defaults: 100 Hz, 39.9 deg N
+  models::InsModelConfig m;
+  const filters::UkfModel u = examples::tuned_ukf_model(m, sim);
+  const double deg = M_PI / 180.0, dph = deg / 3600.0;
+  const double g = models::normal_gravity(39.9 * deg);
+  const double sg = 0.05 * dph, sa = 50e-6 * g, dt = 0.01;
+  const double p0[8] = {std::pow(0.5 * deg, 2),
+                        std::pow(0.5 * deg, 2),
+                        std::pow(5 * deg, 2),
+                        sg * sg,
+                        sg * sg,
+                        sg * sg,
+                        sa * sa,
+                        sa * sa};
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(u.P0(i, i), p0[i], 1e-9 * p0[i]) << i;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(u.Q(i, i), sg * sg * dt, 1e-9 * sg * sg * dt) << i;
+    EXPECT_NEAR(u.Q(3 + i, 3 + i) * 3600.0 / 2.0, sg * sg, 1e-9 * sg * sg) << i;
+  }
+  for (int i = 6; i < 8; ++i) EXPECT_NEAR(u.Q(i, i) * 1800.0 / 2.0, sa * sa, 1e-9 * sa * sa);
+  EXPECT_NEAR(u.R(0, 0), sa * sa, 1e-9 * sa * sa);
+  EXPECT_NEAR(u.R(2, 2), sg * sg, 1e-9 * sg * sg);
+  EXPECT_EQ((u.P0 - Eigen::MatrixXd(u.P0.diagonal().asDiagonal())).norm(), 0.0);
+  // A simulator with other noise moves the tuned UKF with it, the paper's UKF not.
+  sim.gyro_markov_sigma = 0.2 * dph, sim.rate = 200;
+  const filters::UkfModel u2 = examples::tuned_ukf_model(m, sim);
+  EXPECT_NEAR(u2.Q(4, 4), 2 * std::pow(0.2 * dph, 2) / 3600.0, 1e-9 * u2.Q(4, 4));
+  EXPECT_NEAR(u2.Q(0, 0), sg * sg * 0.005, 1e-9 * u2.Q(0, 0));
+  EXPECT_NEAR(examples::paper_ukf_model(m).Q(0, 0), std::pow(0.1 * dph, 2), 1e-20);
+}
+
+// The tuned UKF is a consistent filter on the simulator: on a fault-free run it reaches the
+// static azimuth limit eps_E / (Omega cos L) of the run's own east drift (docs/ins.md), within
+// the drift's own change over the run and the filter's noise.
+TEST(InsFilters, TunedUkfReachesTheStaticAzimuthLimit) {
+  models::InsSimConfig sim;
+  sim.seed = 1000;
+  const auto rec = models::simulate_ins(sim);
+  filters::Ukf ukf(examples::tuned_ukf_model(models::InsModelConfig{}, sim));
+  examples::Curve curve;
+  examples::run_filter(ukf, rec, 0.0, 1, &curve);
+  ASSERT_TRUE(ukf.healthy());
+  const double wn = models::kEarthRate * std::cos(39.9 * models::kDeg);
+  // As in ConvergedErrorsMatchTheStaticAlignmentLimits: an east gyro error d leaves the azimuth
+  // error phi_D - phi_D^ = d / wn. Both are averaged over the last 60 s (the recorded gyro error
+  // includes the per-sample white noise, as large as the drift itself).
+  double d = 0.0, e = 0.0;
+  long n = 0;
+  for (size_t k = 0; k < rec.t.size(); ++k)
+    if (rec.t[k] > 240.0) d += rec.gyro_error[k][1], e += curve.error[k][2], ++n;
+  d /= double(n), e /= double(n);
+  EXPECT_NEAR(e, d / wn, 0.25 * std::abs(d / wn) + 20e-5);
+}
+
+// The static limit of a level-accelerometer fault: the tilt-equivalent step b/g while the fault
+// is on. Table 1's 3 mg x fault over 150-300 s in the window (30, 300]: p = 150 / 270.
+TEST(InsFilters, LevelFaultLimitIsTheTiltEquivalentStep) {
+  const double g = 9.80163;
+  const auto sc = examples::paper_scenarios(g);
+  const double p = 150.0 / 270.0;
+  for (const auto& s : sc) {
+    const auto lim = examples::level_fault_limit(s, g, 30.0, 300.0);
+    if (s.name == "accel_x") {
+      EXPECT_EQ(lim.axis, 1);  // f_N = g phi_E + b: the level y channel
+      EXPECT_NEAR(lim.std, 3e-3 * std::sqrt(p * (1 - p)), 1e-12);
+      EXPECT_NEAR(lim.rms, 3e-3 * std::sqrt(p), 1e-12);
+    } else if (s.name == "accel_y") {
+      EXPECT_EQ(lim.axis, 0);
+      EXPECT_NEAR(lim.std, 10e-3 * std::sqrt(p * (1 - p)), 1e-12);
+    } else {
+      EXPECT_EQ(lim.axis, -1) << s.name;  // gyro and vertical-accelerometer faults: no such limit
+    }
+  }
+}

@@ -65,3 +65,35 @@ TEST(ProblemFile, PaperYamlMatchesTheInsModel) {
   EXPECT_DOUBLE_EQ(p.C(0, 1), 9.801609);
   EXPECT_EQ(pf.sha256.size(), 64u);
 }
+
+// The shipped tuned.yaml (issue 12 item 4) is paper.yaml's problem with another H2 channel: the
+// same plant and tuning, and the process-noise density Bn Wn Bn' that its comments describe,
+// written out by hand: the physical Gauss-Markov driver 2 sigma^2 / tau (0.05 deg/h, 3600 s) on
+// the down drift only, level (0.3 deg/h)^2, azimuth (20 deg/h)^2, fault (1 deg/h)^2, none else.
+TEST(ProblemFile, TunedYamlIsThePaperProblemWithThePhysicalNoise) {
+  const ProblemFile t =
+      read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/tuned.yaml");
+  const ProblemFile p =
+      read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
+  for (auto m : {&Plant::A, &Plant::C, &Plant::B, &Plant::D, &Plant::W, &Plant::E, &Plant::Bf,
+                 &Plant::U1, &Plant::Cd, &Plant::C2})
+    EXPECT_EQ((t.plant.*m - p.plant.*m).norm(), 0.0);
+  EXPECT_EQ(t.options.alpha, p.options.alpha);
+  EXPECT_EQ(t.options.objective, p.options.objective);
+  const double dph = M_PI / 180.0 / 3600.0, s = 0.05 * dph;
+  const double expected[9] = {std::pow(0.3 * dph, 2),
+                              std::pow(0.3 * dph, 2),
+                              std::pow(20 * dph, 2),
+                              0.0,
+                              0.0,
+                              2 * s * s / 3600.0,
+                              0.0,
+                              0.0,
+                              std::pow(1.0 * dph, 2)};
+  const H2Channel& h = t.options.h2;
+  const Matrix q = h.noise_input * h.noise_intensity * h.noise_input.transpose();
+  ASSERT_EQ(q.rows(), 9);
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(q(i, i), expected[i], 1e-9 * expected[2]) << i;
+  EXPECT_NEAR(q(5, 5), expected[5], 1e-9 * expected[5]);
+  EXPECT_EQ((q - Matrix(q.diagonal().asDiagonal())).norm(), 0.0);
+}

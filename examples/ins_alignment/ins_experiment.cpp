@@ -1,5 +1,8 @@
 #include "ins_experiment.hpp"
 
+#include "filtersynth/models/earth.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 namespace filtersynth::examples {
@@ -44,7 +47,10 @@ Eigen::MatrixXd paper_gain() {
   return L;
 }
 
-filters::UkfModel paper_ukf_model(const models::InsModelConfig& cfg) {
+namespace {
+
+// The UKF's 8-state model [phi; eps (3); nabla (2)]: (14) with the Taylor terms (16)-(17).
+filters::UkfModel ukf_dynamics(const models::InsModelConfig& cfg) {
   models::InsModelConfig c = cfg;
   c.fault_channels.clear();
   const synthesis::Plant p = models::ins_plant(c);
@@ -60,7 +66,14 @@ filters::UkfModel paper_ukf_model(const models::InsModelConfig& cfg) {
     const Eigen::Vector3d phi = x.head<3>();
     return Eigen::VectorXd(p.C * phi + p.H * models::ins_h(phi) + p.D * x.tail<5>());
   };
-  const double ug = 1e-6 * c.gravity;
+  return m;
+}
+
+}  // namespace
+
+filters::UkfModel paper_ukf_model(const models::InsModelConfig& cfg) {
+  filters::UkfModel m = ukf_dynamics(cfg);
+  const double ug = 1e-6 * cfg.gravity;
   Eigen::VectorXd p0(8), q(8);
   p0 << std::pow(1 * kDeg, 2), std::pow(1 * kDeg, 2), std::pow(10 * kDeg, 2),
       std::pow(0.2 * kDegPerHour, 2), std::pow(0.2 * kDegPerHour, 2),
@@ -72,6 +85,58 @@ filters::UkfModel paper_ukf_model(const models::InsModelConfig& cfg) {
   m.R = Eigen::Vector3d(std::pow(50 * ug, 2), std::pow(50 * ug, 2), std::pow(0.05 * kDegPerHour, 2))
             .asDiagonal();
   return m;
+}
+
+SimulatorNoise simulator_noise(const models::InsSimConfig& sim) {
+  const double g = sim.gravity > 0 ? sim.gravity : models::normal_gravity(sim.latitude_deg * kDeg);
+  // The simulator's defaults (models/ins_simulator.hpp): 0 means the default, a negative white
+  // sigma means none; no sensor errors at all when sensor_errors is false.
+  auto pick = [](double v, double dflt) { return v > 0 ? v : dflt; };
+  auto white = [](double v, double dflt) { return v < 0 ? 0.0 : (v > 0 ? v : dflt); };
+  SimulatorNoise n;
+  const bool on = sim.sensor_errors;
+  n.gyro_markov = on ? pick(sim.gyro_markov_sigma, 0.05 * kDegPerHour) : 0.0;
+  n.accel_markov = on ? pick(sim.accel_markov_sigma, 50e-6 * g) : 0.0;
+  n.gyro_tau = sim.gyro_tau, n.accel_tau = sim.accel_tau;
+  n.gyro_white = white(sim.gyro_white_sigma, 0.05 * kDegPerHour);
+  n.accel_white = white(sim.accel_white_sigma, 50e-6 * g);
+  n.dt = 1.0 / sim.rate;
+  return n;
+}
+
+filters::UkfModel tuned_ukf_model(const models::InsModelConfig& cfg,
+                                  const models::InsSimConfig& sim) {
+  filters::UkfModel m = ukf_dynamics(cfg);
+  const SimulatorNoise n = simulator_noise(sim);
+  // P0 and R must stay positive definite (the UKF checks): floors far below every physical figure.
+  const double tiny = 1e-30;
+  const Eigen::Vector3d phi0 = sim.initial_misalignment_deg * kDeg;
+  const double sg2 = n.gyro_markov * n.gyro_markov, sa2 = n.accel_markov * n.accel_markov;
+  Eigen::VectorXd p0(8), q(8);
+  p0 << phi0.cwiseProduct(phi0), sg2, sg2, sg2, sa2, sa2;
+  const double qa = n.gyro_white * n.gyro_white * n.dt;
+  q << qa, qa, qa, 2 * sg2 / n.gyro_tau, 2 * sg2 / n.gyro_tau, 2 * sg2 / n.gyro_tau,
+      2 * sa2 / n.accel_tau, 2 * sa2 / n.accel_tau;
+  m.P0 = (p0.array() + tiny).matrix().asDiagonal();
+  m.Q = q.asDiagonal();
+  const double ra = n.accel_white * n.accel_white, rg = n.gyro_white * n.gyro_white;
+  m.R = (Eigen::Vector3d(ra, ra, rg).array() + tiny).matrix().asDiagonal();
+  return m;
+}
+
+LevelFaultLimit level_fault_limit(const Scenario& sc, double gravity, double t_from,
+                                  double duration) {
+  LevelFaultLimit lim;
+  for (const auto& f : sc.faults) {
+    if (f.sensor != models::SensorFault::Sensor::kAccel || f.axis > 1) continue;
+    // Body x, y = north, east at the simulator's level attitude with heading 0 (docs/ins.md):
+    // the x accelerometer feeds f_N and so phi_E (axis 1), the y accelerometer phi_N (axis 0).
+    lim.axis = f.axis == 0 ? 1 : 0;
+    const double on = std::max(0.0, std::min(f.end, duration) - std::max(f.start, t_from));
+    const double p = on / (duration - t_from), e = std::abs(f.magnitude) / gravity;
+    lim.std = e * std::sqrt(p * (1 - p)), lim.rms = e * std::sqrt(p);
+  }
+  return lim;
 }
 
 ErrorStats run_filter(filters::Estimator& f, const models::InsRecord& rec, double t_from, int every,

@@ -36,6 +36,46 @@ Eigen::MatrixXd paper_gain();
 /// The UKF of Section 4 on the 8-state model [phi; eps (3); nabla (2)] (notes, section 5).
 filters::UkfModel paper_ukf_model(const models::InsModelConfig& cfg);
 
+/// The sensor-noise figures the simulator really injects, with its defaults resolved (the
+/// simulator reads 0 as "the default" and a negative white sigma as "none"). Units: rad/s for the
+/// gyros, m/s^2 for the accelerometers, s for the correlation times; white sigmas per sample.
+struct SimulatorNoise {
+  double gyro_markov = 0, gyro_tau = 0, accel_markov = 0, accel_tau = 0;
+  double gyro_white = 0, accel_white = 0, dt = 0;
+};
+
+/// The noise of `sim` as simulate_ins resolves it (gravity: sim.gravity or WGS-84 normal gravity).
+SimulatorNoise simulator_noise(const models::InsSimConfig& sim);
+
+/// The UKF on the same 8-state model tuned to the simulator (issue 12 item 5), beside the
+/// paper-tuned one so that the comparison does not rest on a weak baseline:
+/// - P0 = diag(initial misalignment^2 (the simulator's phi0; the filter starts at 0), gyro Markov
+///   sigma^2 (3), accelerometer Markov sigma^2 (2)): the stationary variances b(0) is drawn from;
+/// - Q (a density): 2 sigma^2 / tau on every Gauss-Markov state (their driving noise, so that the
+///   stationary variance Q tau / 2 equals sigma^2), and the gyro white noise sigma_w^2 dt on the
+///   angles (one sample of rate noise moves the angle by sigma_w dt);
+/// - R: the white noise per sample (accelerometer, accelerometer, gyro), as the simulator adds it.
+/// The model has no fault state: faults stay unmodelled, as for the paper-tuned UKF.
+filters::UkfModel tuned_ukf_model(const models::InsModelConfig& cfg,
+                                  const models::InsSimConfig& sim);
+
+/// What a level-accelerometer fault forces on the tilt channel it feeds (issue 12 item 4): at a
+/// stationary base a bias b on the north (east) accelerometer cannot be told from a tilt b/g of
+/// phi_E (phi_N) (f_N = g phi_E + b, f_E = -g phi_N + b), so an estimator that follows the
+/// measured tilt has the error -b/g (resp. +b/g) while the fault is on, and no estimator driven
+/// by these measurements does better without knowing the fault in advance. Over the statistics
+/// window (t_from, duration] that error has STD (b/g) sqrt(p (1 - p)) and RMS (b/g) sqrt(p), with
+/// p the fraction of the window in which the fault is on. axis: 0 = level x (phi_N), 1 = level y
+/// (phi_E); -1 (and zeros) when the scenario has no level-accelerometer fault.
+struct LevelFaultLimit {
+  int axis = -1;
+  double std = 0.0, rms = 0.0;  ///< rad
+};
+
+/// The static limit of `sc` (see LevelFaultLimit); gravity in m/s^2, times in s.
+LevelFaultLimit level_fault_limit(const Scenario& sc, double gravity, double t_from,
+                                  double duration);
+
 /// Estimation-error statistics of the three angles over t > t_from (rad): [level x, level y,
 /// azimuth] = [phi_N, phi_E, phi_D].
 struct ErrorStats {

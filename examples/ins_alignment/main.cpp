@@ -122,6 +122,40 @@ json poles_json(const synthesis::AugmentedSystem& sys, const Eigen::MatrixXd& L)
   return a;
 }
 
+// Which sensor errors the gain estimates (issue 12 item 4, "not left open-loop"): the states
+// whose gain row is non-zero (above 1e-12 of the largest row; the solver leaves exact zeros of
+// order 1e-26 on rows it does not use), and the modes: every open-loop Gauss-Markov rate (the
+// diagonal of W) is matched to its nearest unmatched closed-loop pole; a rate with a pole within
+// 1 % of it is left open-loop. A drift that only enters through an observable sum with the fault
+// state (eps_D) has a gain row but keeps its pole: the unobservable difference stays at -1/3600.
+json sensor_modes_json(const synthesis::AugmentedSystem& sys, const Eigen::MatrixXd& L) {
+  static const char* kNames[] = {"eps_N", "eps_E", "eps_D", "nabla_N", "nabla_E"};
+  json states = json::array();
+  const double big = L.rowwise().norm().maxCoeff();
+  for (int i = 0; i < sys.nw; ++i)
+    if (L.row(sys.nx + i).norm() > 1e-12 * big)
+      states.push_back(i < 5 ? std::string(kNames[i]) : std::to_string(i));
+  const Eigen::VectorXcd ev =
+      Eigen::EigenSolver<Eigen::MatrixXd>(sys.Abar - L * sys.Cbar, false).eigenvalues();
+  std::vector<bool> used(size_t(ev.size()), false);
+  json open_loop = json::array();
+  int left = 0;
+  for (int i = sys.nx; i < sys.nx + sys.nw; ++i) {
+    const double w = sys.Abar(i, i);
+    Eigen::Index best = -1;
+    for (Eigen::Index k = 0; k < ev.size(); ++k)
+      if (!used[size_t(k)] && (best < 0 || std::abs(ev[k] - w) < std::abs(ev[best] - w))) best = k;
+    const bool stays = best >= 0 && std::abs(ev[best] - w) <= 0.01 * std::abs(w);
+    if (stays) used[size_t(best)] = true, ++left;
+    open_loop.push_back({{"rate", w}, {"left_open_loop", stays}});
+  }
+  return {{"modes", sys.nw},
+          {"left_open_loop", left},
+          {"estimated", sys.nw - left},
+          {"per_mode", open_loop},
+          {"states_with_gain", states}};
+}
+
 json theorem1_json(const synthesis::Design& thm1) {
   return {{"status", synthesis::to_string(thm1.status)},
           {"message", thm1.message},
@@ -211,7 +245,8 @@ Gains design_gains(const Options& opt, const models::InsModelConfig& mcfg) {
   g.design["used"] = {{"source", g.gain_source},
                       {"Lbar", io::to_json(g.gain)},
                       {"poles", poles_json(sys, g.gain)},
-                      {"fault_channel", "eps_D (gyro down)"}};
+                      {"fault_channel", "eps_D (gyro down)"},
+                      {"sensor_error_modes", sensor_modes_json(sys, g.gain)}};
   if (sys.X0)
     g.design["used"]["settling_time_5pct"] =
         synthesis::settling_time(sys.Abar - g.gain * sys.Cbar, *sys.X0, {0, 1, 2}, 0.05, 1800.0);
@@ -238,6 +273,11 @@ void write_md_header(const Gains& g, int seeds, std::ostringstream& md) {
   md << "Settling of the angle part of the linear error system to 5 % from X(0): "
      << (used.contains("settling_time_5pct") ? used["settling_time_5pct"].dump() : "null")
      << " s (-1: not within 1800 s).\n\n";
+  md << "Filters: ADFT = the shipped design (" << g.gain_source
+     << "); UKF (paper tuning) = Section 4's UKF; UKF (tuned to the simulator) = the same model "
+        "with the simulator's P0 and process noise on the Markov states "
+        "(examples::tuned_ukf_model); ADFT (Kalman stand-in gain) = the steady-state Kalman gain "
+        "of the linear model; ADFT (paper-literal design) = Theorem 1 as the paper poses it.\n\n";
   md << "STD / mean / RMS of the estimation error after the 30th second, in 1e-5 rad, Monte "
         "Carlo mean over "
      << seeds << " seeds (+- the spread over seeds). Paper: Tables 2-5.\n\n";
@@ -245,25 +285,28 @@ void write_md_header(const Gains& g, int seeds, std::ostringstream& md) {
 
 // The filters of the experiment, built afresh for every run.
 struct FilterModels {
-  filters::UkfModel ukf;
-  filters::StateFunction g, h;  // the INS nonlinearities of the angle states
+  filters::UkfModel ukf, ukf_tuned;  // the paper's tuning, and tuned to the simulator (item 5)
+  filters::StateFunction g, h;       // the INS nonlinearities of the angle states
 };
 
-// What the Monte Carlo runs of one scenario gather: error statistics of the four filters (the
-// ADFT with the used gain, the UKF, the ADFT with the stand-in and with the paper-literal gain),
-// the fault estimate and azimuth figures (means over seeds), seed 0's curves, per-seed entries.
+// What the Monte Carlo runs of one scenario gather: error statistics of the five filters (the
+// ADFT with the used gain, the two UKFs, the ADFT with the stand-in and with the paper-literal
+// gain), the fault estimate and azimuth figures (means over seeds), seed 0's curves, per-seed
+// entries.
 struct ScenarioRuns {
-  Accum adft, ukf, standin, literal;
+  Accum adft, ukf, ukf_tuned, standin, literal;
   double fault_sum = 0.0, az_ms = 0.0, static_ms = 0.0;
+  std::vector<double> fault_per_seed;  // the fault estimate of each seed (gyro_z), rad/s
   examples::Curve c_adft, c_ukf;
-  json per_seed_adft = json::array(), per_seed_ukf = json::array(), per_seed_std = json::array();
+  json per_seed_adft = json::array(), per_seed_ukf = json::array(), per_seed_std = json::array(),
+       per_seed_ukf_tuned = json::array();
 };
 
 json seed_json(std::uint64_t seed, const examples::ErrorStats& e) {
   return {{"seed", seed}, {"std", arr(e.std)}, {"mean", arr(e.mean)}, {"rms", arr(e.rms)}};
 }
 
-// One seed of one scenario: the four filters on the same simulated record.
+// One seed of one scenario: the five filters on the same simulated record.
 void run_seed(const examples::Scenario& sc, const Options& opt, const Gains& gains,
               const FilterModels& fm, int s, models::InsSimConfig scfg, ScenarioRuns* r) {
   scfg.faults = sc.faults;
@@ -285,6 +328,7 @@ void run_seed(const examples::Scenario& sc, const Options& opt, const Gains& gai
       window_stats(adft, rec, 8, gyro ? 250.0 : opt.duration - 60.0, gyro ? 300.0 : opt.duration);
   const double om = 7.292115e-5 * std::cos(scfg.latitude_deg * models::kDeg);
   r->fault_sum += ws.state_mean / double(opt.seeds), r->az_ms += ws.azimuth_ms / double(opt.seeds);
+  if (gyro) r->fault_per_seed.push_back(ws.state_mean);
   r->static_ms += std::pow(ws.eps_east / om, 2) / double(opt.seeds);
   r->adft.runs.push_back(ea), r->ukf.runs.push_back(eu), r->standin.runs.push_back(es);
   r->per_seed_std.push_back(seed_json(scfg.seed, es));
@@ -292,6 +336,11 @@ void run_seed(const examples::Scenario& sc, const Options& opt, const Gains& gai
   json u = seed_json(scfg.seed, eu);
   u["healthy"] = ukf.healthy(), u["cholesky_repairs"] = ukf.cholesky_repairs();
   r->per_seed_ukf.push_back(u);
+  filters::Ukf ukf_tuned(fm.ukf_tuned);
+  r->ukf_tuned.runs.push_back(examples::run_filter(ukf_tuned, rec, 30.0, every, nullptr));
+  json ut = seed_json(scfg.seed, r->ukf_tuned.runs.back());
+  ut["healthy"] = ukf_tuned.healthy(), ut["cholesky_repairs"] = ukf_tuned.cholesky_repairs();
+  r->per_seed_ukf_tuned.push_back(ut);
 }
 
 // One filter's entry of a scenario in tables.json: Monte Carlo means, spreads, per-seed entries.
@@ -309,6 +358,7 @@ json accum_json(const Accum& a, const json& per_seed) {
 json scenario_json(const ScenarioRuns& r, const Gains& gains) {
   json t = {{"adft", accum_json(r.adft, r.per_seed_adft)},
             {"ukf", accum_json(r.ukf, r.per_seed_ukf)},
+            {"ukf_tuned", accum_json(r.ukf_tuned, r.per_seed_ukf_tuned)},
             {"adft_kalman_standin", accum_json(r.standin, r.per_seed_std)},
             {"adft_paper_literal", accum_json(r.literal, json::array())}};
   t["adft"]["gain"] = gains.gain_source;
@@ -318,18 +368,35 @@ json scenario_json(const ScenarioRuns& r, const Gains& gains) {
 
 // The scenario's own figures: the fault estimate (gyro_z) and the final azimuth against the
 // static limit (fault_free), into its tables.json entry and tables.md.
-void add_scenario_figures(const std::string& name, const ScenarioRuns& r, json* t,
-                          std::ostringstream& md) {
+void add_scenario_figures(const examples::Scenario& sc, double gravity, const Options& opt,
+                          const ScenarioRuns& r, json* t, std::ostringstream& md) {
+  const std::string& name = sc.name;
+  const examples::LevelFaultLimit lim =
+      examples::level_fault_limit(sc, gravity, 30.0, opt.duration);
+  if (lim.axis >= 0) {
+    const char* axis = lim.axis == 0 ? "level x (phi_N)" : "level y (phi_E)";
+    (*t)["static_limit"] = {{"axis", lim.axis}, {"std", lim.std}, {"rms", lim.rms}};
+    md << "Physically unreachable: " << axis << " in " << name
+       << " (the accelerometer fault b cannot be told from a tilt b/g at a stationary base; "
+          "test InsFilters.FaultsMoveTheEstimatesInThePhysicalDirection). Static limit of that "
+          "channel: STD "
+       << lim.std * 1e5 << "e-5 rad, RMS " << lim.rms * 1e5 << "e-5 rad; ADFT STD "
+       << r.adft.mean_of(&examples::ErrorStats::std)[size_t(lim.axis)] * 1e5 << "e-5 rad.\n\n";
+  }
   if (name == "gyro_z") {
     // Table 1's fault, +1 deg/h on the down gyro, is eps_D = -1 deg/h in the model's sign.
     const double injected = -1.0 * models::kDegPerHour;
-    (*t)["adft"]["fault_estimate"] = {{"window_s", {250, 300}},
-                                      {"estimate", r.fault_sum},
-                                      {"injected", injected},
-                                      {"ratio", r.fault_sum / injected}};
+    double var = 0.0;  // spread over seeds (sample variance)
+    for (double v : r.fault_per_seed) var += std::pow(v - r.fault_sum, 2);
+    const double spread =
+        r.fault_per_seed.size() > 1 ? std::sqrt(var / double(r.fault_per_seed.size() - 1)) : 0.0;
+    (*t)["adft"]["fault_estimate"] = {{"window_s", {250, 300}}, {"estimate", r.fault_sum},
+                                      {"spread", spread},       {"per_seed", r.fault_per_seed},
+                                      {"injected", injected},   {"ratio", r.fault_sum / injected}};
     md << "Fault estimate (ADFT state wf, mean over 250-300 s and seeds): "
        << r.fault_sum / models::kDegPerHour << " deg/h against " << injected / models::kDegPerHour
-       << " deg/h injected (ratio " << r.fault_sum / injected << ").\n\n";
+       << " deg/h injected (ratio " << r.fault_sum / injected << "; spread over seeds "
+       << spread / models::kDegPerHour << " deg/h).\n\n";
   }
   if (name == "fault_free") {
     (*t)["adft"]["final_azimuth_rms"] = std::sqrt(r.az_ms);
@@ -346,7 +413,8 @@ void write_md_table(const std::string& name, const ScenarioRuns& r, std::ostring
   md << "## " << name
      << "\n\n| filter | metric | level x | level y | azimuth |\n|---|---|---|---|---|\n";
   char buf[256];
-  for (auto [fname, acc] : {std::pair{"ADFT", &r.adft}, std::pair{"UKF", &r.ukf},
+  for (auto [fname, acc] : {std::pair{"ADFT", &r.adft}, std::pair{"UKF (paper tuning)", &r.ukf},
+                            std::pair{"UKF (tuned to the simulator)", &r.ukf_tuned},
                             std::pair{"ADFT (Kalman stand-in gain)", &r.standin},
                             std::pair{"ADFT (paper-literal design)", &r.literal}}) {
     for (auto [mname, f] :
@@ -387,12 +455,12 @@ int run(const Options& opt) {
   models::InsModelConfig mcfg;
   mcfg.fault_channels = {int(models::SensorChannel::kGyroD)};
   const Gains gains = design_gains(opt, mcfg);
-  const FilterModels fm{
-      examples::paper_ukf_model(mcfg),
-      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
-      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); }};
   models::InsSimConfig scfg;
   scfg.duration = opt.duration, scfg.rate = opt.rate;
+  const FilterModels fm{
+      examples::paper_ukf_model(mcfg), examples::tuned_ukf_model(mcfg, scfg),
+      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_g(x.head<3>())); },
+      [](const Eigen::VectorXd& x) { return Eigen::VectorXd(models::ins_h(x.head<3>())); }};
   const double g = models::normal_gravity(scfg.latitude_deg * models::kDeg);
   json tables;
   tables["design"] = gains.design;
@@ -402,7 +470,7 @@ int run(const Options& opt) {
     ScenarioRuns r;
     for (int s = 0; s < opt.seeds; ++s) run_seed(sc, opt, gains, fm, s, scfg, &r);
     tables[sc.name] = scenario_json(r, gains);
-    add_scenario_figures(sc.name, r, &tables[sc.name], md);
+    add_scenario_figures(sc, g, opt, r, &tables[sc.name], md);
     write_md_table(sc.name, r, md);
     write_curves(opt.out, sc.name, r);
     std::cerr << "ins_alignment: " << sc.name << " done\n";
@@ -425,7 +493,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", opt.rate, "IMU rate, Hz")->check(CLI::Range(1.0, 1e4));
   app.add_option("--problem", opt.problem,
                  "problem file of the shipped ADFT design (default examples/ins_alignment/"
-                 "paper.yaml: H2 channel, docs/regions_h2.md)");
+                 "tuned.yaml: H2 channel tuned to the simulator, docs/ins.md)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
