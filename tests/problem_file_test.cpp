@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -126,4 +128,27 @@ TEST(ProblemFile, TunedYamlIsThePaperProblemWithThePhysicalNoise) {
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(q(i, i), expected[i], 1e-9 * expected[2]) << i;
   EXPECT_NEAR(q(5, 5), expected[5], 1e-9 * expected[5]);
   EXPECT_EQ((q - Matrix(q.diagonal().asDiagonal())).norm(), 0.0);
+}
+
+// Plant matrices the file leaves out are zero, not whatever the heap held (a file without U1 and
+// U2 once read them uninitialised: a NaN from freed memory failed validation at random, a finite
+// leftover entered LMI (29) silently). Freed blocks of the same size are filled with NaN first,
+// so that an unfilled matrix shows.
+TEST(ProblemFile, AbsentPlantMatricesAreZero) {
+  const std::string path = ::testing::TempDir() + "/no_u1_u2_w.yaml";
+  {
+    std::ofstream f(path);
+    f << "plant:\n  A: [[-1, 0], [0, -2]]\n  C: [[1, 0]]\n  G: [[0.1], [0]]\n  H: [[0.1]]\n"
+         "  B: [[1], [0]]\n  D: [[0]]\n  B1: [[1], [0]]\n  D1: [[0.5]]\n  Cd: [[1, 0, 0]]\n"
+         "  C2: [[0.1, 0.1, 0.1]]\n  X0: [1, 1, 0]\n"
+         "supply: {setting: hinf}\ntuning: {alpha: 0.5, lambda1: 1, lambda2: 1}\n";
+  }
+  for (int round = 0; round < 64; ++round) {  // poison freed blocks of every small size
+    std::vector<std::vector<double>> junk;
+    for (int n = 1; n <= 16; ++n) junk.emplace_back(size_t(n), std::nan(""));
+  }
+  const ProblemFile pf = read_problem_file(path);
+  EXPECT_EQ(pf.plant.U1, Matrix::Zero(1, 2));
+  EXPECT_EQ(pf.plant.U2, Matrix::Zero(1, 2));
+  EXPECT_EQ(pf.plant.W, Matrix::Zero(1, 1));
 }

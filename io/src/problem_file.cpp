@@ -613,7 +613,7 @@ Plant read_plant(const YAML::Node& root, const Ctx& c) {
   p.B = plant_matrix_or_empty(pl, "B", nx, c);
   p.D = plant_matrix_or_empty(pl, "D", ny, c);
   p.W = plant_matrix(pl, "W", false, c);
-  if (!pl["W"]) p.W = Matrix(p.B.cols(), p.B.cols());
+  if (!pl["W"]) p.W = Matrix::Zero(p.B.cols(), p.B.cols());
   p.E = plant_matrix(pl, "E", false, c);
   if (!pl["E"]) p.E = Matrix(p.W.rows(), 0);
   p.B1 = plant_matrix_or_empty(pl, "B1", nx, c);
@@ -621,9 +621,9 @@ Plant read_plant(const YAML::Node& root, const Ctx& c) {
   p.Bf = plant_matrix_or_empty(pl, "Bf", nx, c);
   p.Df = plant_matrix_or_empty(pl, "Df", ny, c);
   p.U1 = plant_matrix(pl, "U1", false, c);
-  if (!pl["U1"]) p.U1 = Matrix(p.G.cols(), nx);
+  if (!pl["U1"]) p.U1 = Matrix::Zero(p.G.cols(), nx);
   p.U2 = plant_matrix(pl, "U2", false, c);
-  if (!pl["U2"]) p.U2 = Matrix(p.H.cols(), nx);
+  if (!pl["U2"]) p.U2 = Matrix::Zero(p.H.cols(), nx);
   p.Cd = plant_matrix(pl, "Cd", true, c);
   p.C2 = plant_matrix(pl, "C2", false, c);
   if (!pl["C2"]) p.C2 = Matrix(0, nx + p.W.rows() + p.Bf.cols());

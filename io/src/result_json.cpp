@@ -407,7 +407,7 @@ FilterData filter_data_from_result(const json& j, const InputLimits& limits) {
   p.C = Cbar.leftCols(nx), p.D = Cbar.middleCols(nx, nw), p.Df = Cbar.rightCols(nf);
   p.G = Gbar.topRows(nx), p.H = get_matrix(m, "H", Cbar.rows(), -1);
   p.E = Matrix(nw, 0), p.B1 = Matrix(nx, 0), p.D1 = Matrix(Cbar.rows(), 0);
-  p.U1 = Matrix(p.G.cols(), nx), p.U2 = Matrix(p.H.cols(), nx);
+  p.U1 = Matrix::Zero(p.G.cols(), nx), p.U2 = Matrix::Zero(p.H.cols(), nx);  // unused by filters
   p.Cd = Matrix(0, N), p.C2 = Matrix(0, N);
   f.Lbar = get_matrix(j, "Lbar", N, Cbar.rows());
   if (j.contains("nonlinearity")) {
