@@ -12,6 +12,9 @@ namespace {
 
 // Relative growth of the objective that still counts as "unchanged" (rounding of the solves).
 constexpr double kObjectiveRounding = 1e-12;
+// The objective slack grows by this factor while stage (a) finds no interior, up to kMaxSlack.
+constexpr double kSlackGrowth = 10.0;
+constexpr double kMaxSlack = 1e-2;
 
 // A fresh copy of LMI (29) with the design's objective held below `bound` (solver units).
 DesignProgram objective_capped_program(const AugmentedSystem& sys, const DesignOptions& options,
@@ -84,11 +87,17 @@ Design condition_p1(const AugmentedSystem& sys, const DesignOptions& options,
   o.validate();
   const double kappa = build_design_program(sys, o).kappa;
   const double f = d.objective / kappa;  // the program's objective, solver units
-  const double bound = f + o.condition_slack * std::abs(f);
   const double scale = largest_eigenvalue(d.P1);
   if (!(scale > 0.0)) return keep("P1 has no positive eigenvalue");
+  // The slack, then kSlackGrowth times it, up to kMaxSlack: the first whose capped set has an
+  // interior (it is thinner than rounding when the slack is too small for the problem's scales).
   std::string why;
-  const double t_star = smallest_upper_bound(sys, o, solver, bound, scale, &why);
+  double slack = o.condition_slack, bound = 0.0, t_star = 0.0;
+  for (;; slack *= kSlackGrowth) {
+    bound = f + slack * std::abs(f);
+    t_star = smallest_upper_bound(sys, o, solver, bound, scale, &why);
+    if ((t_star > 0.0 && std::isfinite(t_star)) || slack * kSlackGrowth > kMaxSlack) break;
+  }
   if (!(t_star > 0.0) || !std::isfinite(t_star))
     return keep("stage (a), min lambda_max(P1), found no strictly feasible point (" + why + ")");
   DesignProgram b = objective_capped_program(sys, o, bound);
@@ -117,9 +126,10 @@ Design condition_p1(const AugmentedSystem& sys, const DesignOptions& options,
   const bool grew = c.objective > d.objective + kObjectiveRounding * std::abs(d.objective);
   if (grew && c.status == SolutionStatus::kSolved) c.status = SolutionStatus::kSolvedInaccurate;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "P1 reconditioned: cond %s -> %s, objective %.9e -> %.9e",
+  std::snprintf(buf, sizeof buf,
+                "P1 reconditioned: cond %s -> %s, objective %.9e -> %.9e (slack %.0e)",
                 format_condition(before).c_str(), format_condition(after).c_str(), d.objective,
-                c.objective);
+                c.objective, slack);
   c.message += (c.message.empty() ? "" : "; ") + std::string(buf);
   return c;
 }
