@@ -55,28 +55,30 @@ double smallest_upper_bound(const AugmentedSystem& sys, const DesignOptions& opt
   return scale * r.point_value(t)(0, 0);
 }
 
-double largest_eigenvalue(const Matrix& symmetric) {
-  return Eigen::SelfAdjointEigenSolver<Matrix>(0.5 * (symmetric + symmetric.transpose()),
-                                               Eigen::EigenvaluesOnly)
-      .eigenvalues()
-      .maxCoeff();
+// Eigenvalues of the symmetric part, ascending.
+Eigen::VectorXd symmetric_eigenvalues(const Matrix& m) {
+  if (m.size() == 0) return Eigen::VectorXd();  // an unsolved design has no P1
+  return Eigen::SelfAdjointEigenSolver<Matrix>(0.5 * (m + m.transpose()), Eigen::EigenvaluesOnly)
+      .eigenvalues();
+}
+
+double condition_of(const Eigen::VectorXd& ascending) {
+  if (ascending.size() == 0) return 1.0;
+  if (!(ascending[0] > 0.0)) return std::numeric_limits<double>::infinity();
+  return ascending[ascending.size() - 1] / ascending[0];
 }
 
 }  // namespace
 
 double condition_number(const Matrix& symmetric) {
-  if (symmetric.size() == 0) return 1.0;
-  const Eigen::VectorXd e = Eigen::SelfAdjointEigenSolver<Matrix>(
-                                0.5 * (symmetric + symmetric.transpose()), Eigen::EigenvaluesOnly)
-                                .eigenvalues();
-  if (!(e[0] > 0.0)) return std::numeric_limits<double>::infinity();
-  return e[e.size() - 1] / e[0];
+  return condition_of(symmetric_eigenvalues(symmetric));
 }
 
 Design condition_p1(const AugmentedSystem& sys, const DesignOptions& options,
                     const SdpSolver& solver, const Design& d) {
   Design out = d;
-  const double before = condition_number(d.P1);
+  const Eigen::VectorXd eig = symmetric_eigenvalues(d.P1);
+  const double before = condition_of(eig);
   auto keep = [&](const std::string& why) {
     out.message += (out.message.empty() ? "" : "; ") + ("P1 not reconditioned: " + why);
     return out;
@@ -85,9 +87,8 @@ Design condition_p1(const AugmentedSystem& sys, const DesignOptions& options,
   DesignOptions o = options;
   o.condition_p1 = false;
   o.validate();
-  const double kappa = build_design_program(sys, o).kappa;
-  const double f = d.objective / kappa;  // the program's objective, solver units
-  const double scale = largest_eigenvalue(d.P1);
+  const double f = d.objective / d.supply_scale;  // the program's objective, solver units
+  const double scale = eig.size() > 0 ? eig[eig.size() - 1] : 0.0;  // lambda_max(P1u)
   if (!(scale > 0.0)) return keep("P1 has no positive eigenvalue");
   // The slack, then kSlackGrowth times it, up to kMaxSlack: the first whose capped set has an
   // interior (it is thinner than rounding when the slack is too small for the problem's scales).
