@@ -306,6 +306,13 @@ json seed_json(std::uint64_t seed, const examples::ErrorStats& e) {
   return {{"seed", seed}, {"std", arr(e.std)}, {"mean", arr(e.mean)}, {"rms", arr(e.rms)}};
 }
 
+// A UKF's per-seed entry: its statistics and its health (Cholesky repairs).
+json ukf_seed_json(std::uint64_t seed, const examples::ErrorStats& e, const filters::Ukf& ukf) {
+  json u = seed_json(seed, e);
+  u["healthy"] = ukf.healthy(), u["cholesky_repairs"] = ukf.cholesky_repairs();
+  return u;
+}
+
 // One seed of one scenario: the five filters on the same simulated record.
 void run_seed(const examples::Scenario& sc, const Options& opt, const Gains& gains,
               const FilterModels& fm, int s, models::InsSimConfig scfg, ScenarioRuns* r) {
@@ -333,14 +340,10 @@ void run_seed(const examples::Scenario& sc, const Options& opt, const Gains& gai
   r->adft.runs.push_back(ea), r->ukf.runs.push_back(eu), r->standin.runs.push_back(es);
   r->per_seed_std.push_back(seed_json(scfg.seed, es));
   r->per_seed_adft.push_back(seed_json(scfg.seed, ea));
-  json u = seed_json(scfg.seed, eu);
-  u["healthy"] = ukf.healthy(), u["cholesky_repairs"] = ukf.cholesky_repairs();
-  r->per_seed_ukf.push_back(u);
+  r->per_seed_ukf.push_back(ukf_seed_json(scfg.seed, eu, ukf));
   filters::Ukf ukf_tuned(fm.ukf_tuned);
   r->ukf_tuned.runs.push_back(examples::run_filter(ukf_tuned, rec, 30.0, every, nullptr));
-  json ut = seed_json(scfg.seed, r->ukf_tuned.runs.back());
-  ut["healthy"] = ukf_tuned.healthy(), ut["cholesky_repairs"] = ukf_tuned.cholesky_repairs();
-  r->per_seed_ukf_tuned.push_back(ut);
+  r->per_seed_ukf_tuned.push_back(ukf_seed_json(scfg.seed, r->ukf_tuned.runs.back(), ukf_tuned));
 }
 
 // One filter's entry of a scenario in tables.json: Monte Carlo means, spreads, per-seed entries.
