@@ -51,18 +51,35 @@ constexpr const char* kUsage =
     "usage: sdp_benchmark [--sizes 4,8,16,24,32] [--plants 3] [--random 20x20,50x30,...]\n"
     "                     [--time-limit SECONDS] [--no-barrier] [--out DIR] [FILE.dat-s ...]\n";
 
-// A whole positive integer, or std::invalid_argument naming the option and what was found.
-int positive_int(const std::string& option, const std::string& text) {
+// The whole of `text` as a number (convert: std::stoi or std::stod with its end position) that
+// `ok` accepts, or std::invalid_argument naming the option, what was expected and what was found.
+template <class Convert, class Accept>
+auto whole_number(const std::string& option, const std::string& text, const char* expected,
+                  Convert convert, Accept ok) {
   size_t used = 0;
-  int v = 0;
+  decltype(convert(text, &used)) v{};
   try {
-    v = std::stoi(text, &used);
+    v = convert(text, &used);
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != text.size() || v < 1)
-    throw std::invalid_argument(option + ": a positive integer expected, '" + text + "' given");
+  if (used == 0 || used != text.size() || !ok(v))
+    throw std::invalid_argument(option + ": " + expected + " expected, '" + text + "' given");
   return v;
+}
+
+int positive_int(const std::string& option, const std::string& text) {
+  return whole_number(
+      option, text, "a positive integer",
+      [](const std::string& t, size_t* used) { return std::stoi(t, used); },
+      [](int v) { return v >= 1; });
+}
+
+double positive_seconds(const std::string& option, const std::string& text) {
+  return whole_number(
+      option, text, "seconds > 0",
+      [](const std::string& t, size_t* used) { return std::stod(t, used); },
+      [](double v) { return v > 0.0 && std::isfinite(v); });
 }
 
 std::vector<int> int_list(const char* arg) {
@@ -105,15 +122,7 @@ bool parse(int argc, char** argv, BenchOptions* o) {
     } else if (!std::strcmp(argv[i], "--random") && has_value) {
       if (!random_list(argv[++i], &o->randoms)) return false;
     } else if (!std::strcmp(argv[i], "--time-limit") && has_value) {
-      const std::string t = argv[++i];
-      size_t used = 0;
-      try {
-        o->time_limit = std::stod(t, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != t.size() || !(o->time_limit > 0.0) || !std::isfinite(o->time_limit))
-        throw std::invalid_argument("--time-limit: seconds > 0 expected, '" + t + "' given");
+      o->time_limit = positive_seconds("--time-limit", argv[++i]);
     } else if (!std::strcmp(argv[i], "--out") && has_value) {
       o->out = argv[++i];
     } else if (!std::strcmp(argv[i], "--no-barrier")) {
