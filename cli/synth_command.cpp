@@ -102,8 +102,8 @@ void add_synth_options(CLI::App* synth, SynthArgs* a) {
                    "Impose ||T_h||_2^2 < BOUND on the problem file's H2 channel")
       ->check(positive());
   synth->add_flag("--condition-p1", a->condition_p1,
-                  "Then pick the best-conditioned P1 among points within 1e-6 of the objective "
-                  "(two more solves; docs/theorem1.md)");
+                  "Then pick the best-conditioned P1 among points within 1e-3 of the objective "
+                  "(up to 1e-2 where needed; two more solves; docs/theorem1.md)");
   add_limit_option(synth, &a->limits);
 }
 
