@@ -164,6 +164,7 @@ void print_synth_summary(const synthesis::Design& d, const json& j) {
       "status: %s%s\n", j["status"].get<std::string>().c_str(),
       d.feasible && !d.is_success() ? " (strictly feasible point, optimality uncertified)" : "");
   std::printf("message: %s\n", d.message.c_str());
+  if (!d.presolve.empty()) std::printf("presolve: %s\n", d.presolve.c_str());
   if (d.P1.size()) {
     std::printf(
         "gamma: %.9e\nobjective: %.9e\ncertificates: %s\nslowest closed-loop pole: %.6e 1/s\n",

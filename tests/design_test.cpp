@@ -5,6 +5,7 @@
 // gamma.
 
 #include "filtersynth/theorem1/design.hpp"
+#include "filtersynth/solvers/csdp_solver.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/testing/small_plant.hpp"
 
@@ -13,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <limits>
 
 using namespace filtersynth::synthesis;
 using filtersynth::testing::small_plant;
@@ -166,4 +168,76 @@ TEST(Design, WarmStartReachesTheColdOptimumInFewerSteps) {
   ASSERT_TRUE(cold_e.is_success() && warm_e.is_success())
       << cold_e.message << " / " << warm_e.message;
   EXPECT_NEAR(warm_e.objective, cold_e.objective, 1e-6 * cold_e.objective);
+}
+
+// small_plant's Gauss-Markov state w (augmented index 2) is driven by nothing in LMI (29): E
+// enters only the H2 channel. Golden: the plant's construction (Bbar1, Gbar zero on w; w's row
+// of Abar only W). For random_theorem1_plant the Markov states are nx..nx+nw-1 by construction.
+TEST(Design, UnexcitedStatesAreTheUndrivenMarkovStates) {
+  const AugmentedSystem s = augment(small_plant());
+  EXPECT_EQ(unexcited_states(theorem1_matrices(s, make_supply_rate("hinf", 0.0, 1, 2), 0.0)),
+            std::vector<int>{2});
+  // With a decay rate sigma the shifted Abar keeps the same structure.
+  EXPECT_EQ(unexcited_states(theorem1_matrices(s, make_supply_rate("hinf", 0.0, 1, 2), 0.05)),
+            std::vector<int>{2});
+}
+
+// tests/sweep/scalar.yaml's plant (x' = -x + d1, y = x + 2 d2, z_d = -e; min gamma 4/5 in closed
+// form, docs/sweeps.md) with a Gauss-Markov state w' = -w that feeds x and is driven by nothing in
+// (29): w's estimation error only decays from its initial value, so the optimum stays 4/5.
+Plant scalar_plant_with_markov_state() {
+  Plant p;
+  p.A = Matrix{{-1.0}};
+  p.C = Matrix{{1.0}};
+  p.G = Matrix{{0.0}};
+  p.H = Matrix{{0.0}};
+  p.U1 = Matrix{{0.0}};
+  p.U2 = Matrix{{0.0}};
+  p.B = Matrix{{1.0}};
+  p.D = Matrix{{0.0}};
+  p.W = Matrix{{-1.0}};
+  p.E = Matrix{{0.1}};
+  p.B1 = Matrix{{1.0, 0.0}};
+  p.D1 = Matrix{{0.0, 2.0}};
+  p.Bf = Matrix::Zero(1, 0);
+  p.Df = Matrix::Zero(1, 0);
+  p.Cd = Matrix{{-1.0, 0.0}};
+  p.C2 = Matrix{{0.001, 0.0}};
+  p.X0 = Vector::Ones(2);
+  return p;
+}
+
+// min gamma: the face hint of the unexcited state is verified and taken (presolve says so), the
+// gain does not correct w (its row of Lbar is exactly 0), (29) holds at the lifted point (dense
+// evaluation, independent of the canonical form), and gamma is the closed form 4/5 (measured
+// 0.8000008 on the scalar plant alone: the C2 term, docs/sweeps.md) and CSDP's optimum of the
+// whole problem without facial reduction (the independent reference).
+TEST(Design, UnexcitedStatesAreSolvedAwayWithoutChangingTheOptimum) {
+  DesignOptions o;
+  o.alpha = 0.01, o.lambda1 = o.lambda2 = 1.0;
+  o.objective = Objective::kGamma;
+  const AugmentedSystem s = augment(scalar_plant_with_markov_state());
+  ASSERT_EQ(unexcited_states(theorem1_matrices(s, make_supply_rate("hinf", 1.0, 1, 2), 0.0)),
+            std::vector<int>{1});
+  const Design d = synthesize(s, o, IpoptLogDetSolver());
+  ASSERT_TRUE(d.is_usable()) << to_string(d.status) << ": " << d.message;
+  EXPECT_EQ(d.status, SolutionStatus::kSolved) << d.message;
+  EXPECT_NE(d.presolve.find("unexcited"), std::string::npos) << d.presolve;
+  EXPECT_EQ(d.Lbar.row(1).cwiseAbs().maxCoeff(), 0.0);
+  const Theorem1Matrices m = theorem1_matrices(s, d.supply, 0.0);
+  // The lifted P2 carries t X on w with t far above the rest, so definiteness is read after the
+  // congruence D F D, D = diag(|F_ii|)^{-1/2} (same inertia; Sylvester).
+  const Matrix F = evaluate_lmi29(m, d.P1, d.P2, d.R1, d.gamma, o.alpha, d.lambda1, d.lambda2);
+  const Vector Dj = F.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse();
+  const Matrix Fs = Dj.asDiagonal() * F * Dj.asDiagonal();
+  // The optimum lies on the boundary of (29): the margin is small, but above rounding.
+  EXPECT_LT(Eigen::SelfAdjointEigenSolver<Matrix>(Fs).eigenvalues().maxCoeff(),
+            -64 * std::numeric_limits<double>::epsilon() * Fs.norm());
+  EXPECT_NEAR(d.gamma, 0.8, 2e-6);
+  CsdpSolver::Options co;
+  co.facial_reduction = false;
+  const Design ref = synthesize(s, o, CsdpSolver(co));
+  ASSERT_TRUE(ref.is_success()) << to_string(ref.status) << ": " << ref.message;
+  EXPECT_TRUE(ref.presolve.find("facial") == std::string::npos) << ref.presolve;
+  EXPECT_NEAR(d.gamma, ref.gamma, 1e-6 * ref.gamma);
 }

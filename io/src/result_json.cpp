@@ -338,6 +338,7 @@ json design_to_json(const synthesis::Design& d, const synthesis::AugmentedSystem
   json j;
   j["status"] = synthesis::to_string(d.status);
   j["message"] = d.message;
+  j["presolve"] = d.presolve;
   j["feasible_point"] = d.feasible;
   j["usable"] = d.is_usable();
   j["problem"] = {{"path", path}, {"sha256", sha}};

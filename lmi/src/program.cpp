@@ -302,6 +302,19 @@ VariableLayout Program::layout() const {
   return out;
 }
 
+void Program::add_face_hint(const std::string& name,
+                            const std::vector<std::pair<Variable, Matrix>>& direction) {
+  for (const auto& [v, M] : direction) {
+    if (v.data()->owner != this)
+      fail("face hint '" + name + "': variable '" + v.name() + "' belongs to another program");
+    if (M.rows() != v.rows() || M.cols() != v.cols())
+      fail("face hint '" + name + "': " + v.name() + " is " + std::to_string(v.rows()) + "x" +
+           std::to_string(v.cols()) + ", a " + std::to_string(M.rows()) + "x" +
+           std::to_string(M.cols()) + " direction given");
+  }
+  face_hints_.emplace_back(name, direction);
+}
+
 SdpProblem Program::canonicalize() const {
   if (lmis_.empty()) fail("program: at least one LMI expected, none given");
   const VariableLayout lay = layout();
@@ -396,6 +409,12 @@ SdpProblem Program::canonicalize() const {
     b.data.prune([](Eigen::Index, Eigen::Index, double v) { return v != 0.0; });
     b.data.makeCompressed();
     p.blocks.push_back(std::move(b));
+  }
+  for (const auto& [name, direction] : face_hints_) {
+    SdpProblem::FaceHint h{name, Vector::Zero(m)};
+    for (const auto& [v, M] : direction)
+      h.direction.segment(lay.offsets[size_t(v.data()->id)], v.num_scalars()) = v.to_scalars(M);
+    p.face_hints.push_back(std::move(h));
   }
   p.validate();
   return p;

@@ -164,6 +164,22 @@ SdpExample unbounded_ray() {
   return ex;
 }
 
+SdpExample free_level() {
+  auto ex = make("free_level", Expected::kOptimal, 1.0,
+                 "closed form: x g > 1 with x > 0, and x >= 1, so min x = 1 for every g > 1");
+  Program& p = *ex.program;
+  auto x = p.scalar("x");
+  auto g = p.scalar("g");
+  BlockMatrix M(2);
+  M.set(0, 0, -1.0 * Expr(x));
+  M.set(0, 1, Expr(Matrix::Ones(1, 1)));
+  M.set(1, 1, -1.0 * Expr(g));
+  p.add("level", M < 0);
+  p.add("x>=1", Expr(x) - Expr(Matrix::Ones(1, 1)) >= 0);
+  p.minimize(x);
+  return ex;
+}
+
 SdpExample random_sdp(int num_vars, int block_size, unsigned seed) {
   auto ex = make("random_sdp_" + std::to_string(num_vars) + "_" + std::to_string(block_size) + "_" +
                      std::to_string(seed),
@@ -212,6 +228,7 @@ std::vector<SdpExample> all_examples() {
   v.push_back(unstable_lyapunov());
   v.push_back(contradictory_bounds());
   v.push_back(unbounded_ray());
+  v.push_back(free_level());
   v.push_back(random_sdp(6, 5, 1));
   v.push_back(random_sdp(15, 8, 2));
   return v;

@@ -138,7 +138,7 @@ Design design_from_result(const AugmentedSystem& sys, const DesignProgram& dp,
   Design d;
   d.interior_point = r.sdp.warm_start_point();
   d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations,
-  d.seconds = r.sdp.seconds;
+  d.seconds = r.sdp.seconds, d.presolve = r.sdp.presolve;
   d.supply = opt.supply;
   d.observability = dp.observability;
   d.feasible = r.is_feasible_point();

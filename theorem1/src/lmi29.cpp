@@ -85,6 +85,63 @@ Matrix qminus_factor(const Matrix& Q) {
   return Qm;
 }
 
+std::vector<int> unexcited_states(const Theorem1Matrices& m) {
+  const Eigen::Index n = m.Abar.rows();
+  std::vector<char> excited(size_t(n), 0);
+  std::vector<Eigen::Index> front;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if ((m.Gbar.cols() > 0 && m.Gbar.row(i).any()) || (m.Bbar1.cols() > 0 && m.Bbar1.row(i).any()))
+      excited[size_t(i)] = 1, front.push_back(i);
+  while (!front.empty()) {
+    const Eigen::Index j = front.back();
+    front.pop_back();
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!excited[size_t(i)] && m.Abar(i, j) != 0.0) excited[size_t(i)] = 1, front.push_back(i);
+  }
+  std::vector<int> u;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!excited[size_t(i)]) u.push_back(int(i));
+  return u;
+}
+
+namespace {
+
+// X with M'X + XM = -I (Kronecker form, k <= n small), if M is Hurwitz (X > 0).
+std::optional<Matrix> lyapunov_identity(const Matrix& M) {
+  const Eigen::Index k = M.rows();
+  const Matrix I = Matrix::Identity(k, k);
+  Matrix K(k * k, k * k);
+  for (Eigen::Index a = 0; a < k; ++a)
+    for (Eigen::Index b = 0; b < k; ++b)
+      K.block(a * k, b * k, k, k) =
+          M(b, a) * I + (a == b ? Matrix(M.transpose()) : Matrix::Zero(k, k));
+  const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(I.data(), k * k);
+  const Eigen::VectorXd v = K.fullPivLu().solve(rhs);
+  Matrix X = Eigen::Map<const Matrix>(v.data(), k, k);
+  X = 0.5 * (X + X.transpose()).eval();
+  if (!X.allFinite() || Eigen::LLT<Matrix>(X).info() != Eigen::Success) return std::nullopt;
+  return X;
+}
+
+// The face hint of build_theorem1's comment, when there are unexcited states.
+void add_unexcited_face_hint(Theorem1Program& t, const Theorem1Matrices& m) {
+  const std::vector<int> u = unexcited_states(m);
+  if (u.empty()) return;
+  const Eigen::Index k = Eigen::Index(u.size()), n = m.Abar.rows();
+  Matrix M(k, k);
+  for (Eigen::Index a = 0; a < k; ++a)
+    for (Eigen::Index b = 0; b < k; ++b) M(a, b) = m.Abar(u[size_t(a)], u[size_t(b)]);
+  const auto X = lyapunov_identity(M);
+  if (!X) return;
+  Matrix D = Matrix::Zero(n, n);
+  for (Eigen::Index a = 0; a < k; ++a)
+    for (Eigen::Index b = 0; b < k; ++b) D(u[size_t(a)], u[size_t(b)]) = (*X)(a, b);
+  t.program.add_face_hint(std::to_string(k) + " unexcited state(s) of Theorem 1",
+                          {{t.P1, D}, {t.P2, D}});
+}
+
+}  // namespace
+
 std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha,
                                                 double lambda1, double lambda2,
                                                 const Theorem1Options& opt) {
@@ -156,6 +213,7 @@ std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, doubl
     pr.add("||R1||<=kappa mu", Gb <= 0);
   }
   pr.minimize(g);
+  add_unexcited_face_hint(*out, m);
   return out;
 }
 

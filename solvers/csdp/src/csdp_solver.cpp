@@ -1,5 +1,7 @@
 #include "filtersynth/solvers/csdp_solver.hpp"
 
+#include "filtersynth/lmi/presolve.hpp"
+
 #include "csdp_interface.hpp"
 
 #include <algorithm>
@@ -392,6 +394,15 @@ SdpResult CsdpSolver::solve(const SdpProblem& p) const {
     p.validate();
   } catch (const std::invalid_argument& e) {
     return finish({SolutionStatus::kInvalidInput, e.what()});
+  }
+  // Monotone free variables (lmi/presolve.hpp): CSDP solves the reduced problem, whose dual has
+  // the interior the original's lacks.
+  if (const Presolved pre = presolve(p, options_.facial_reduction); !pre.faces.empty()) {
+    SdpResult r = lift_result(pre, p, solve(pre.problem));
+    if (settles_problem(r)) return r;
+    CsdpSolver::Options whole = options_;
+    whole.facial_reduction = false;
+    return prefer_settled(std::move(r), CsdpSolver(whole).solve(p));
   }
   // CSDP stops the process on a constraint matrix A_i = 0: such variables stay out of it.
   std::vector<int> kept;

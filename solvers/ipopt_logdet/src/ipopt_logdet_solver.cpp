@@ -79,6 +79,28 @@ struct PathContext {
 // Ipopt's gradient tolerance in the Hessian-scaled variables (see IpoptCentering::run): there the
 // gradient is comparable to the Newton decrement, so an absolute tolerance is meaningful.
 constexpr double kCenteringTol = 1e-6;
+// A path whose centerings go this many times in a row without a certificate and without moving
+// the objective (relative kStallMove) has stalled: Ipopt spends its iteration limit at every
+// larger t and nothing changes (measured: phase I of a weakly infeasible LMI, 10 x 100 Ipopt
+// iterations at one margin). It ends as failed instead.
+constexpr int kStallCentres = 2;
+constexpr double kStallMove = 1e-12;
+
+// Counts the centerings in a row that neither certify nor move the objective.
+struct StallWatch {
+  static constexpr const char* kDetail =
+      "stalled: centerings without a certificate or a change of the objective";
+  int count = 0;
+  double last = std::numeric_limits<double>::quiet_NaN();
+  // true once kStallCentres such centerings follow each other.
+  bool stalled(bool certified, double objective) {
+    const bool moved =
+        !(std::abs(objective - last) <= kStallMove * std::max(1.0, std::abs(objective)));
+    count = certified || moved ? 0 : count + 1;
+    last = objective;
+    return count >= kStallCentres;
+  }
+};
 
 // sqrt(diag(H)) at x, the variable scaling handed to Ipopt; ones where the Hessian is unusable.
 Eigen::VectorXd hessian_scaling(LogDetBarrier& barrier, const Eigen::VectorXd& x) {
@@ -165,6 +187,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
   Path path;
   std::function<bool(const Eigen::VectorXd&)> stop = inner_stop;
   int retries = 0;
+  StallWatch stall;
   for (;;) {
     if (*ctx.steps >= o.max_centering_steps) {
       path.kind = Path::kIterationLimit;
@@ -248,6 +271,10 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       path.dual = std::move(dual);
     }
     path.centres.push_back(x);
+    if (stall.stalled(certified, path.objective)) {
+      path.kind = Path::kFailed, path.detail = StallWatch::kDetail;
+      return path;
+    }
     if (cr.failed && !certified) {
       if (retries++ < 2) continue;  // Ipopt gave up: one more try from the point it reached
       path.kind = Path::kFailed;
@@ -437,7 +464,7 @@ bool LogDetRun::validate() {
 }
 
 bool LogDetRun::presolve_and_scale() {
-  pre_ = presolve(user_);
+  pre_ = presolve(user_, o_.facial_reduction);
   res_.presolve = pre_.report;
   if (!pre_.unbounded.empty()) return finish(SolutionStatus::kUnbounded, pre_.unbounded), false;
   sc_ = o_.scale ? internal::equilibrate(pre_.problem, o_.scaling_passes)
@@ -652,13 +679,15 @@ bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
 // Phase I's dual at its last certified centre, mapped to the user's units (F~ = D F D, so
 // Y = D Y~ D), refined and checked on the user's data (lmi/farkas.hpp). Returns "; <summary>".
 std::string LogDetRun::farkas_certificate(const std::vector<Eigen::MatrixXd>& dual) {
-  if (dual.size() != user_.blocks.size()) return "";
+  if (dual.size() != ps_.blocks.size()) return "";
   std::vector<Eigen::MatrixXd> Y = dual;
   for (size_t j = 0; j < Y.size(); ++j) {
     const Eigen::VectorXd& d = sc_.d[j];
-    Y[j] = user_.blocks[j].diagonal ? Eigen::MatrixXd(d.cwiseProduct(Y[j].col(0)).cwiseProduct(d))
-                                    : Eigen::MatrixXd(d.asDiagonal() * Y[j] * d.asDiagonal());
+    Y[j] = ps_.blocks[j].diagonal ? Eigen::MatrixXd(d.cwiseProduct(Y[j].col(0)).cwiseProduct(d))
+                                  : Eigen::MatrixXd(d.asDiagonal() * Y[j] * d.asDiagonal());
   }
+  Y = pre_.to_original_dual(Y);  // zero on the rows presolve removed (lmi/presolve.hpp)
+  if (Y.size() != user_.blocks.size()) return "";
   refine_farkas(user_, &Y);
   res_.farkas_check = check_farkas(user_, &Y);
   res_.farkas = std::move(Y);
@@ -854,7 +883,15 @@ SdpResult IpoptLogDetSolver::solve(const SdpProblem& user) const {
 }
 
 SdpResult IpoptLogDetSolver::solve_from(const SdpProblem& user, const Eigen::VectorXd& hint) const {
-  return LogDetRun(options_, user).run(hint);
+  SdpResult r = LogDetRun(options_, user).run(hint);
+  if (settles_problem(r) || !options_.facial_reduction ||
+      r.presolve.find(kFacialReductionReport) == std::string::npos)
+    return r;
+  Options whole = options_;
+  whole.facial_reduction = false;
+  whole.time_limit = std::max(0.0, options_.time_limit - r.seconds);
+  if (!(whole.time_limit > 0.0)) return r;
+  return prefer_settled(std::move(r), LogDetRun(whole, user).run(hint));
 }
 
 }  // namespace filtersynth::synthesis

@@ -129,6 +129,11 @@ class Program {
 
   /// Linear objective to minimise (1x1 expression). @throws std::invalid_argument otherwise.
   void minimize(const Expr& objective);
+  /// A recession direction the builder knows (SdpProblem::FaceHint): the listed variables move by
+  /// the given matrices, the others stay. canonicalize() passes it on; presolve verifies it.
+  /// @throws std::invalid_argument on a foreign variable or a matrix of the wrong size.
+  void add_face_hint(const std::string& name,
+                     const std::vector<std::pair<Variable, Matrix>>& direction);
   /// Linear objective to maximise (stored as minimisation of its negative).
   void maximize(const Expr& objective);
 
@@ -158,6 +163,7 @@ class Program {
   std::vector<Parameter> parameters_;
   std::vector<Lmi> lmis_;
   Expr objective_ = Expr::zero(1, 1);
+  std::vector<std::pair<std::string, std::vector<std::pair<Variable, Matrix>>>> face_hints_;
   bool maximize_ = false;
 };
 

@@ -50,6 +50,15 @@ struct SdpProblem {
   std::vector<SdpBlock> blocks;
   /// Optional names of the scalar variables ("P1(2,1)"); empty or one per variable.
   std::vector<std::string> variable_names;
+  /// A direction d (one entry per variable) that the problem's builder knows to be a recession
+  /// direction at constant objective, e.g. Theorem 1's P1, P2 -> + t E X E' on states nothing
+  /// excites. Presolve verifies it from the data before using it (lmi/presolve.hpp); a hint
+  /// that fails is ignored, so a wrong hint cannot change an answer.
+  struct FaceHint {
+    std::string name;           ///< For the report ("unexcited states (Theorem 1)").
+    Eigen::VectorXd direction;  ///< Size num_variables().
+  };
+  std::vector<FaceHint> face_hints;
 
   int num_variables() const { return int(c.size()); }
   /// Checks sizes, finiteness and the diagonal-block rule.

@@ -50,6 +50,11 @@ SdpExample unstable_lyapunov();
 SdpExample contradictory_bounds();
 /// min -x s.t. x >= 0: unbounded below.
 SdpExample unbounded_ray();
+/// min x s.t. [-x 1; 1 -g] < 0, x >= 1: optimum 1, attained for every g > 1. The level g has
+/// zero cost and only helps, so the optimal set is unbounded and the dual has no interior (the
+/// degeneracy of a Theorem-1 gamma that the objective does not weigh); lmi/presolve.hpp
+/// removes it.
+SdpExample free_level();
 /// A random strictly feasible, dual strictly feasible SDP (bounded), answer from the reference
 /// solvers.
 SdpExample random_sdp(int num_vars, int block_size, unsigned seed);

@@ -27,6 +27,8 @@ struct Design {
   Certificates certificates;
   int iterations = 0;
   double seconds = 0.0;
+  /// What presolve removed before the back-end saw LMI (29) (SdpResult::presolve; empty: nothing).
+  std::string presolve;
   double supply_scale = 1.0;  ///< The kappa used (DesignOptions::supply_scale).
   /// A strictly feasible point well inside LMI (29) in the program's scalar layout (SdpResult::
   /// interior; empty when none was found): the warm start for a nearby design (synthesize's last

@@ -65,10 +65,22 @@ struct Theorem1Program {
 /// -Q = V diag(mu) V', rows with mu <= 1e-14 (1 + ||Q||) dropped; nz columns (0 rows if nz = 0).
 Matrix qminus_factor(const Matrix& Q);
 
+/// States of the error system (23) that nothing in LMI (29) excites: not reachable from the
+/// columns of Gbar and Bbar1 through the sparsity graph of Abar (j -> i when Abar(i, j) != 0).
+/// Structural, hence exact: Abar(U, not U) = 0, Gbar(U, :) = 0, Bbar1(U, :) = 0. In the paper's
+/// INS these are the Gauss-Markov sensor-error states, which only E (the H2 noise) drives.
+std::vector<int> unexcited_states(const Theorem1Matrices& m);
+
 /// Builds LMI (29) ("thm1") and P1 > 0 ("P1>0") with alpha, lambda1, lambda2 as parameters (their
 /// values can be changed and the program re-solved). The objective is min gamma; callers may
-/// replace it. @throws std::invalid_argument from Theorem1Matrices::validate or on alpha <= 0,
-/// lambda <= 0.
+/// replace it. With unexcited states U (unexcited_states) and M = Abar(U, U) Hurwitz, the program
+/// carries the face hint P1, P2 -> + t E X E' (E the columns U of I, M'X + XM = -I): along it the
+/// (X, X') rows of U in (29) change by (I2 (x) E) [sym(XM), a M'X; a XM, -2 a X] (I2 (x) E)' and
+/// nothing else does, so it is a recession direction whenever that 2k x 2k matrix is negative
+/// definite and the objective does not weigh P1 on U (gamma; X(0)'P1 X(0) with X(0) zero on U).
+/// Presolve verifies it and then solves (29) on the excited states only, with the gain's rows U
+/// zero (docs/theorem1.md, "Unexcited states"). @throws std::invalid_argument from
+/// Theorem1Matrices::validate or on alpha <= 0, lambda <= 0.
 std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha,
                                                 double lambda1, double lambda2,
                                                 const Theorem1Options& options = {});

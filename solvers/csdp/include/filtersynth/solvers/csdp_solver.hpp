@@ -142,6 +142,9 @@ class CsdpSolver final : public SdpSolver {
     bool fastmode = false;       ///< Skip accuracy-improving work.
     double time_limit = 3600.0;  ///< Seconds for the whole solve (> 0), checked per iteration.
     int print_level = 0;         ///< CSDP's printlevel: 0 silent; >= 1 CSDP writes to stdout.
+    /// Presolve's facial reduction of monotone free variables (lmi/presolve.hpp); a reduced
+    /// solve that settles nothing is repeated on the whole problem.
+    bool facial_reduction = true;
 
     /// @return true if every field is in range; otherwise false, with `error` naming the field.
     bool is_valid(std::string* error) const;

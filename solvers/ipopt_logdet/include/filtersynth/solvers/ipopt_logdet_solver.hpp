@@ -74,6 +74,9 @@ class IpoptLogDetSolver final : public SdpSolver {
     /// target at a strictly feasible point, the barrier path (phase I, phase II) solves from
     /// scratch. Needs primal_dual_endgame. false: the barrier path from the start.
     bool primal_dual_start = true;
+    /// Presolve's facial reduction of monotone free variables (lmi/presolve.hpp). A solve of the
+    /// reduced problem that settles nothing (settles_problem) is repeated on the whole problem.
+    bool facial_reduction = true;
     int verbosity = 0;  ///< 0 silent, 1 one line per centering, 2 plus Ipopt output.
 
     /// @return true if every field is in range; otherwise false, with `error` naming the field.
