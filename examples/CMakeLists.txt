@@ -2,7 +2,7 @@ add_executable(lmi_quickstart lmi_quickstart.cpp)
 target_link_libraries(lmi_quickstart PRIVATE filtersynth::ipopt_logdet)
 
 # The INS alignment experiment (Section 4): the README's main job.
-add_library(filtersynth_ins_experiment STATIC ins_alignment/ins_experiment.cpp)
+add_library(filtersynth_ins_experiment STATIC ins_alignment/ins_experiment.cpp ins_alignment/fault_limit.cpp)
 target_include_directories(filtersynth_ins_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ins_alignment)
 target_link_libraries(filtersynth_ins_experiment PUBLIC filtersynth::filters filtersynth::models filtersynth::io)
 add_executable(ins_alignment ins_alignment/main.cpp)

@@ -15,7 +15,11 @@ The thresholds are the issue's (issue 12, "What to deliver", item 4):
   <= 1.5 x the Kalman stand-in's there;
 - azimuth: ADFT azimuth STD and RMS < the paper-tuned UKF's in the four fault scenarios; over the
   last 60 s of the fault-free run the azimuth RMS <= 1.3 x the static limit eps_E / (Omega cos L);
-- fault estimate: in gyro_z the down-gyro fault estimate within 10 % of the injected fault;
+- fault estimate: in gyro_z the down-gyro fault estimate within 10 % of the injected fault
+  (beside it, a LIMIT line when tables.json carries `gyro_z.fault_estimate_limit` and the
+  optimal estimator's standard error of the seed mean on the first-order model, the model class
+  of filter (21), exceeds that 10 %: the east gyro drift's wander hides the fault, docs/ins.md;
+  INFO when it is within reach; an INFO line with the second-order y3 term modelled);
 - sensor errors: at least one sensor-error state has a non-zero gain row (estimated, not left
   open-loop; tables.json design.used.sensor_error_modes, which also counts the modes moved off
   their open-loop rates: an INFO line, since a drift estimated only through its observable sum
@@ -59,6 +63,16 @@ def criteria(tables):
     err = abs(fe["estimate"] - fe["injected"]) / abs(fe["injected"])
     add("gyro_z: |fault estimate - injected| / |injected| (250-300 s)", err, FAULT_TOLERANCE,
         err <= FAULT_TOLERANCE)
+    fl = tables["gyro_z"].get("fault_estimate_limit")
+    if fl:
+        rel = fl["std_mean_of_seeds"] / abs(fe["injected"])
+        rows.append((f"gyro_z: optimal estimator's STD of the {fl['seeds']}-seed mean / |injected|"
+                     " (first-order model)", rel, FAULT_TOLERANCE,
+                     "INFO" if rel <= FAULT_TOLERANCE else "LIMIT"))
+        so = fl.get("second_order")
+        if so:
+            rows.append(("gyro_z: the same with the second-order y3 term phi_N eps_D",
+                         so["std_mean_of_seeds"] / abs(fe["injected"]), FAULT_TOLERANCE, "INFO"))
     modes = tables["design"]["used"]["sensor_error_modes"]
     est = modes["states_with_gain"]
     add(f"sensor errors: states with a gain row ({', '.join(est) or 'none'})", len(est), 1,

@@ -35,6 +35,10 @@ def passing_tables():
     return t
 
 
+def verdicts_with_measure(t):
+    return [(m, v) for _, m, _, v in check.criteria(t)]
+
+
 def verdicts(t):
     return {name: v for name, _, _, v in check.criteria(t)}
 
@@ -70,6 +74,21 @@ class CheckInsCriteria(unittest.TestCase):
         self.assertEqual(len(fails), 3, fails)
         t["gyro_z"]["adft"]["fault_estimate"]["estimate"] = -1.09  # 9 % off the other way
         self.assertEqual(len([v for v in verdicts(t).values() if v == "FAIL"]), 2)
+
+    def test_fault_estimate_limit(self):
+        # The optimal estimator's standard error of the 20-seed mean, 0.42 of |injected| (the
+        # figure ins_alignment writes), is a LIMIT beside the FAIL; 0.05 of it is INFO.
+        t = passing_tables()
+        t["gyro_z"]["adft"]["fault_estimate"]["estimate"] = -1.64
+        t["gyro_z"]["fault_estimate_limit"] = {"std_mean_of_seeds": 0.42, "seeds": 20}
+        rows = {name: (m, v) for name, m, _, v in check.criteria(t)}
+        lim = [r for n, r in rows.items() if n.startswith("gyro_z: optimal estimator")]
+        self.assertEqual(lim, [(0.42, "LIMIT")])
+        self.assertEqual([v for _, v in rows.values()].count("FAIL"), 1)
+        t["gyro_z"]["fault_estimate_limit"]["std_mean_of_seeds"] = 0.05
+        self.assertIn((0.05, "INFO"), verdicts_with_measure(t))
+        t["gyro_z"]["fault_estimate_limit"]["second_order"] = {"std_mean_of_seeds": 0.084}
+        self.assertIn((0.084, "INFO"), verdicts_with_measure(t))
 
     def test_command_line(self):
         with tempfile.TemporaryDirectory() as d:

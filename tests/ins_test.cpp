@@ -2,6 +2,7 @@
 // from closed forms: the Earth-rate rotation of a misalignment, the static alignment limits
 // (tilt = bias / g, azimuth = east drift / (Omega cos lat)).
 
+#include "fault_limit.hpp"
 #include "ins_experiment.hpp"
 
 #include "filtersynth/models/earth.hpp"
@@ -238,4 +239,56 @@ TEST(InsFilters, LevelFaultLimitIsTheTiltEquivalentStep) {
       EXPECT_EQ(lim.axis, -1) << s.name;  // gyro and vertical-accelerometer faults: no such limit
     }
   }
+}
+
+// The gyro_z fault estimate of issue 12 item 4 (within 10 % of the injected 1 deg/h over
+// 250-300 s) is out of every estimator's reach. The fault F is the growth rate of phi_D, which the
+// measurements see only as W_N phi_D in y3 = W_D phi_N + W_N phi_D + eps_E, beside the east gyro
+// drift eps_E; its Gauss-Markov increments (density q = 2 sigma^2 / tau) look the same as W_N F t.
+// Closed form (differentiate y3: W_N F plus white noise of density q, averaged over the T s since
+// the onset): Var F(T) = q / (W_N^2 T), so sigma_F = sigma sqrt(2 / tau) / (W_N sqrt(T)); the
+// mean of those estimates over T1..T2 has Var = q / W_N^2 * 2 ((T2 - T1) - T1 ln(T2 / T1)) /
+// (T2 - T1)^2. The closed form leaves out the gyro white noise, the Ornstein-Uhlenbeck pull
+// towards 0 and the pre-onset data, which move the figures by 1-3 % (measured below). Golden
+// values: docs/experiments/fault_bound.py, an independent numpy code (its own Riccati recursion,
+// checked against the covariance of the joint truth/filter system to 4e-9).
+TEST(InsFilters, FaultEstimateLimitIsTheEastDriftWander) {
+  models::InsSimConfig sim;  // the simulator's defaults: 0.05 deg/h, 3600 s, 100 Hz, 300 s
+  const double g = models::normal_gravity(sim.latitude_deg * models::kDeg);
+  const examples::Scenario gyro = examples::paper_scenarios(g).at(0);
+  ASSERT_EQ(gyro.name, "gyro_z");
+  const auto lim = examples::fault_estimate_limit(sim, gyro.faults.at(0), 250.0, 300.0);
+  const double dph = models::kDegPerHour, wn = models::kEarthRate * std::cos(39.9 * models::kDeg);
+  const double q = 2 * std::pow(0.05 * dph, 2) / 3600.0;
+  const auto closed = [&](double T) { return std::sqrt(q / (wn * wn * T)); };
+  const double T1 = 100.0, T2 = 150.0;
+  const double closed_window =
+      std::sqrt(q / (wn * wn) * 2 * ((T2 - T1) - T1 * std::log(T2 / T1))) / (T2 - T1);
+  EXPECT_NEAR(lim.std_from / closed(T1), 1.0, 0.04);            // 2.162 against 2.107 deg/h
+  EXPECT_NEAR(lim.std_to / closed(T2), 1.0, 0.03);              // 1.740 against 1.720
+  EXPECT_NEAR(lim.std_window_mean / closed_window, 1.0, 0.03);  // 1.862 against 1.832
+  // docs/experiments/fault_bound.py (sigma_F 100 deg/h, zero-mean prior of the misalignment).
+  EXPECT_NEAR(lim.std_from / dph, 2.1622652, 2e-5);
+  EXPECT_NEAR(lim.std_to / dph, 1.7400736, 2e-5);
+  EXPECT_NEAR(lim.std_window_mean / dph, 1.8615095, 2e-5);
+  // Out of reach per seed and for the mean of ins_alignment's 20 seeds: the tolerance 0.1 deg/h is
+  // below a quarter of the optimal estimator's standard error.
+  EXPECT_GT(lim.std_window_mean / std::sqrt(20.0), 4 * 0.1 * dph);
+  // Without the east drift's increments the wander is gone and the bound drops to the gyro white
+  // noise's (about 0.2-0.3 deg/h): the east drift is what limits the fault estimate.
+  models::InsSimConfig steady = sim;
+  steady.gyro_tau = 1e12;  // the drift keeps its N(0, sigma^2) start and stays constant
+  const auto white = examples::fault_estimate_limit(steady, gyro.faults.at(0), 250.0, 300.0);
+  EXPECT_LT(white.std_from, 0.2 * lim.std_from);
+  EXPECT_GT(white.std_from, 0.1 * dph);
+  // With the second-order y3 term phi_N eps_D (the fault steps y3 by phi_N F at its onset, at
+  // the simulator's fixed 0.5 deg tilt) the bound drops to 0.38 deg/h, still above 0.1 deg/h per
+  // seed. Golden values: docs/experiments/fault_bound.py (its second-order model).
+  const auto sec = examples::fault_estimate_limit(sim, gyro.faults.at(0), 250.0, 300.0, true);
+  EXPECT_NEAR(sec.std_from / dph, 0.3786876, 2e-5);
+  EXPECT_NEAR(sec.std_to / dph, 0.3746355, 2e-5);
+  EXPECT_NEAR(sec.std_window_mean / dph, 0.3759814, 2e-5);
+  EXPECT_GT(sec.std_window_mean, 3 * 0.1 * dph);
+  EXPECT_THROW(examples::fault_estimate_limit(sim, gyro.faults.at(0), 100.0, 300.0),
+               std::invalid_argument);  // the window starts before the onset
 }

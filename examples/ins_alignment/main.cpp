@@ -2,6 +2,7 @@
 // Usage: ins_alignment --out DIR [--seeds N] [--duration S] [--rate HZ]
 // Writes DIR/tables.md, DIR/tables.json, DIR/curves_<scenario>.csv and DIR/<scenario>.png.
 
+#include "fault_limit.hpp"
 #include "ins_experiment.hpp"
 
 #include "filtersynth/io/problem_file.hpp"
@@ -369,10 +370,52 @@ json scenario_json(const ScenarioRuns& r, const Gains& gains) {
   return t;
 }
 
+// One bound of fault_limit.hpp as tables.json carries it (rad/s), for `seeds` seeds.
+json fault_limit_json(const examples::FaultEstimateLimit& lim, int seeds, double tolerance) {
+  const double of_mean = lim.std_window_mean / std::sqrt(double(seeds));
+  return {{"std_at_250", lim.std_from},
+          {"std_at_300", lim.std_to},
+          {"std_per_seed", lim.std_window_mean},
+          {"std_mean_of_seeds", of_mean},
+          {"seeds", seeds},
+          {"within_reach", of_mean <= tolerance}};
+}
+
+// The optimal estimator's bound on the gyro_z fault estimate over 250-300 s (fault_limit.hpp):
+// tables.json `fault_estimate_limit` (rad/s) beside the ADFT's figure, on the first-order model
+// (filter (21) with any gain) and with the simulator's second-order y3 term (`second_order`),
+// and a line of tables.md saying whether the 10 % criterion is within reach for `seeds` seeds.
+void add_fault_limit(const examples::Scenario& sc, models::InsSimConfig scfg, int seeds,
+                     double injected, json* t, std::ostringstream& md) {
+  scfg.faults = sc.faults;
+  const models::SensorFault& f = sc.faults.at(0);
+  const auto lin = examples::fault_estimate_limit(scfg, f, 250.0, 300.0, false);
+  const auto sec = examples::fault_estimate_limit(scfg, f, 250.0, 300.0, true);
+  const double tolerance = 0.1 * std::abs(injected), dph = models::kDegPerHour;
+  json j = fault_limit_json(lin, seeds, tolerance);
+  j["window_s"] = {250, 300}, j["tolerance"] = tolerance;
+  j["second_order"] = fault_limit_json(sec, seeds, tolerance);
+  (*t)["fault_estimate_limit"] = j;
+  const double m1 = j["std_mean_of_seeds"], m2 = j["second_order"]["std_mean_of_seeds"];
+  md << (m1 <= tolerance ? "Within reach" : "Out of reach of filter (21) with any gain")
+     << ": the fault estimate within 10 % (" << tolerance / dph
+     << " deg/h). The optimal estimator on the first-order model (time-varying Kalman filter, "
+        "the onset known; test InsFilters.FaultEstimateLimitIsTheEastDriftWander) has an error "
+        "STD of "
+     << lin.std_from / dph << " deg/h at 250 s and " << lin.std_to / dph
+     << " deg/h at 300 s; its 250-300 s mean " << lin.std_window_mean / dph << " deg/h per seed, "
+     << m1 / dph << " deg/h for the mean of " << seeds
+     << " seeds (the east gyro drift's Gauss-Markov wander looks like the fault in y3). With the "
+        "simulator's second-order term phi_N eps_D in y3 modelled: "
+     << sec.std_window_mean / dph << " deg/h per seed, " << m2 / dph << " deg/h for the mean.\n\n";
+}
+
 // The scenario's own figures: the fault estimate (gyro_z) and the final azimuth against the
 // static limit (fault_free), into its tables.json entry and tables.md.
-void add_scenario_figures(const examples::Scenario& sc, double gravity, const Options& opt,
-                          const ScenarioRuns& r, json* t, std::ostringstream& md) {
+void add_scenario_figures(const examples::Scenario& sc, const models::InsSimConfig& scfg,
+                          const Options& opt, const ScenarioRuns& r, json* t,
+                          std::ostringstream& md) {
+  const double gravity = models::normal_gravity(scfg.latitude_deg * models::kDeg);
   const std::string& name = sc.name;
   const examples::LevelFaultLimit lim =
       examples::level_fault_limit(sc, gravity, 30.0, opt.duration);
@@ -400,6 +443,7 @@ void add_scenario_figures(const examples::Scenario& sc, double gravity, const Op
        << r.fault_sum / models::kDegPerHour << " deg/h against " << injected / models::kDegPerHour
        << " deg/h injected (ratio " << r.fault_sum / injected << "; spread over seeds "
        << spread / models::kDegPerHour << " deg/h).\n\n";
+    add_fault_limit(sc, scfg, opt.seeds, injected, t, md);
   }
   if (name == "fault_free") {
     (*t)["adft"]["final_azimuth_rms"] = std::sqrt(r.az_ms);
@@ -473,7 +517,7 @@ int run(const Options& opt) {
     ScenarioRuns r;
     for (int s = 0; s < opt.seeds; ++s) run_seed(sc, opt, gains, fm, s, scfg, &r);
     tables[sc.name] = scenario_json(r, gains);
-    add_scenario_figures(sc, g, opt, r, &tables[sc.name], md);
+    add_scenario_figures(sc, scfg, opt, r, &tables[sc.name], md);
     write_md_table(sc.name, r, md);
     write_curves(opt.out, sc.name, r);
     std::cerr << "ins_alignment: " << sc.name << " done\n";
