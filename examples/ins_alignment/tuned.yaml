@@ -98,9 +98,11 @@ objective:
 #   the 30th second; (2 deg/h)^2 and (5 deg/h)^2 gave level x 1.5e-5 and azimuth RMS 500e-5 rad);
 #   the fault state a random walk of (1 deg/h)^2 per s: its closed-loop pole -0.045 1/s
 #   settles a fault step to 1.5 % in 100 s (the fault starts at 150 s, its estimate is read over
-#   250-300 s). The old (1 deg/h)^2 / 10 left the fault loop at -0.009 1/s, too slow. The price
-#   of a fixed gain: the gyro white noise reaches the fault estimate through y3 with a spread of
-#   3 deg/h over seeds (docs/ins.md), so the 10 % criterion on it stays out of reach.
+#   250-300 s). The old (1 deg/h)^2 / 10 left the fault loop at -0.009 1/s, too slow. The 10 %
+#   criterion on the fault estimate is out of reach of any gain: the east drift's Gauss-Markov
+#   wander looks like the fault in y3, and the optimal estimator's STD on the 20-seed mean is
+#   0.42 deg/h (docs/ins.md, "The gyro_z fault estimate: the optimal-estimator bound"); this
+#   loop's is 0.51 deg/h.
 # - measurement_noise: the per-sample white noise (50 ug, 0.05 deg/h at 100 Hz) as densities.
 # - output: the three angle errors, weighted 0.001 (1000 made phase I fail: the Lyapunov matrix
 #   then leaves the solver's range). The Kalman-optimal gain does not depend on this weight.
