@@ -38,6 +38,7 @@ deterministic path, as a tilt-aware estimator would model them.
 
 Usage: python3 docs/experiments/fault_bound.py [--design DIR/design_shipped.json]
            [--csv-dir DIR [--fault-free-dir DIR2]] [--fault-prior DEG_PER_H] [--seeds 20]
+           [--fixed-gain-scan]
 """
 import argparse
 import glob
@@ -46,7 +47,7 @@ import math
 import os
 
 import numpy as np
-from scipy.linalg import expm
+from scipy.linalg import expm, solve_discrete_are
 
 DEG = math.pi / 180.0
 DPH = DEG / 3600.0  # rad/s per deg/h
@@ -307,6 +308,32 @@ def report_runs(tm, gains, csv_dir, ff_dir):
               f" (spread {resp.std(ddof=1):.4f}); an unbiased estimator gives 1")
 
 
+def fixed_gain_scan(seeds):
+    """Fixed gains of filter (21)'s form (LTI, the fault a random walk, onset unknown) whose model
+    carries the second-order y3 term with the simulator's fixed initial tilt written into Df (a
+    designer who knew it): the steady-state Kalman gains for 3 x 3 azimuth and fault noise
+    intensities, their fault estimate on the second-order truth."""
+    truth = Truth(second_order=True)
+    pn, pd = truth.phi0[0], truth.phi0[2]
+    C = truth.C.copy()
+    C[2, 5] += pn
+    C[2, 3] -= pd
+    C[2, IX_F] = pn
+    print("Fixed gains with the tilt in Df (steady-state Kalman, second-order truth), 250-300 s:")
+    for qd in (0.3, 5.0, 20.0):
+        for qf in (0.1, 0.3, 1.0):
+            Q = truth.Q.copy()
+            Q[2, 2] += (qd * DPH) ** 2 * DT  # azimuth random walk, (deg/h)^2 s
+            Q[IX_F, IX_F] = (qf * DPH) ** 2 * DT  # fault random walk, (deg/h)^2 / s
+            P = solve_discrete_are(truth.Phi_on.T, C.T, Q, truth.R, s=truth.S)
+            K = np.linalg.solve((C @ P @ C.T + truth.R).T, (truth.Phi_on @ P @ C.T + truth.S).T).T
+            filt = lambda k: (truth.Phi_on - K @ C, K)
+            _, _, wm, wv = joint_stats(truth, filt, np.eye(9)[IX_F], *truth.simulator_start(-DPH))
+            print(f"  azimuth {qd:4.1f} deg/h, fault {qf:3.1f} deg/h per sqrt(s): error "
+                  f"{wm / DPH:+8.3f} deg/h, STD {math.sqrt(wv) / DPH:.3f} per seed, "
+                  f"{math.sqrt(wv / seeds) / DPH:.3f} on the {seeds}-seed mean")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--design", help="design_shipped.json of an ins_alignment run")
@@ -315,6 +342,8 @@ def main():
     ap.add_argument("--fault-prior", type=float, default=100.0,
                     help="sigma_F, deg/h (default 100: the Cramer-Rao bound given the onset)")
     ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--fixed-gain-scan", action="store_true",
+                    help="also the fixed gains with the simulator's tilt in Df (fixed_gain_scan)")
     a = ap.parse_args()
     for second in (False, True):
         tm = Truth(a.fault_prior * DPH, second_order=second)
@@ -324,6 +353,8 @@ def main():
         if a.design:
             report_adft(tm, a.design, a.seeds)
         print()
+    if a.fixed_gain_scan:
+        fixed_gain_scan(a.seeds)
 
 
 if __name__ == "__main__":
