@@ -2,6 +2,8 @@
 
 #include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/models/ins_error_model.hpp"
+#include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/theorem1/design.hpp"
 
 #include <gtest/gtest.h>
 
@@ -74,7 +76,8 @@ TEST(ProblemFile, PaperYamlMatchesTheInsModel) {
 
 // The sweep benchmark min_gamma.yaml is paper.yaml's plant; only the performance channel differs
 // (docs/sweeps.md, "The INS benchmark"): d is the sensor white noise (5 columns), the fault state
-// is in units of sf, and Cd, C2, X0 are the paper's.
+// is in units of k sf, every column of dbar carries the unit factor k = 1e5 (gamma with z_d in
+// 1e-5 rad), Cd, C2, X0 are the paper's, and a disk region bounds the bandwidth.
 TEST(ProblemFile, MinGammaYamlIsThePaperPlantWithSensorNoiseInD) {
   const ProblemFile pf =
       read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/min_gamma.yaml");
@@ -84,8 +87,8 @@ TEST(ProblemFile, MinGammaYamlIsThePaperPlantWithSensorNoiseInD) {
       {&p.A, &q.A}, {&p.C, &q.C}, {&p.G, &q.G},   {&p.H, &q.H},   {&p.B, &q.B},   {&p.D, &q.D},
       {&p.W, &q.W}, {&p.E, &q.E}, {&p.U1, &q.U1}, {&p.U2, &q.U2}, {&p.Cd, &q.Cd}, {&p.C2, &q.C2}};
   for (size_t k = 0; k < same.size(); ++k) EXPECT_TRUE(near(*same[k].first, *same[k].second)) << k;
-  const double deg = M_PI / 180, sg = 0.05 * deg / 3600 / 10, sa = 50e-6 * 9.801609 / 10,
-               sf = 1 * deg / 3600 / std::sqrt(10.0);
+  const double deg = M_PI / 180, k = 1e5, sg = k * 0.05 * deg / 3600 / 10,
+               sa = k * 50e-6 * 9.801609 / 10, sf = k * 1 * deg / 3600 / std::sqrt(10.0);
   Matrix B1 = Matrix::Zero(3, 5), D1 = Matrix::Zero(3, 5), Bf = Matrix::Zero(3, 1);
   B1(0, 0) = B1(1, 1) = B1(2, 2) = sg;
   D1(0, 3) = D1(1, 4) = sa;
@@ -96,6 +99,43 @@ TEST(ProblemFile, MinGammaYamlIsThePaperPlantWithSensorNoiseInD) {
   EXPECT_TRUE(near(p.Bf, Bf));
   EXPECT_TRUE(near(p.Df, q.Df));
   EXPECT_EQ(pf.options.objective, filtersynth::synthesis::Objective::kGamma);
+  ASSERT_EQ(pf.options.regions.size(), 1u);
+  EXPECT_EQ(pf.options.regions[0].kind, "disk");
+  EXPECT_EQ(pf.options.regions[0].parameters, (std::vector<double>{-1.0, 1.0}));
+  EXPECT_EQ(pf.options.regions[0].epsilon, 0.1);
+}
+
+// min gamma on min_gamma.yaml is finite, attained at a moderate gain, and the default back-end
+// reaches the independent reference's value. Golden values, none from this back-end:
+// - the static (DC) alignment limit, by hand: at DC the best estimate reads phi_N = -f_E / g,
+//   phi_E = f_N / g and phi_D = (y3 - W_D phi_N) / W_N, so the linear error system's H-infinity
+//   norm squared is at least k^2 [(0.01 sg / W_N)^2 + (0.1 sa / g)^2 + ((0.1 - 0.01 W_D / W_N)
+//   sa / g)^2] = 0.192360 (sg, sa the unscaled densities); the bounded-real LMI over all observer
+//   gains, solved by the csdp binary, gives 0.192357 (docs/sweeps.md), the same to 2e-5;
+// - Theorem 1's optimum at the file's tuning (alpha 0.1, lambda 1e-3, disk |z + 1| < 1) by CSDP
+//   (`filtersynth synth min_gamma.yaml --solver csdp`, solved-inaccurate, gap 1e-7): 0.40148.
+TEST(ProblemFile, MinGammaYamlHasAFiniteOptimumAtAModerateGain) {
+  const ProblemFile pf =
+      read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/min_gamma.yaml");
+  const double deg = M_PI / 180, g = 9.801609, om = 7.292115e-5, lat = 39.9 * deg;
+  const double wn = om * std::cos(lat), wd = om * std::sin(lat), k = 1e5;
+  const double sg = 0.05 * deg / 3600 / 10, sa = 50e-6 * g / 10;
+  const double floor = k * k *
+                       (std::pow(0.01 * sg / wn, 2) + std::pow(0.1 * sa / g, 2) +
+                        std::pow((0.1 - 0.01 * wd / wn) * sa / g, 2));
+  EXPECT_NEAR(floor, 0.192360, 1e-6);
+  const Design d = synthesize(augment(pf.plant), pf.options, IpoptLogDetSolver());
+  ASSERT_TRUE(d.is_usable()) << d.message;
+  EXPECT_NEAR(d.gamma, 0.40148, 1e-3 * 0.40148);
+  const Certificates& c = d.certificates;
+  EXPECT_TRUE(c.passed);
+  EXPECT_GE(c.hinf_squared, floor * (1 - 1e-6));
+  EXPECT_LE(c.hinf_squared, 1.01 * floor);  // the gain is as good as any for the linear part
+  EXPECT_LE(c.hinf_squared, d.gamma);
+  // Every pole in the disk |z + 1| < 1: bandwidth below 2 1/s (the region binds: about -1.92).
+  EXPECT_TRUE(c.regions.passed);
+  for (Eigen::Index i = 0; i < c.poles_real.size(); ++i)
+    EXPECT_LT(std::hypot(c.poles_real(i) + 1.0, c.poles_imag(i)), 1.0 + 1e-9) << i;
 }
 
 // The shipped tuned.yaml (issue 12 item 4) is paper.yaml's problem with another H2 channel: the

@@ -2,9 +2,12 @@
 """Summarises a sweep.csv (docs/sweeps.md, "The INS benchmark"): per setting the statuses, the
 usable points, the minimised gamma and where it lies, the spread of gamma and of ||G||_inf^2;
 per (alpha, lambda) point the ordering of the settings and the chord bound
-gamma(theta) <= theta gamma(hinf) + (1 - theta) gamma(passive); and the times.
+gamma(theta) <= theta gamma(hinf) + (1 - theta) gamma(passive); and the times. With a second
+sweep.csv of the same plan (e.g. the same sweep run with `--solver csdp`, the reference), it also
+prints per setting how far this sweep's gamma lies from the reference's at the points usable in
+both.
 
-Usage: summarise.py DIR/sweep.csv
+Usage: summarise.py DIR/sweep.csv [REFERENCE_DIR/sweep.csv]
 """
 import collections
 import csv
@@ -12,7 +15,27 @@ import statistics
 import sys
 
 
-def main(path):
+def usable_gammas(rows):
+    """{(plant, setting, theta, alpha, lambda): gamma} of the usable rows."""
+    return {(r["plant"], r["setting"], r["theta"], r["alpha"], r["lambda"]): float(r["gamma"])
+            for r in rows if r["usable"] == "1"}
+
+
+def compare(rows, reference_path):
+    """Per setting: the relative difference of gamma against the reference sweep's."""
+    mine, ref = usable_gammas(rows), usable_gammas(list(csv.DictReader(open(reference_path))))
+    by_setting = collections.defaultdict(list)
+    for key, g in mine.items():
+        if key in ref:
+            by_setting[(key[1], key[2])].append((g - ref[key]) / ref[key])
+    for (name, theta), d in sorted(by_setting.items()):
+        print(f"{name}(theta={float(theta):g}) against the reference: {len(d)} points usable in "
+              f"both; gamma / reference - 1 from {min(d):.2g} to {max(d):.2g} "
+              f"(median {statistics.median(d):.2g}, |.| < 1e-3 at "
+              f"{sum(abs(x) < 1e-3 for x in d)})")
+
+
+def main(path, reference_path=None):
     rows = list(csv.DictReader(open(path)))
     by_setting = collections.defaultdict(list)
     for r in rows:
@@ -59,9 +82,11 @@ def main(path):
     if sec:
         print(f"solver seconds per point: mean {statistics.mean(sec):.2f}, max {max(sec):.2f}; "
               f"child wall seconds: mean {statistics.mean(wall):.2f}, max {max(wall):.2f}")
+    if reference_path:
+        compare(rows, reference_path)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
-    main(sys.argv[1])
+    main(*sys.argv[1:])
