@@ -111,9 +111,11 @@ TEST(ProblemFile, MinGammaYamlIsThePaperPlantWithSensorNoiseInD) {
 //   phi_E = f_N / g and phi_D = (y3 - W_D phi_N) / W_N, so the linear error system's H-infinity
 //   norm squared is at least k^2 [(0.01 sg / W_N)^2 + (0.1 sa / g)^2 + ((0.1 - 0.01 W_D / W_N)
 //   sa / g)^2] = 0.192360 (sg, sa the unscaled densities); the bounded-real LMI over all observer
-//   gains, solved by the csdp binary, gives 0.192357 (docs/sweeps.md), the same to 2e-5;
+//   gains, solved by the csdp binary (benchmarks/sweep/linear_hinf_reference.py, no filtersynth
+//   LMI code), gives 0.1923598, the same to 2e-6;
 // - Theorem 1's optimum at the file's tuning (alpha 0.1, lambda 1e-3, disk |z + 1| < 1) by CSDP
-//   (`filtersynth synth min_gamma.yaml --solver csdp`, solved-inaccurate, gap 1e-7): 0.40148.
+//   (`filtersynth synth min_gamma.yaml --solver csdp`, solved-inaccurate, recomputed relative
+//   gap -2.2e-5): 0.40148; the default back-end's own dual bound is 0.400577 (docs/sweeps.md).
 TEST(ProblemFile, MinGammaYamlHasAFiniteOptimumAtAModerateGain) {
   const ProblemFile pf =
       read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/min_gamma.yaml");
