@@ -128,7 +128,12 @@ TEST(ProblemFile, MinGammaYamlHasAFiniteOptimumAtAModerateGain) {
   EXPECT_NEAR(floor, 0.192360, 1e-6);
   const Design d = synthesize(augment(pf.plant), pf.options, IpoptLogDetSolver());
   ASSERT_TRUE(d.is_usable()) << d.message;
-  EXPECT_NEAR(d.gamma, 0.40148, 1e-3 * 0.40148);
+  // Between a lower bound and CSDP's feasible 0.40148 (+0.1 %): a back-end that solves further
+  // may land anywhere in between. The lower bound 0.4005 is below the dual bound 0.400577 that
+  // `filtersynth sdp` certifies on the exported SDPA file and below the csdp binary's 0.401042
+  // (objtol 1e-10, partial success).
+  EXPECT_GE(d.gamma, 0.4005);
+  EXPECT_LE(d.gamma, 1.001 * 0.40148);
   const Certificates& c = d.certificates;
   EXPECT_TRUE(c.passed);
   EXPECT_GE(c.hinf_squared, floor * (1 - 1e-6));
