@@ -15,6 +15,8 @@ using RowMask = std::vector<char>;
 constexpr double kDefiniteTol = 1e-10;
 // Lifted x_i = t* + max(|t*|, kLiftFloor (1 + ||x||_inf)): strictly above the threshold t*.
 constexpr double kLiftFloor = 1e-9;
+// Passes over the variables: a step can make an earlier variable monotone, rarely more than once.
+constexpr int kMaxPasses = 4;
 // Variables named in the report before "...".
 constexpr int kNamesReported = 3;
 
@@ -40,16 +42,21 @@ std::vector<int> support(const SdpBlock& b, const Eigen::VectorXd& d, const RowM
   return rows;
 }
 
-// Dense sum_i d_i F_i of block b on the rows `idx` (all rows when idx is empty and whole).
+// Position of row r in the ascending list idx, or -1.
+int position(const std::vector<int>& idx, int r) {
+  const auto it = std::lower_bound(idx.begin(), idx.end(), r);
+  return it != idx.end() && *it == r ? int(it - idx.begin()) : -1;
+}
+
+// Dense sum_i d_i F_i of block b on the ascending rows `idx` (cost: the nonzeros of the moved
+// columns, not the block size).
 Eigen::MatrixXd combined(const SdpBlock& b, const Eigen::VectorXd& d, const std::vector<int>& idx) {
-  std::vector<int> pos(size_t(b.size), -1);
-  for (size_t k = 0; k < idx.size(); ++k) pos[size_t(idx[k])] = int(k);
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(Eigen::Index(idx.size()), Eigen::Index(idx.size()));
   for (Eigen::Index i = 0; i < d.size(); ++i) {
     if (d[i] == 0.0) continue;
     for (InnerIt it(b.data, int(i)); it; ++it) {
       const auto [r, c] = SdpBlock::unpack_index(it.row());
-      const int pr = pos[size_t(r)], pc = pos[size_t(c)];
+      const int pr = position(idx, r), pc = position(idx, c);
       if (pr < 0 || pc < 0) continue;
       M(pr, pc) += d[i] * it.value();
       if (pr != pc) M(pc, pr) += d[i] * it.value();
@@ -96,9 +103,12 @@ Eigen::VectorXd unit(int m, int i) {
 }
 
 bool enters_alive_rows(const SdpProblem& p, int i, const std::vector<RowMask>& alive) {
-  const Eigen::VectorXd e = unit(p.num_variables(), i);
-  for (size_t j = 0; j < p.blocks.size(); ++j)
-    if (!support(p.blocks[j], e, alive[j]).empty()) return true;
+  for (size_t j = 0; j < p.blocks.size(); ++j) {
+    for (InnerIt it(p.blocks[j].data, i); it; ++it) {
+      const auto [r, c] = SdpBlock::unpack_index(it.row());
+      if (it.value() != 0.0 && alive[j][size_t(r)] && alive[j][size_t(c)]) return true;
+    }
+  }
   return false;
 }
 
@@ -146,13 +156,12 @@ std::vector<FaceStep> reduce_faces(const SdpProblem& p, std::vector<RowMask>* al
                                    std::vector<char>* alive_var) {
   std::vector<FaceStep> steps;
   for (const auto& h : p.face_hints) try_face(p, h.name, -1, h.direction, alive, alive_var, &steps);
-  for (bool changed = true; changed;) {
-    changed = false;
+  for (int pass = 0, changed = 1; changed && pass < kMaxPasses; ++pass) {
+    changed = 0;
     for (int i = 0; i < p.num_variables(); ++i)
       if ((*alive_var)[size_t(i)] && p.c[i] == 0.0)
-        changed = try_face(p, variable_name(p, i), i, unit(p.num_variables(), i), alive, alive_var,
-                           &steps) ||
-                  changed;
+        changed |= int(try_face(p, variable_name(p, i), i, unit(p.num_variables(), i), alive,
+                                alive_var, &steps));
   }
   return steps;
 }

@@ -1,6 +1,9 @@
 #include "filtersynth/theorem1/lmi29.hpp"
 
+#include "filtersynth/analysis/slicot.hpp"
+
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace filtersynth::synthesis {
@@ -106,18 +109,15 @@ std::vector<int> unexcited_states(const Theorem1Matrices& m) {
 
 namespace {
 
-// X with M'X + XM = -I (Kronecker form, k <= n small), if M is Hurwitz (X > 0).
+// X with M'X + XM = -I (SLICOT SB03MD, O(k^3)), if M is Hurwitz (then X > 0); nullopt when the
+// equation is singular or X is not positive definite.
 std::optional<Matrix> lyapunov_identity(const Matrix& M) {
-  const Eigen::Index k = M.rows();
-  const Matrix I = Matrix::Identity(k, k);
-  Matrix K(k * k, k * k);
-  for (Eigen::Index a = 0; a < k; ++a)
-    for (Eigen::Index b = 0; b < k; ++b)
-      K.block(a * k, b * k, k, k) =
-          M(b, a) * I + (a == b ? Matrix(M.transpose()) : Matrix::Zero(k, k));
-  const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(I.data(), k * k);
-  const Eigen::VectorXd v = K.fullPivLu().solve(rhs);
-  Matrix X = Eigen::Map<const Matrix>(v.data(), k, k);
+  Matrix X;
+  try {
+    X = slicot::lyapunov(M, Matrix::Identity(M.rows(), M.rows()));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
   X = 0.5 * (X + X.transpose()).eval();
   if (!X.allFinite() || Eigen::LLT<Matrix>(X).info() != Eigen::Success) return std::nullopt;
   return X;
