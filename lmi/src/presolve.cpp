@@ -283,23 +283,23 @@ Eigen::VectorXd Presolved::to_reduced(const Eigen::VectorXd& full) const {
 }
 
 std::vector<Eigen::MatrixXd> Presolved::to_original_dual(
-    const std::vector<Eigen::MatrixXd>& reduced) const {
+    const std::vector<Eigen::MatrixXd>& reduced, bool diagonal_as_column) const {
   if (reduced.size() != kept_blocks.size()) return {};
   if (faces.empty()) return reduced;  // same blocks, same rows
-  const SdpProblem& shape = original;
   std::vector<Eigen::MatrixXd> out;
-  for (const auto& b : shape.blocks)
-    out.push_back(b.diagonal ? Eigen::MatrixXd::Zero(b.size, 1)
-                             : Eigen::MatrixXd::Zero(b.size, b.size));
+  for (const auto& b : original.blocks) {
+    const bool column = b.diagonal && diagonal_as_column;
+    out.push_back(Eigen::MatrixXd::Zero(b.size, column ? 1 : b.size));
+  }
   for (size_t k = 0; k < reduced.size(); ++k) {
     const int j = kept_blocks[k];
     const std::vector<int>& r = kept_rows[size_t(j)];
-    const bool diag = shape.blocks[size_t(j)].diagonal;
+    const bool column = original.blocks[size_t(j)].diagonal && diagonal_as_column;
     if (reduced[k].rows() != Eigen::Index(r.size()) ||
-        reduced[k].cols() != (diag ? 1 : Eigen::Index(r.size())))
+        reduced[k].cols() != (column ? 1 : Eigen::Index(r.size())))
       return {};
     for (size_t a = 0; a < r.size(); ++a) {
-      if (diag) {
+      if (column) {
         out[size_t(j)](r[a], 0) = reduced[k](Eigen::Index(a), 0);
         continue;
       }

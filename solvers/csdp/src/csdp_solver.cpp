@@ -377,6 +377,23 @@ bool CsdpSolver::Options::is_valid(std::string* error) const {
   return true;
 }
 
+namespace {
+
+// CSDP's own figures of a reduced solve, stated for the original problem: X padded with zeros on
+// the removed rows (dense N x N per block, as CSDP returns it), variable indices mapped back.
+void lift_details(const Presolved& pre, SdpResult* r) {
+  const auto* d = r->details_as<CsdpSolverDetails>();
+  if (!d) return;
+  auto lifted = std::make_shared<CsdpSolverDetails>(*d);
+  lifted->X = pre.to_original_dual(d->X, false);
+  for (int& i : lifted->dropped_variables) i = pre.kept[size_t(i)];
+  if (lifted->interior_point.size() == pre.problem.num_variables())
+    lifted->interior_point = pre.to_original(lifted->interior_point);
+  r->details = std::move(lifted);
+}
+
+}  // namespace
+
 SdpResult CsdpSolver::solve(const SdpProblem& p) const {
   const Clock::time_point start = Clock::now();
   SdpResult res;
@@ -399,6 +416,7 @@ SdpResult CsdpSolver::solve(const SdpProblem& p) const {
   // the interior the original's lacks.
   if (const Presolved pre = presolve(p, options_.facial_reduction); !pre.faces.empty()) {
     SdpResult r = lift_result(pre, p, solve(pre.problem));
+    lift_details(pre, &r);
     if (settles_problem(r)) return r;
     CsdpSolver::Options whole = options_;
     whole.facial_reduction = false;

@@ -64,8 +64,10 @@ struct Presolved {
   /// The kept entries of an original x (a warm start); empty if x has the wrong size.
   Eigen::VectorXd to_reduced(const Eigen::VectorXd& original) const;
   /// Block matrices of the reduced problem (a dual point or a Farkas ray; N x 1 for diagonal
-  /// blocks) padded with zeros to the original blocks; empty if the sizes do not match.
-  std::vector<Eigen::MatrixXd> to_original_dual(const std::vector<Eigen::MatrixXd>& reduced) const;
+  /// blocks, or N x N with diagonal_as_column false) padded with zeros to the original blocks;
+  /// empty if the sizes do not match.
+  std::vector<Eigen::MatrixXd> to_original_dual(const std::vector<Eigen::MatrixXd>& reduced,
+                                                bool diagonal_as_column = true) const;
 };
 
 /// Presolves a validated problem (SdpProblem::validate); `facial_reduction` false skips step 1.
