@@ -1,6 +1,7 @@
 // The `filtersynth` executable: exit statuses, one-line errors, and the JSON it writes.
 #include "filtersynth/lmi/sdpa.hpp"
 #include "filtersynth/testing/reference_solvers.hpp"
+#include "filtersynth/testing/scratch.hpp"
 #include "filtersynth/testing/sdp_examples.hpp"
 
 #include <gmock/gmock.h>
@@ -18,7 +19,7 @@ using ::testing::HasSubstr;
 const std::string kCli = FILTERSYNTH_CLI_PATH;
 
 std::string temp(const std::string& name) {
-  return (fs::temp_directory_path() / ("filtersynth_cli_" + name)).string();
+  return filtersynth::testing::scratch_path(name);
 }
 
 TEST(Cli, SdpSolvesAndWritesJson) {

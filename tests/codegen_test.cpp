@@ -11,6 +11,7 @@
 #include "filtersynth/io/result_json.hpp"
 #include "filtersynth/testing/error_message.hpp"
 #include "filtersynth/testing/reference_solvers.hpp"
+#include "filtersynth/testing/scratch.hpp"
 #include "ins_experiment.hpp"
 #include "synth_command.hpp"
 
@@ -453,7 +454,7 @@ TEST(CodegenErrors, LabelsMustBeDistinctIdentifiers) {
 }
 
 TEST(CodegenCli, BadInputExitsWithStatus2AndWritesNothing) {
-  const std::string dir = ::testing::TempDir() + "/codegen_cli";
+  const std::string dir = filtersynth::testing::scratch_path("codegen_cli");
   std::filesystem::remove_all(dir);
   const std::string cli = FS_CLI_PATH, res = generated("ins_result.json");
   auto o = testing::run_command(cli + " codegen " + res + " --class 9lives --out " + dir + " 2>&1");
@@ -464,7 +465,7 @@ TEST(CodegenCli, BadInputExitsWithStatus2AndWritesNothing) {
   // A result that is not solved.
   json j = io::read_json_file(res);
   j["usable"] = false, j["status"] = "iteration-limit";
-  const std::string bad = ::testing::TempDir() + "/unsolved.json";
+  const std::string bad = filtersynth::testing::scratch_path("unsolved.json");
   std::ofstream(bad) << j.dump();
   o = testing::run_command(cli + " codegen " + bad + " --class F --out " + dir + " 2>&1");
   EXPECT_EQ(o.exit_code, 2) << o.output;
@@ -480,7 +481,7 @@ TEST(CodegenCli, BadInputExitsWithStatus2AndWritesNothing) {
 // examples/deploy end to end: simulator CSV -> deploy (generated header only) -> estimates CSV,
 // against the runtime filter on the same rows.
 TEST(DeployExample, ReproducesTheRuntimeFilterFromACsv) {
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = filtersynth::testing::scratch_dir();
   const std::string meas = dir + "/meas.csv", est = dir + "/est.csv";
   auto o = testing::run_command(std::string(FS_INS_SIMULATE) +
                                 " --scenario accel_x --duration 200 --out " + meas + " 2>&1");

@@ -6,6 +6,7 @@
 #include "filtersynth/lmi/sdpa.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
 #include "filtersynth/testing/reference_solvers.hpp"
+#include "filtersynth/testing/scratch.hpp"
 #include "filtersynth/testing/sdp_examples.hpp"
 #include "filtersynth/testing/thm1_shaped.hpp"
 
@@ -62,8 +63,7 @@ TEST(CsdpSolver, AgreesWithTheCsdpBinaryOnSdpaFiles) {
   problems.emplace_back("thm1_n6", theorem1_instance(6));
   for (const auto& [name, p] : problems) {
     SCOPED_TRACE(name);
-    const std::string file =
-        (fs::temp_directory_path() / ("filtersynth_csdp_" + name + ".dat-s")).string();
+    const std::string file = filtersynth::testing::scratch_path(name + ".dat-s");
     write_sdpa_file(p, file);
     CsdpSolver::Options o;
     o.perturbobj = 1.0;  // the binary's default
@@ -148,7 +148,7 @@ TEST(CsdpSolver, UnboundedIsUnboundedWithAFeasiblePoint) {
 // easy_sdp() would print to stdout and read ./param.csdp; this back-end does neither. A
 // param.csdp asking for output and one iteration is left in the working directory.
 TEST(CsdpSolver, WritesNothingToStdoutAndIgnoresParamCsdp) {
-  const fs::path dir = fs::temp_directory_path() / "filtersynth_csdp_param";
+  const fs::path dir = filtersynth::testing::scratch_path("param");
   fs::create_directories(dir);
   std::ofstream(dir / "param.csdp") << "printlevel=3\nmaxiter=1\n";
   const fs::path cwd = fs::current_path();

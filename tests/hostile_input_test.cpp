@@ -6,6 +6,7 @@
 #include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/io/result_json.hpp"
 #include "filtersynth/testing/error_message.hpp"
+#include "filtersynth/testing/scratch.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -26,9 +27,7 @@ using filtersynth::testing::error_message;
 using ::testing::HasSubstr;
 
 std::string dir() {
-  const std::string d = ::testing::TempDir() + "/hostile_input";
-  fs::create_directories(d);
-  return d;
+  return filtersynth::testing::scratch_dir();
 }
 
 std::string slurp(const std::string& p) {

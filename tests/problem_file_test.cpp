@@ -3,6 +3,7 @@
 #include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/models/ins_error_model.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
+#include "filtersynth/testing/scratch.hpp"
 #include "filtersynth/theorem1/design.hpp"
 
 #include <gtest/gtest.h>
@@ -182,7 +183,7 @@ TEST(ProblemFile, TunedYamlIsThePaperProblemWithThePhysicalNoise) {
 // leftover entered LMI (29) silently). Freed blocks of the same size are filled with NaN first,
 // so that an unfilled matrix shows.
 TEST(ProblemFile, AbsentPlantMatricesAreZero) {
-  const std::string path = ::testing::TempDir() + "/no_u1_u2_w.yaml";
+  const std::string path = filtersynth::testing::scratch_path("no_u1_u2_w.yaml");
   {
     std::ofstream f(path);
     f << "plant:\n  A: [[-1, 0], [0, -2]]\n  C: [[1, 0]]\n  G: [[0.1], [0]]\n  H: [[0.1]]\n"

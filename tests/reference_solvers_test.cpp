@@ -5,6 +5,7 @@
 #include "filtersynth/lmi/sdpa.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
+#include "filtersynth/testing/scratch.hpp"
 #include "filtersynth/testing/sdp_examples.hpp"
 
 #include <gtest/gtest.h>
@@ -27,8 +28,7 @@ TEST_P(ReferenceSolvers, ObjectiveAgreesToOneInAMillion) {
   if (ex.expected != Expected::kOptimal) GTEST_SKIP() << "no objective to compare";
   SCOPED_TRACE(ex.name);
   const SdpProblem p = ex.program->canonicalize();
-  const std::string file =
-      (std::filesystem::temp_directory_path() / ("filtersynth_ref_" + ex.name + ".dat-s")).string();
+  const std::string file = filtersynth::testing::scratch_path(ex.name + ".dat-s");
   write_sdpa_file(p, file);
   const SdpResult ours = IpoptLogDetSolver().solve(p);
   ASSERT_EQ(ours.status, SolutionStatus::kSolved) << ours.message;
@@ -61,8 +61,7 @@ INSTANTIATE_TEST_SUITE_P(All, ReferenceSolvers,
 TEST(ReferenceSolvers, InfeasibleAgreesWithCsdp) {
   auto ex = filtersynth::testing::contradictory_bounds();
   const SdpProblem p = ex.program->canonicalize();
-  const std::string file =
-      (std::filesystem::temp_directory_path() / "filtersynth_ref_infeasible.dat-s").string();
+  const std::string file = filtersynth::testing::scratch_path("infeasible.dat-s");
   write_sdpa_file(p, file);
   EXPECT_EQ(filtersynth::testing::run_csdp(file).status, ReferenceAnswer::Status::kInfeasible);
   EXPECT_EQ(IpoptLogDetSolver().solve(p).status, SolutionStatus::kInfeasible);
