@@ -1,6 +1,7 @@
 #include "sweep_output.hpp"
 
 #include "atomic_file.hpp"
+#include "filtersynth/lmi/input_limits.hpp"
 #include "gnuplot.hpp"
 
 #include <algorithm>
@@ -193,8 +194,8 @@ void plot_best_gamma(const SweepPlan& plan, const std::string& dir, const Best& 
 
 std::string gnuplot_quote(const std::string& text) {
   if (text.find_first_of("\n\r") != std::string::npos)
-    throw std::invalid_argument("sweep: '" + text.substr(0, 80) +
-                                "' holds a line break, which a gnuplot script cannot quote");
+    throw std::invalid_argument("sweep: " + filtersynth::synthesis::quoted_token(text) +
+                                " holds a line break, which a gnuplot script cannot quote");
   std::string out = "'";
   for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";

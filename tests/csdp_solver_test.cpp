@@ -197,6 +197,25 @@ SdpProblem one_bound_and_a_free_variable(double cost1) {
   return p;
 }
 
+// CSDP's test (gap below objtol (1 + |objectives|)) would accept t anywhere within 10 of 1 for
+// eps = 1e-9 (the csdp program returns 1.3e-9); the cost is normalised for a second run
+// (EveryBackend.ATinyObjectiveIsSolvedRelativeToItself checks the optimum on every back-end).
+TEST(CsdpSolver, ATinyObjectiveIsSolvedRelativeToItselfNotToOne) {
+  for (const double eps : {1.0, 1e-9}) {
+    SCOPED_TRACE(eps);
+    auto ex = filtersynth::testing::tiny_cost(eps);
+    const SdpResult r = CsdpSolver().solve(ex.program->canonicalize());
+    ASSERT_EQ(r.status, SolutionStatus::kSolved) << r.message;
+    EXPECT_TRUE(ScalarsNear(r.objective, eps, 1e-6 * eps, 0.0)) << r.objective;
+    if (eps == 1.0) {
+      EXPECT_EQ(details_of(r).cost_scale, 1.0) << "CSDP's test is relative here";
+    } else {
+      EXPECT_NEAR(details_of(r).cost_scale * r.objective, 1.0, 0.5) << "normalised to O(1)";
+      EXPECT_THAT(r.message, HasSubstr("cost normalised"));
+    }
+  }
+}
+
 TEST(CsdpSolver, VariablesInNoLmiAreLeftOutOfCsdp) {
   SdpResult r = CsdpSolver().solve(one_bound_and_a_free_variable(0.0));
   ASSERT_EQ(r.status, SolutionStatus::kSolved) << r.message;

@@ -106,6 +106,18 @@ TEST(Codegen, ProvenanceCannotInjectCodeAndTheClassNameCannotBeAMember) {
   }
 }
 
+// A double-quoted YAML key may span lines; the message quoting it must not (the fuzzer's find,
+// now in its corpus). Keys are printed with control bytes escaped.
+TEST(Readers, AKeyWithALineBreakIsQuotedOnOneLine) {
+  const std::string text = slurp(std::string(FS_SOURCE_DIR) +
+                                 "/tests/fuzz/problem_yaml/corpus/quoted_key_with_line_break.yaml");
+  const std::string m = error_message(
+      [&] { filtersynth::synthesis::parse_problem_file(text, "key.yaml"); }, "no error");
+  EXPECT_EQ(m.rfind("key.yaml:11: ", 0), 0u) << m;
+  EXPECT_THAT(m, HasSubstr("\\x0a: unknown key"));
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
 TEST(Readers, RecursionAndExpansionAreBounded) {
   using filtersynth::synthesis::evaluate_expression;
   EXPECT_THAT(error_message([] { evaluate_expression(std::string(300000, '(') + "1"); }),

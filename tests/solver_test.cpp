@@ -81,6 +81,19 @@ class EveryBackend : public ::testing::TestWithParam<std::string> {};
 INSTANTIATE_TEST_SUITE_P(Registry, EveryBackend, ::testing::ValuesIn(solver_names()),
                          [](const auto& info) { return test_name(info.param); });
 
+// The relative gap is relative to the objective, whatever its units (an H2 bound in rad^2 is
+// 1e-10): solved means within rel_gap_tol of the closed form eps, not within 1e-12 of it.
+TEST_P(EveryBackend, ATinyObjectiveIsSolvedRelativeToItself) {
+  for (const double eps : {1.0, 1e-3, 1e-9}) {
+    SCOPED_TRACE(eps);
+    auto ex = filtersynth::testing::tiny_cost(eps);
+    const ProgramResult r = solve(*ex.program, *make_solver(GetParam()));
+    ASSERT_EQ(r.sdp.status, SolutionStatus::kSolved) << r.sdp.message;
+    EXPECT_TRUE(ScalarsNear(r.objective, eps, 1e-6 * eps, 0.0)) << r.objective;
+    EXPECT_LE(r.sdp.suboptimality, 1e-6 * eps);
+  }
+}
+
 TEST_P(EveryBackend, BadInputIsInvalidInputNotACrash) {
   const auto solver = make_solver(GetParam());
   EXPECT_EQ(solver->name(), GetParam());

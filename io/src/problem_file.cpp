@@ -38,6 +38,9 @@ std::string kind_of(const YAML::Node& n) {
   return quoted_token(n.Scalar());
 }
 
+// Characters of a key path quoted in a message, at most.
+constexpr std::size_t kKeyChars = 120;
+
 struct Ctx {
   std::string file;
   const std::map<std::string, double>* symbols;
@@ -45,14 +48,14 @@ struct Ctx {
   long* numbers = nullptr;  // numbers held by the matrices built so far (limits->max_entries)
   /// "FILE: key: what".
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw std::invalid_argument(file + ": " + key.substr(0, 120) + ": " + what);
+    throw std::invalid_argument(file + ": " + printable_text(key, kKeyChars) + ": " + what);
   }
   /// "FILE:LINE: key: what", with the line of `n` when it has one.
   [[noreturn]] void fail_at(const YAML::Node& n, const std::string& key,
                             const std::string& what) const {
     const int line = line_of(n);
     throw std::invalid_argument(file + (line > 0 ? ":" + std::to_string(line) : "") + ": " +
-                                key.substr(0, 120) + ": " + what);
+                                printable_text(key, kKeyChars) + ": " + what);
   }
   /// Counts a rows x cols matrix against the limits before it is allocated.
   void reserve(const YAML::Node& n, const std::string& key, long rows, long cols) const {

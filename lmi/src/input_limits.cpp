@@ -39,8 +39,8 @@ std::string known_names() {
 Field find(const std::string& name) {
   for (const auto& [n, field] : fields())
     if (name == n) return field;
-  throw std::invalid_argument("--limit: unknown limit '" + name.substr(0, 80) +
-                              "' (known: " + known_names() + ")");
+  throw std::invalid_argument("--limit: unknown limit " + quoted_token(name) +
+                              " (known: " + known_names() + ")");
 }
 
 }  // namespace
@@ -58,16 +58,16 @@ long InputLimits::get(const std::string& name) const {
 void InputLimits::set(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos)
-    throw std::invalid_argument("--limit: NAME=VALUE expected, '" + assignment.substr(0, 80) +
-                                "' found (names: " + known_names() + ")");
+    throw std::invalid_argument("--limit: NAME=VALUE expected, " + quoted_token(assignment) +
+                                " found (names: " + known_names() + ")");
   const Field field = find(assignment.substr(0, eq));
   const std::string value = assignment.substr(eq + 1);
   bool digits = !value.empty() && value.size() <= 18;
   for (char c : value) digits = digits && std::isdigit(static_cast<unsigned char>(c));
   if (!digits || std::stol(value) < 1)
-    throw std::invalid_argument("--limit " + assignment.substr(0, eq) +
-                                ": an integer from 1 to 10^18 expected, '" + value.substr(0, 80) +
-                                "' found");
+    throw std::invalid_argument("--limit " + printable_text(assignment.substr(0, eq), 80) +
+                                ": an integer from 1 to 10^18 expected, " + quoted_token(value) +
+                                " found");
   this->*field = std::stol(value);
 }
 
@@ -77,9 +77,9 @@ std::string InputLimits::exceeded(const char* name, long limit, const std::strin
          std::to_string(limit) + " (raise it with --limit " + name + "=N)";
 }
 
-std::string quoted_token(std::string_view text, std::size_t max_chars) {
+std::string printable_text(std::string_view text, std::size_t max_chars) {
   static const char* hex = "0123456789abcdef";
-  std::string out = "'";
+  std::string out;
   for (std::size_t i = 0; i < text.size() && i < max_chars; ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
     if (c < 0x20 || c >= 0x7f) {
@@ -90,8 +90,13 @@ std::string quoted_token(std::string_view text, std::size_t max_chars) {
       out += char(c);
     }
   }
-  if (text.size() > max_chars) return out + "...' (" + std::to_string(text.size()) + " characters)";
-  return out + "'";
+  return text.size() > max_chars ? out + "..." : out;
+}
+
+std::string quoted_token(std::string_view text, std::size_t max_chars) {
+  const std::string body = "'" + printable_text(text, max_chars);
+  if (text.size() > max_chars) return body + "' (" + std::to_string(text.size()) + " characters)";
+  return body + "'";
 }
 
 std::string read_input_file(const std::string& path, const InputLimits& limits) {

@@ -20,10 +20,6 @@ constexpr int kMaxPasses = 4;
 // Variables named in the report before "...".
 constexpr int kNamesReported = 3;
 
-std::string variable_name(const SdpProblem& p, int i) {
-  return p.variable_names.empty() ? "x_" + std::to_string(i + 1) : p.variable_names[size_t(i)];
-}
-
 // Rows of block b that the variables with d_i != 0 touch among the alive rows (ascending):
 // decided from the sparsity structure, so no rounding enters the face.
 std::vector<int> support(const SdpBlock& b, const Eigen::VectorXd& d, const RowMask& alive) {
@@ -160,7 +156,7 @@ std::vector<FaceStep> reduce_faces(const SdpProblem& p, std::vector<RowMask>* al
     changed = 0;
     for (int i = 0; i < p.num_variables(); ++i)
       if ((*alive_var)[size_t(i)] && p.c[i] == 0.0)
-        changed |= int(try_face(p, variable_name(p, i), i, unit(p.num_variables(), i), alive,
+        changed |= int(try_face(p, p.variable_name(i), i, unit(p.num_variables(), i), alive,
                                 alive_var, &steps));
   }
   return steps;
@@ -333,7 +329,7 @@ Presolved presolve(const SdpProblem& p, bool facial_reduction) {
       continue;
     }
     if (p.c[i] != 0.0) {
-      out.unbounded = "variable " + variable_name(p, i) + " has cost " + std::to_string(p.c[i]) +
+      out.unbounded = "variable " + p.variable_name(i) + " has cost " + std::to_string(p.c[i]) +
                       " and enters no constraint: the objective is unbounded below";
       return out;
     }

@@ -32,6 +32,17 @@ Eigen::MatrixXd SdpBlock::value(const Eigen::VectorXd& x) const {
   return F;
 }
 
+std::string SdpProblem::variable_name(int i) const {
+  return variable_names.empty() ? "x[" + std::to_string(i) + "]" : variable_names[size_t(i)];
+}
+
+bool SdpProblem::enters_some_block(int i) const {
+  for (const SdpBlock& b : blocks)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, i); it; ++it)
+      if (it.value() != 0.0) return true;
+  return false;
+}
+
 void SdpProblem::validate() const {
   const int m = num_variables();
   if (!c.allFinite()) throw std::invalid_argument("cost vector c: contains NaN or Inf");

@@ -180,6 +180,22 @@ SdpExample free_level() {
   return ex;
 }
 
+SdpExample tiny_cost(double eps) {
+  auto ex = make("tiny_cost", Expected::kOptimal, eps,
+                 "closed form: t x >= 1 and x <= 1, so min eps t = eps at t = x = 1");
+  Program& p = *ex.program;
+  auto t = p.scalar("t");
+  auto x = p.scalar("x");
+  BlockMatrix M(2);
+  M.set(0, 0, Expr(t));
+  M.set(0, 1, Expr(Matrix::Ones(1, 1)));
+  M.set(1, 1, Expr(x));
+  p.add("[t 1; 1 x]>=0", M >= 0);
+  p.add("x<=1", Expr(x) - Expr(Matrix::Ones(1, 1)) <= 0);
+  p.minimize(eps * Expr(t));
+  return ex;
+}
+
 SdpExample random_sdp(int num_vars, int block_size, unsigned seed) {
   auto ex = make("random_sdp_" + std::to_string(num_vars) + "_" + std::to_string(block_size) + "_" +
                      std::to_string(seed),

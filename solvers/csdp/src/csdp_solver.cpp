@@ -21,6 +21,9 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // to solved-inaccurate, and certificates may miss CSDP's own thresholds by it: the recomputation
 // sums in a different order and works on the PSD part of X.
 constexpr double kRecomputeSlack = 10.0;
+// An absolute gap, relative to the largest |c_i|, that counts as closed whatever the objective (an
+// optimum of exactly 0): IpoptLogDetSolver::Options::abs_gap_tol's default, on its cost scale.
+constexpr double kAbsoluteGap = 1e-12;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -103,9 +106,18 @@ Eigen::VectorXd expand(const Eigen::VectorXd& y, const std::vector<int>& kept, i
   return x;
 }
 
+// The gap relative to the objective itself: max(|objective|, |bound|) instead of CSDP's
+// 1 + |objective| + |bound|, which no longer scales once the objective is far below 1.
+bool gap_within(const SdpProblem& p, const SdpResult& r, const CsdpSolver::Options& o) {
+  const double size = std::max(std::abs(r.objective), std::abs(r.dual_bound));
+  const double cost = p.c.size() > 0 ? p.c.lpNorm<Eigen::Infinity>() : 0.0;
+  return r.suboptimality <= kRecomputeSlack * o.objtol * size + kAbsoluteGap * cost;
+}
+
 // Margins of a point that CSDP returned as a solution: code 0 may become kSolved, code 3 at
 // best kSolvedInaccurate (see the header).
-Outcome classify_solution(int code, const MarginCheck& mc, const CsdpSolverDetails& d,
+Outcome classify_solution(const SdpProblem& p, int code, const MarginCheck& mc,
+                          const CsdpSolverDetails& d, const SdpResult& res,
                           const CsdpSolver::Options& o) {
   if (mc.violated)
     return {SolutionStatus::kNumericalError, "independent check failed: " + mc.summary};
@@ -117,6 +129,11 @@ Outcome classify_solution(int code, const MarginCheck& mc, const CsdpSolverDetai
               d.relative_primal_infeasibility);
   if (std::abs(d.relative_gap) > kRecomputeSlack * o.objtol)
     why = fmt("the recomputed relative gap %.2e is above objtol", d.relative_gap);
+  else if (!gap_within(p, res, o))
+    why =
+        fmt("the gap %.2e is above objtol relative to the objective %.3e (CSDP's test is "
+            "relative to 1 + |objective|)",
+            res.suboptimality, res.objective);
   if (why.empty()) return {SolutionStatus::kSolved, "solved"};
   return {SolutionStatus::kSolvedInaccurate, "solved inaccurately: " + why};
 }
@@ -303,7 +320,7 @@ Outcome run_and_classify(const SdpProblem& p, const std::vector<int>& kept,
     }
   }
   evaluate(p, x_csdp, x, run.Z, d, res);
-  if (solution) return classify_solution(code, check_margins(res->margins), *d, o);
+  if (solution) return classify_solution(p, code, check_margins(res->margins), *d, *res, o);
   if (code == 4)
     return {
         SolutionStatus::kIterationLimit,
@@ -331,17 +348,6 @@ Outcome constant_problem(const SdpProblem& p, SdpResult* res) {
     return {SolutionStatus::kSolvedInaccurate,
             "solved inaccurately: a margin is within rounding of 0 (" + mc.summary + ")"};
   return {SolutionStatus::kSolved, "solved"};
-}
-
-bool enters_some_block(const SdpProblem& p, int i) {
-  for (const auto& b : p.blocks)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, i); it; ++it)
-      if (it.value() != 0.0) return true;
-  return false;
-}
-
-std::string variable_name(const SdpProblem& p, int i) {
-  return p.variable_names.empty() ? "x[" + std::to_string(i) + "]" : p.variable_names[size_t(i)];
 }
 
 }  // namespace
@@ -394,7 +400,52 @@ void lift_details(const Presolved& pre, SdpResult* r) {
 
 }  // namespace
 
+namespace {
+
+// A result of the problem with cost c / v, stated for the problem with cost c: the same x, the
+// objective recomputed, the bound and CSDP's figures multiplied back by v, X (A*(X) = c / v) too.
+SdpResult unscale_cost(SdpResult r, const SdpProblem& p, double v) {
+  if (r.x.size() == p.num_variables()) r.objective = p.c.dot(r.x) + p.c0;
+  if (r.dual_bound > -1e300) r.dual_bound *= v;
+  if (r.suboptimality < 1e300) r.suboptimality = std::max(0.0, r.objective - r.dual_bound);
+  if (const auto* d = r.details_as<CsdpSolverDetails>()) {
+    auto u = std::make_shared<CsdpSolverDetails>(*d);
+    u->primal_objective *= v, u->dual_objective *= v;
+    for (auto& X : u->X) X *= v;
+    for (auto& it : u->iterates) it.primal_objective *= v, it.dual_objective *= v;
+    u->cost_scale /= v;
+    r.details = std::move(u);
+  }
+  return r;
+}
+
+// 0 solved, 1 solved inaccurately, 2 anything else.
+int success_rank(const SdpResult& r) {
+  return r.status == SolutionStatus::kSolved ? 0 : r.is_success() ? 1 : 2;
+}
+
+}  // namespace
+
 SdpResult CsdpSolver::solve(const SdpProblem& p) const {
+  SdpResult r = solve_as_given(p);
+  const double v = std::max(std::abs(r.objective), std::abs(r.dual_bound));
+  // From |objective| = 1 on, CSDP's 1 + |objective| test is relative already.
+  if (!r.is_success() || gap_within(p, r, options_) || !(v > 0.0) || v >= 1.0) return r;
+  SdpProblem q = p;
+  q.c /= v;
+  q.c0 /= v;
+  SdpResult n = unscale_cost(solve_as_given(q), p, v);
+  n.iterations += r.iterations;
+  n.seconds += r.seconds;
+  if (success_rank(n) > success_rank(r)) return r;
+  n.message +=
+      fmt(" (cost normalised by 1 / %.3e for CSDP: its gap test is relative to 1 + "
+          "|objective|, and the first solve's gap %.2e was not small against %.3e)",
+          v, r.suboptimality, r.objective);
+  return n;
+}
+
+SdpResult CsdpSolver::solve_as_given(const SdpProblem& p) const {
   const Clock::time_point start = Clock::now();
   SdpResult res;
   auto details = std::make_shared<CsdpSolverDetails>();
@@ -426,7 +477,7 @@ SdpResult CsdpSolver::solve(const SdpProblem& p) const {
   std::vector<int> kept;
   int free_cost = -1;
   for (int i = 0; i < p.num_variables(); ++i) {
-    if (enters_some_block(p, i)) {
+    if (p.enters_some_block(i)) {
       kept.push_back(i);
     } else {
       details->dropped_variables.push_back(i);
@@ -441,7 +492,7 @@ SdpResult CsdpSolver::solve(const SdpProblem& p) const {
   };
   Outcome out = free_cost >= 0
                     ? Outcome{SolutionStatus::kUnbounded,
-                              "unbounded: variable '" + variable_name(p, free_cost) +
+                              "unbounded: variable '" + p.variable_name(free_cost) +
                                   "' enters no LMI and has cost " + fmt("%.3e", p.c[free_cost])}
                     : solve_kept(p, details.get());
   if (out.status != SolutionStatus::kUnbounded) return finish(out);

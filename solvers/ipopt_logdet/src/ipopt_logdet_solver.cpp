@@ -417,7 +417,8 @@ class LogDetRun {
     return {bar, cen, o_, start_, res_, details_->history, phase, &steps_, phase == 2};
   }
   double gap_target(double obj_scaled) const {
-    return o_.abs_gap_tol + o_.rel_gap_tol * std::abs(obj_scaled / sc_.sigma + user_.c0);
+    return o_.abs_gap_tol / sc_.sigma +
+           o_.rel_gap_tol * std::abs(obj_scaled / sc_.sigma + user_.c0);
   }
 
   bool validate();

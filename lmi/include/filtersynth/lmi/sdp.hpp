@@ -61,6 +61,12 @@ struct SdpProblem {
   std::vector<FaceHint> face_hints;
 
   int num_variables() const { return int(c.size()); }
+  /// The name of scalar variable i in messages: variable_names[i], or "x[i]" without names (i
+  /// counts from 0, as the index into a result's x). Precondition: 0 <= i < num_variables().
+  std::string variable_name(int i) const;
+  /// Whether variable i has a nonzero coefficient in some block (a variable that enters none is
+  /// fixed by its cost alone: 0 if the cost is 0, unbounded otherwise).
+  bool enters_some_block(int i) const;
   /// Checks sizes, finiteness and the diagonal-block rule.
   /// @throws std::invalid_argument naming the block, what was expected and what was found.
   void validate() const;

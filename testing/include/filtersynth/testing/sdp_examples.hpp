@@ -55,6 +55,11 @@ SdpExample unbounded_ray();
 /// degeneracy of a Theorem-1 gamma that the objective does not weigh); lmi/presolve.hpp
 /// removes it.
 SdpExample free_level();
+/// min eps t s.t. [t 1; 1 x] >= 0, x <= 1: t = 1 / x = 1, optimum eps (closed form). With a tiny
+/// eps an absolute gap test in the user's units (CSDP's 1 + |objective|) accepts t anywhere
+/// within 1e-8 / eps of 1. Not in all_examples(): the csdp program itself fails it (1.3e-9 for
+/// eps = 1e-9), so the reference-solver comparison could not use it.
+SdpExample tiny_cost(double eps);
 /// A random strictly feasible, dual strictly feasible SDP (bounded), answer from the reference
 /// solvers.
 SdpExample random_sdp(int num_vars, int block_size, unsigned seed);

@@ -27,7 +27,16 @@
 //                    is within rounding of 0 or the recomputed residuals are looser;
 //                    kNumericalError when a margin is positive beyond rounding; kInfeasible
 //                    when phase I (below) shows there is no strictly feasible point.
+//                    The gap must also be within 10 objtol of max(|objective|, |dual bound|)
+//                    itself (plus kAbsoluteGap): CSDP's "1 +" denominator lets an objective of
+//                    1e-9 stop with a gap of 1e-8, and its value then follows the units.
 //   code 3        -> the same, but never better than kSolvedInaccurate.
+//
+// Cost normalisation. A success whose gap passes CSDP's test but not the one relative to the
+// objective (|objective| < 1) is solved once more with c and c0 divided by v = max(|objective|,
+// |dual bound|), which makes CSDP's test relative; x is the same point, objective, bound and X
+// are multiplied back by v (CsdpSolverDetails::cost_scale = 1 / v), and the better-classified
+// of the two results is returned.
 //   code 2        -> kInfeasible when CSDP's Farkas matrix X, projected onto the PSD cone,
 //                    gives tr(F_0 X) > 0 with tr(F_i X) small enough to exclude every
 //                    x with ||x||_2 < dinftol (the radius is in the message and the details);
@@ -112,6 +121,9 @@ struct CsdpSolverDetails final : SolverDetails {
   std::vector<int> dropped_variables;
   /// One entry per CSDP iteration.
   std::vector<CsdpIterate> iterates;
+  /// The factor applied to c and c0 for CSDP (cost normalisation, file comment); 1 when the
+  /// problem went to CSDP as given. The relative_* figures are those of the scaled problem.
+  double cost_scale = 1.0;
 };
 
 /// SDP back-end on top of CSDP's C library.
@@ -163,6 +175,9 @@ class CsdpSolver final : public SdpSolver {
   const Options& options() const { return options_; }
 
  private:
+  /// solve() without the cost normalisation.
+  SdpResult solve_as_given(const SdpProblem& p) const;
+
   Options options_;
 };
 

@@ -41,10 +41,13 @@ struct IpoptLogDetDetails final : SolverDetails {
 class IpoptLogDetSolver final : public SdpSolver {
  public:
   /// Options; every field has a default. Stopping rule: objective - dual_bound <=
-  /// max(abs_gap_tol, rel_gap_tol * max(1, |objective|)).
+  /// abs_gap_tol / sigma + rel_gap_tol |objective|, sigma the objective scale of the scaled
+  /// problem (the largest |c_i s_i| made 1; sigma = 1 without scaling). An absolute target in the
+  /// user's units would follow the units: with an objective of 1e-9 (an H2 bound in rad^2) a gap
+  /// of 1e-12 is 1e-3 relative.
   struct Options {
     double rel_gap_tol = 1e-8;       ///< Relative suboptimality target.
-    double abs_gap_tol = 1e-12;      ///< Absolute suboptimality target (user's units).
+    double abs_gap_tol = 1e-12;      ///< Absolute suboptimality target (scaled problem's units).
     double mu = 20.0;                ///< Growth factor of t between centering steps (> 1).
     int max_centering_steps = 200;   ///< Outer iterations, both phases together.
     int max_inner_iterations = 100;  ///< Ipopt iterations per centering.
