@@ -118,6 +118,24 @@ TEST(Readers, AKeyWithALineBreakIsQuotedOnOneLine) {
   EXPECT_EQ(m.find('\n'), std::string::npos) << m;
 }
 
+// The fuzzer's contract (tests/fuzz/problem_yaml_fuzzer.cpp) on its corpus, in the ordinary test
+// run: every input is read or refused with one line of at most 600 characters naming it.
+TEST(Readers, EveryFuzzCorpusInputIsReadOrRefusedOnOneShortLine) {
+  int inputs = 0;
+  for (const auto& e :
+       fs::directory_iterator(std::string(FS_SOURCE_DIR) + "/tests/fuzz/problem_yaml/corpus")) {
+    SCOPED_TRACE(e.path().filename().string());
+    const std::string m = error_message(
+        [&] { filtersynth::synthesis::parse_problem_file(slurp(e.path()), "in.yaml"); });
+    ++inputs;
+    if (m.empty()) continue;
+    EXPECT_EQ(m.rfind("in.yaml", 0), 0u) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_LE(m.size(), 600u) << m;
+  }
+  EXPECT_GE(inputs, 10);
+}
+
 TEST(Readers, RecursionAndExpansionAreBounded) {
   using filtersynth::synthesis::evaluate_expression;
   EXPECT_THAT(error_message([] { evaluate_expression(std::string(300000, '(') + "1"); }),

@@ -77,12 +77,18 @@ std::string InputLimits::exceeded(const char* name, long limit, const std::strin
          std::to_string(limit) + " (raise it with --limit " + name + "=N)";
 }
 
-std::string printable_text(std::string_view text, std::size_t max_chars) {
+namespace {
+// The escaped form of text, at most max_chars characters of output (an escaped byte is four), and
+// whether the input was cut.
+std::pair<std::string, bool> escaped(std::string_view text, std::size_t max_chars) {
   static const char* hex = "0123456789abcdef";
   std::string out;
-  for (std::size_t i = 0; i < text.size() && i < max_chars; ++i) {
+  std::size_t i = 0;
+  for (; i < text.size(); ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c >= 0x7f) {
+    const bool control = c < 0x20 || c >= 0x7f;
+    if (out.size() + (control ? 4 : 1) > max_chars) break;
+    if (control) {
       out += "\\x";
       out += hex[c >> 4];
       out += hex[c & 15];
@@ -90,13 +96,19 @@ std::string printable_text(std::string_view text, std::size_t max_chars) {
       out += char(c);
     }
   }
-  return text.size() > max_chars ? out + "..." : out;
+  return {out, i < text.size()};
+}
+}  // namespace
+
+std::string printable_text(std::string_view text, std::size_t max_chars) {
+  auto [out, cut] = escaped(text, max_chars);
+  return cut ? out + "..." : out;
 }
 
 std::string quoted_token(std::string_view text, std::size_t max_chars) {
-  const std::string body = "'" + printable_text(text, max_chars);
-  if (text.size() > max_chars) return body + "' (" + std::to_string(text.size()) + " characters)";
-  return body + "'";
+  const auto [out, cut] = escaped(text, max_chars);
+  if (cut) return "'" + out + "...' (" + std::to_string(text.size()) + " characters)";
+  return "'" + out + "'";
 }
 
 std::string read_input_file(const std::string& path, const InputLimits& limits) {

@@ -36,12 +36,13 @@ struct InputLimits {
   static std::string exceeded(const char* name, long limit, const std::string& what, long found);
 };
 
-/// Text from an input for an error message, unquoted: control and non-ASCII bytes as \xNN, cut to
-/// `max_chars` characters with "..." after the cut (a YAML key may hold a newline).
+/// Text from an input for an error message, unquoted: control and non-ASCII bytes as \xNN, cut so
+/// that at most `max_chars` characters are printed, "..." after the cut (a YAML key may hold a
+/// newline, and a key of control bytes must not grow fourfold past the message's length).
 std::string printable_text(std::string_view text, std::size_t max_chars);
 
 /// A token found in an input, for an error message: in single quotes, control and non-ASCII bytes
-/// as \xNN, cut to `max_chars` characters with the full length added ("'1111...' (5000000
+/// as \xNN, cut to `max_chars` printed characters with the full length added ("'1111...' (5000000
 /// characters)"), so that a message stays on one short line whatever the input holds.
 std::string quoted_token(std::string_view text, std::size_t max_chars = 80);
 
