@@ -398,10 +398,6 @@ void lift_details(const Presolved& pre, SdpResult* r) {
   r->details = std::move(lifted);
 }
 
-}  // namespace
-
-namespace {
-
 // A result of the problem with cost c / v, stated for the problem with cost c: the same x, the
 // objective recomputed, the bound and CSDP's figures multiplied back by v, X (A*(X) = c / v) too.
 SdpResult unscale_cost(SdpResult r, const SdpProblem& p, double v) {
