@@ -565,41 +565,62 @@ void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,
   M->triangularView<Eigen::StrictlyUpper>() = M->transpose();
 }
 
+// Column l of the Gram factor A of one dense block: vec(G' F_l G), packed upper triangle with the
+// off-diagonal entries times sqrt(2), so that A'A sums tr(G'F_i G G'F_k G). F_l touches only the
+// k rows in touched[l], so G' F_l G = G(t,:)' (F_l G)(t,:) costs 2 N^2 k, not the N^3 of a dense
+// product (Theorem-1 coefficients touch a handful of rows). pos maps a row to its place in t (-1
+// elsewhere) and is left as it was found.
+void LogDetBarrier::gram_column(const Block& b, int l, const Eigen::MatrixXd& G,
+                                std::vector<int>& pos, Eigen::Ref<Eigen::VectorXd> col) const {
+  const std::vector<int>& t = b.touched[size_t(l)];
+  const Eigen::Index k = Eigen::Index(t.size()), N = b.N;
+  for (Eigen::Index a = 0; a < k; ++a) pos[size_t(t[size_t(a)])] = int(a);
+  Eigen::MatrixXd FG = Eigen::MatrixXd::Zero(k, N), Gt(k, N);
+  for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
+    const Entry& en = b.entries[size_t(e)];
+    FG.row(pos[size_t(en.r)]) += en.v * G.row(en.c);
+    if (en.r != en.c) FG.row(pos[size_t(en.c)]) += en.v * G.row(en.r);
+  }
+  for (Eigen::Index a = 0; a < k; ++a) {
+    Gt.row(a) = G.row(t[size_t(a)]);
+    pos[size_t(t[size_t(a)])] = -1;
+  }
+  const Eigen::MatrixXd T = Gt.transpose() * FG;
+  Eigen::Index q = 0;
+  for (Eigen::Index c = 0; c < N; ++c)
+    for (Eigen::Index r = 0; r <= c; ++r, ++q)
+      col[q] = r == c ? T(r, c) : std::sqrt(0.5) * (T(r, c) + T(c, r));
+}
+
 void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::MatrixXd* M) const {
   M->setZero(m_, m_);
   for (size_t j = 0; j < blocks_.size(); ++j) {
     const Block& b = blocks_[j];
     const Eigen::Index nv = Eigen::Index(b.vars.size());
     if (nv == 0) continue;
-    // Column l of A holds vec(G' F_l G) of local variable l, packed upper triangle with the
-    // off-diagonal entries times sqrt(2), so that A'A sums tr(G'F_i G G'F_k G).
     const Eigen::Index rows = b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
-    const Eigen::MatrixXd& Gr = G[j];
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, nv);
-    Eigen::MatrixXd FG(b.N, b.N), T(b.N, b.N);
+    std::vector<int> pos(size_t(b.N), -1);
     for (Eigen::Index l = 0; l < nv; ++l) {
-      if (b.diagonal) {
-        for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
-          const Entry& en = b.entries[size_t(e)];
-          A(en.r, l) += G[j](en.r, 0) * G[j](en.r, 0) * en.v;
-        }
+      if (!b.diagonal) {
+        gram_column(b, int(l), G[j], pos, A.col(l));
         continue;
       }
-      FG.setZero();  // F_l G, from the entries of F_l
       for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
         const Entry& en = b.entries[size_t(e)];
-        FG.row(en.r) += en.v * Gr.row(en.c);
-        if (en.r != en.c) FG.row(en.c) += en.v * Gr.row(en.r);
+        A(en.r, l) += G[j](en.r, 0) * G[j](en.r, 0) * en.v;
       }
-      T.noalias() = G[j].transpose() * FG;
-      Eigen::Index k = 0;
-      for (int c = 0; c < b.N; ++c)
-        for (int r = 0; r <= c; ++r, ++k)
-          A(k, l) = r == c ? T(r, c) : std::sqrt(0.5) * (T(r, c) + T(c, r));
     }
-    const Eigen::MatrixXd Mj = A.transpose() * A;
-    for (Eigen::Index p = 0; p < nv; ++p)
-      for (Eigen::Index q = 0; q < nv; ++q) (*M)(b.vars[size_t(p)], b.vars[size_t(q)]) += Mj(p, q);
+    // A'A as a symmetric rank update (half the flops of a general product; this product is the
+    // main iteration's dominant cost, m^2 N^2 / 2, at n >= 24).
+    Eigen::MatrixXd Mj = Eigen::MatrixXd::Zero(nv, nv);
+    Mj.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+    for (Eigen::Index q = 0; q < nv; ++q)
+      for (Eigen::Index p = q; p < nv; ++p) {
+        const int vp = b.vars[size_t(p)], vq = b.vars[size_t(q)];
+        (*M)(vp, vq) += Mj(p, q);
+        if (p != q) (*M)(vq, vp) += Mj(p, q);
+      }
   }
 }
 

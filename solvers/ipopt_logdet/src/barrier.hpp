@@ -134,6 +134,9 @@ class LogDetBarrier {
     Eigen::VectorXd s;  // -f(x) (diagonal kind)
     Eigen::MatrixXd Z;  // (-F(x))^{-1}
   };
+  // Column l of the Gram factor of dense block b (scaled_gram); pos: N entries of -1, workspace.
+  void gram_column(const Block& b, int l, const Eigen::MatrixXd& G, std::vector<int>& pos,
+                   Eigen::Ref<Eigen::VectorXd> col) const;
 
   bool factor(Block& b, const Eigen::VectorXd& x, double* logdet);
   void inverse(Block& b);

@@ -30,16 +30,18 @@ constexpr double kBallSlack = 30.0;
 constexpr double kBallShrinkTo = 3.0;
 // A certified gap above this (relative) is no answer at all: numerical error, not inaccuracy.
 constexpr double kLooseGap = 1e-4;
-// A stalled primal-dual main iteration whose iterate has grown this many times in norm since its
-// first feasible iterate drifts along a flat direction of an unbounded optimal face.
-constexpr double kDrift = 2.0;
-// Such a drifting stall is kept (classified: solved-inaccurate up to kLooseGap, numerical-error
-// with its certified gap beyond) up to this relative gap: from scratch, the barrier path ended
-// numerical-error with a gap of 0.5 to 12 on every Theorem-1 LMI where the stall was above
-// kLooseGap (thm1_n8_1, n8_2, n16_1, n16_2), at 30-70x the time (docs/solver.md, "Limits").
-constexpr double kDriftKeep = 1e-1;
+// A stalled primal-dual main iteration at a strictly feasible point is kept (classified:
+// solved-inaccurate up to kLooseGap, numerical-error with its certified gap beyond) up to this
+// relative gap. From scratch, the barrier path did no better on any Theorem-1 LMI where the stall
+// was above kLooseGap: numerical-error with gaps of 0.5 to 12 (n = 8, 16) and iteration limits
+// with gaps of 2e-2 to 19 (n = 24, 32), at 10-100x the time (docs/solver.md, "Limits"). Stop 11
+// kept only stalls whose iterate had drifted (grown two-fold in norm); thm1_n16_2 stalled at 1.98x
+// and paid 14 s for a gap of 11.7 instead of 2.6e-4.
+constexpr double kStallKeep = 1e-1;
 // Relative slack on the gap target when classifying (the target is met up to rounding).
 constexpr double kGapSlack = 1e-7;
+// A returned point clears every block's rounding level by this factor where some centre does.
+constexpr double kClearRoom = 4.0;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
 constexpr double kPhase1Zero = 1e-8;
 using internal::IpoptCentering;
@@ -434,6 +436,8 @@ class LogDetRun {
   bool phase2_at_centre(const Path& p, bool certified, double t);
   void endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop);
   Eigen::VectorXd last_clear_centre(const Path& ph2) const;
+  const Eigen::VectorXd* last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
+                                              double room) const;
   bool verified_recession_ray(const Path& ph2) const;
   SdpResult classify(Path ph2);
   SdpResult classify_certified(const Path& ph2);
@@ -510,12 +514,11 @@ Eigen::VectorXd LogDetRun::start_point(const Eigen::VectorXd& hint) const {
 
 // The infeasible-start primal-dual iteration from the cold start (docs/solver.md, "Primal-dual
 // main iteration"). true: it ended at a strictly feasible point with a certified gap (the bound
-// holds over a ball of ten times the iterate's norm, Endgame::certify), at the target, or at most
-// kDriftKeep (relative) when it stalled short of it while drifting along a direction of flat
-// objective (||x|| grown kDrift-fold since its first feasible iterate: an unbounded optimal face,
-// on which the barrier path measured no better); *out then holds it for classification
-// (solved-inaccurate up to kLooseGap, else numerical-error naming the certified gap). false: the
-// barrier path solves from scratch (infeasible, unbounded, thin interior, a stall without drift).
+// holds over a ball of ten times the iterate's norm, Endgame::certify), at the target or, when it
+// stalled short of it, at most kStallKeep (relative), and some iterate clears every block's
+// rounding level kClearRoom-fold; *out then holds it for classification (solved-inaccurate up to
+// kLooseGap, else numerical-error naming the certified gap). false: the barrier path solves from
+// scratch (infeasible, unbounded, thin interior, a boundary optimum met from outside).
 bool LogDetRun::primal_dual_main(Path* out) {
   internal::BarrierOptions bopt = barrier_options();
   bopt.radius = 0.0;
@@ -537,11 +540,12 @@ bool LogDetRun::primal_dual_main(Path* out) {
                  eg.detail.c_str(), eg.iterations, int(eg.feasible));
   const double gap = (eg.objective - eg.bound) / sc_.sigma,
                objective = eg.objective / sc_.sigma + user_.c0;
-  const bool drift = !eg.iterates.empty() && eg.x.norm() > kDrift * eg.iterates.front().norm();
-  const bool usable =
-      eg.feasible && eg.certified && !eg.iterates.empty() &&
-      (eg.converged || (drift && gap <= kDriftKeep * std::max(1.0, std::abs(objective))));
-  if (!usable) return false;
+  const bool usable = eg.feasible && eg.certified && !eg.iterates.empty() &&
+                      (eg.converged || gap <= kStallKeep * std::max(1.0, std::abs(objective)));
+  // An infeasible start meets a boundary optimum from outside: its first "feasible" iterates can
+  // lie within rounding of the boundary (an H2 bound is tight at the optimum), where no check
+  // can call them strictly feasible. The barrier path approaches from inside.
+  if (!usable || !last_centre_clear_by(eg.iterates, kClearRoom)) return false;
   details_->interior = to_user(eg.iterates.front());  // its first strictly feasible iterate
   out->kind = Path::kCentre;
   out->x = eg.x;
@@ -796,15 +800,30 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
 
 // The last centre whose margins pass the independent check with room above rounding; near the
 // optimum of a problem whose solution lies on the boundary, the very last centre can be within
-// rounding of it. Dual bounds from later centres stay valid lower bounds.
+// rounding of it. Room means kClearRoom times the rounding level (the CSDP back-end's pull-back
+// asks the same): a point only just clear of it fails the Program-level re-check, which evaluates
+// the same blocks from the expressions with its own rounding (an H2 bound is tight at the optimum).
+// Failing that, the last centre that is clear at all. Dual bounds from later centres stay valid
+// lower bounds.
 Eigen::VectorXd LogDetRun::last_clear_centre(const Path& ph2) const {
-  for (auto it = ph2.centres.rbegin(); it != ph2.centres.rend(); ++it) {
-    const auto margins = compute_margins(user_, to_user(*it));
-    if (std::all_of(margins.begin(), margins.end(),
-                    [](const LmiMargin& mg) { return mg.strictly_satisfied(); }))
-      return *it;
-  }
+  for (const double room : {kClearRoom, 1.0})
+    if (const Eigen::VectorXd* x = last_centre_clear_by(ph2.centres, room)) return *x;
   return ph2.x;
+}
+
+// The last of the centres whose every block clears room times its rounding level (in the
+// independent check, user's units), or nullptr.
+const Eigen::VectorXd* LogDetRun::last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
+                                                       double room) const {
+  for (auto it = centres.rbegin(); it != centres.rend(); ++it) {
+    const auto margins = compute_margins(user_, to_user(*it));
+    if (std::all_of(margins.begin(), margins.end(), [room](const LmiMargin& mg) {
+          return strictly_negative(mg.max_eigenvalue, room * mg.rounding, mg.scaled_max_eigenvalue,
+                                   room * mg.scaled_rounding);
+        }))
+      return &*it;
+  }
+  return nullptr;
 }
 
 // Iterates that ran to the artificial ball: either a recession direction (unbounded), or a
