@@ -129,6 +129,9 @@ void check_operator(const SdpProblem& p, unsigned seed, Formula formula) {
   Eigen::MatrixXd W = G * G.transpose() + Eigen::MatrixXd::Identity(N, N);
   if (b.diagonal) W = Eigen::MatrixXd(W.diagonal().asDiagonal());
   const Eigen::MatrixXd Wv = b.diagonal ? Eigen::MatrixXd(W.diagonal()) : W;
+  // scaled_gram takes a factor of W: the Cholesky factor (dense), sqrt(w) (diagonal).
+  const Eigen::MatrixXd Gv = b.diagonal ? Eigen::MatrixXd(Wv.array().sqrt())
+                                        : Eigen::MatrixXd(Eigen::LLT<Eigen::MatrixXd>(W).matrixL());
   Eigen::VectorXd adj = Eigen::VectorXd::Zero(m);
   bar.add_adjoint(0, Wv, &adj);
   Eigen::MatrixXd M;
@@ -141,6 +144,10 @@ void check_operator(const SdpProblem& p, unsigned seed, Formula formula) {
   }
   EXPECT_TRUE(MatricesNear(adj, adj_ref, 1e-12 * std::max(1.0, adj_ref.lpNorm<Eigen::Infinity>())));
   EXPECT_TRUE(MatricesNear(M, Mref, 1e-12 * std::max(1.0, Mref.lpNorm<Eigen::Infinity>())));
+  // The Gram form (the primal-dual Schur complement) is the same matrix by another route.
+  Eigen::MatrixXd Mg;
+  bar.scaled_gram({Gv}, &Mg);
+  EXPECT_TRUE(MatricesNear(Mg, Mref, 1e-12 * std::max(1.0, Mref.lpNorm<Eigen::Infinity>())));
 }
 
 TEST(Barrier, EndgameOperatorMatchesDenseAssembly) {
