@@ -1,5 +1,7 @@
 #include "barrier.hpp"
 
+#include "dense_blas.hpp"
+
 #include "filtersynth/lmi/jacobi.hpp"
 
 #include <cholmod.h>
@@ -599,7 +601,10 @@ void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::Ma
     const Eigen::Index nv = Eigen::Index(b.vars.size());
     if (nv == 0) continue;
     const Eigen::Index rows = b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, nv);
+    // Kept between calls: at n >= 24 the factor exceeds glibc's mmap threshold (32 MB), and a
+    // fresh one per iteration cost 1 GB of page faults (2 s of system time) on thm1_n32.
+    Eigen::MatrixXd& A = b.gram_factor;
+    A.setZero(rows, nv);
     std::vector<int> pos(size_t(b.N), -1);
     for (Eigen::Index l = 0; l < nv; ++l) {
       if (!b.diagonal) {
@@ -611,16 +616,10 @@ void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::Ma
         A(en.r, l) += G[j](en.r, 0) * G[j](en.r, 0) * en.v;
       }
     }
-    // A'A as a symmetric rank update (half the flops of a general product; this product is the
-    // main iteration's dominant cost, m^2 N^2 / 2, at n >= 24).
-    Eigen::MatrixXd Mj = Eigen::MatrixXd::Zero(nv, nv);
-    Mj.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+    // The main iteration's dominant cost at n >= 16 (nv^2 N^2 / 2 flops): dense_blas.hpp.
+    const Eigen::MatrixXd Mj = gram(A);
     for (Eigen::Index q = 0; q < nv; ++q)
-      for (Eigen::Index p = q; p < nv; ++p) {
-        const int vp = b.vars[size_t(p)], vq = b.vars[size_t(q)];
-        (*M)(vp, vq) += Mj(p, q);
-        if (p != q) (*M)(vq, vp) += Mj(p, q);
-      }
+      for (Eigen::Index p = 0; p < nv; ++p) (*M)(b.vars[size_t(p)], b.vars[size_t(q)]) += Mj(p, q);
   }
 }
 

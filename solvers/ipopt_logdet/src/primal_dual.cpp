@@ -1,5 +1,7 @@
 #include "primal_dual.hpp"
 
+#include "dense_blas.hpp"
+
 #include "filtersynth/lmi/jacobi.hpp"
 
 #include <algorithm>
@@ -197,23 +199,23 @@ struct BallCone {
 // iterative refinement against the exact operator removes the bias.
 struct SchurSolver {
   Eigen::VectorXd D;
-  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd L;  // lower Cholesky factor of D M D + delta I (LAPACK dpotrf)
   double delta = 0.0;
 
   bool factor(const Eigen::MatrixXd& M) {
     D = jacobi_scaling(M.diagonal());
-    Eigen::MatrixXd Ms = D.asDiagonal() * M * D.asDiagonal();
-    delta = kStaticDelta;
-    Ms.diagonal().array() += delta;
-    llt.compute(Ms);
-    for (; llt.info() != Eigen::Success && delta < 1e-2; delta *= 100.0) {
-      Ms.diagonal().array() += 99.0 * delta;
-      llt.compute(Ms);
+    const Eigen::MatrixXd Ms = D.asDiagonal() * M * D.asDiagonal();
+    for (delta = kStaticDelta; delta < 1e-2; delta *= 100.0) {
+      L = Ms;
+      L.diagonal().array() += delta;
+      if (cholesky_lower(&L)) return true;
     }
-    return llt.info() == Eigen::Success;
+    return false;
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
-    return D.asDiagonal() * llt.solve(D.asDiagonal() * b);
+    Eigen::VectorXd y = D.asDiagonal() * b;
+    cholesky_solve(L, &y);
+    return D.asDiagonal() * y;
   }
 };
 

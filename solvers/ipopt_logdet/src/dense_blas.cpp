@@ -1,0 +1,43 @@
+#include "dense_blas.hpp"
+
+#include <algorithm>
+
+extern "C" {
+// Fortran BLAS / LAPACK, reference interfaces.
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* beta, double* c, const int* ldc);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
+void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
+             double* b, const int* ldb, int* info);
+}
+
+namespace filtersynth::synthesis::internal {
+
+Eigen::MatrixXd gram(const Eigen::MatrixXd& A) {
+  const int n = int(A.cols()), k = int(A.rows()), lda = std::max(1, k), ldc = std::max(1, n);
+  const double one = 1.0, zero = 0.0;
+  const char uplo = 'L', trans = 'T';
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  if (n > 0 && k > 0) dsyrk_(&uplo, &trans, &n, &k, &one, A.data(), &lda, &zero, C.data(), &ldc);
+  C.triangularView<Eigen::StrictlyUpper>() = C.transpose();
+  return C;
+}
+
+bool cholesky_lower(Eigen::MatrixXd* A) {
+  const int n = int(A->rows()), lda = std::max(1, n);
+  int info = 0;
+  const char uplo = 'L';
+  if (n > 0) dpotrf_(&uplo, &n, A->data(), &lda, &info);
+  if (info != 0) return false;
+  A->triangularView<Eigen::StrictlyUpper>().setZero();
+  return true;
+}
+
+void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b) {
+  const int n = int(L.rows()), lda = std::max(1, n), nrhs = 1;
+  int info = 0;
+  const char uplo = 'L';
+  if (n > 0) dpotrs_(&uplo, &n, &nrhs, L.data(), &lda, b->data(), &lda, &info);
+}
+
+}  // namespace filtersynth::synthesis::internal
