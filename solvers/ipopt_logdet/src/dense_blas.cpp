@@ -12,6 +12,12 @@ void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, c
 }
 
 namespace filtersynth::synthesis::internal {
+namespace {
+// Below this order Eigen's LLT: OpenBLAS's threads cost more than they save on small factors,
+// and the barrier path's hand-overs factor many (the INS LMI, m = 277: 3.3 s with dpotrf, 2.4 s
+// with Eigen; thm1_n24, m = 1021, and n32 are faster with dpotrf).
+constexpr int kBlasCholeskyMin = 1000;
+}  // namespace
 
 Eigen::MatrixXd gram(const Eigen::MatrixXd& A) {
   const int n = int(A.cols()), k = int(A.rows()), lda = std::max(1, k), ldc = std::max(1, n);
@@ -25,6 +31,12 @@ Eigen::MatrixXd gram(const Eigen::MatrixXd& A) {
 
 bool cholesky_lower(Eigen::MatrixXd* A) {
   const int n = int(A->rows()), lda = std::max(1, n);
+  if (n < kBlasCholeskyMin) {
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(*A);
+    if (llt.info() != Eigen::Success) return false;
+    A->triangularView<Eigen::StrictlyUpper>().setZero();
+    return true;
+  }
   int info = 0;
   const char uplo = 'L';
   if (n > 0) dpotrf_(&uplo, &n, A->data(), &lda, &info);

@@ -12,9 +12,10 @@ namespace filtersynth::synthesis::internal {
 /// A'A, both triangles filled (BLAS dsyrk on the lower one).
 Eigen::MatrixXd gram(const Eigen::MatrixXd& A);
 
-/// In place: the lower Cholesky factor L of a symmetric matrix (its lower triangle is read), the
-/// strict upper triangle zeroed. false: not positive definite to working accuracy (LAPACK
-/// dpotrf's info > 0); *A is then unusable.
+/// In place: the lower Cholesky factor L of a symmetric matrix (its lower triangle is read; LAPACK
+/// dpotrf from order 1000, Eigen below, where OpenBLAS's threads cost more than they save), the
+/// strict upper triangle zeroed. false: not positive definite to working accuracy; *A is then
+/// unusable.
 bool cholesky_lower(Eigen::MatrixXd* A);
 
 /// Solves L L' y = b in place for the factor of cholesky_lower (LAPACK dpotrs).
