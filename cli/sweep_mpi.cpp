@@ -97,7 +97,7 @@ class MpiScope {
 
 int run_worker(int jobs) {
   if (receive(0).tag == kAbort) return 2;
-  ChildPool pool(child_executable());
+  ChildPool pool(child_executable(), jobs);
   auto take_reply = [&pool] {
     const Message m = receive(0);
     if (m.tag == kTask) pool.start(task_from_json(json::parse(m.text)));

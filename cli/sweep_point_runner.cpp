@@ -125,6 +125,13 @@ json point_row(const PointTask& task, int wait_status, double wall_seconds) {
   return row;
 }
 
+ChildPool::ChildPool(std::string exe, int jobs) : exe_(std::move(exe)) {
+  for (char** e = environ; *e; ++e) env_.emplace_back(*e);
+  if (jobs <= 1) return;
+  for (const char* name : {"OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"})
+    if (!std::getenv(name)) env_.push_back(std::string(name) + "=1");
+}
+
 void ChildPool::start(const PointTask& task) {
   std::error_code ec;
   std::filesystem::remove(task.json_path, ec);
@@ -140,7 +147,10 @@ void ChildPool::start(const PointTask& task) {
   for (const auto& a : task.args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;
-  const int err = posix_spawn(&pid, exe_.c_str(), &fa, nullptr, argv.data(), environ);
+  std::vector<char*> envp;
+  for (auto& e : env_) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const int err = posix_spawn(&pid, exe_.c_str(), &fa, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   if (err == 0) {
     running_[pid] = {task, std::chrono::steady_clock::now()};

@@ -43,8 +43,11 @@ nlohmann::json point_row(const PointTask& task, int wait_status, double wall_sec
 /// Runs point children, as many at once as the caller starts, and hands back their rows.
 class ChildPool {
  public:
-  /// Children run `exe` (see child_executable).
-  explicit ChildPool(std::string exe) : exe_(std::move(exe)) {}
+  /// Children run `exe` (see child_executable). With `jobs` > 1 children at once, each runs its
+  /// BLAS and OpenMP on one thread (OPENBLAS_NUM_THREADS, OMP_NUM_THREADS = 1 unless the caller's
+  /// environment sets them): the jobs already fill the cores, and spinning threads of concurrent
+  /// children on 2 cores made the INS sweep about 2x slower.
+  ChildPool(std::string exe, int jobs);
   /// Starts the point's child after removing a stale result and log of the point. A child that
   /// cannot be started gives a "no-result" row at the next wait_one().
   void start(const PointTask& task);
@@ -63,6 +66,7 @@ class ChildPool {
     std::chrono::steady_clock::time_point started;
   };
   std::string exe_;
+  std::vector<std::string> env_;  // the children's environment
   std::map<pid_t, Running> running_;
   std::vector<nlohmann::json> failed_;  // rows of children that could not be started
 };

@@ -163,7 +163,7 @@ int SweepSession::finish(bool stopped) {
 
 int run_local_sweep(SweepSession& session, int jobs) {
   const StopSignals stop_signals;
-  ChildPool pool(child_executable());
+  ChildPool pool(child_executable(), jobs);
   const std::vector<size_t>& todo = session.todo();
   size_t next = 0;
   bool signalled = false;
