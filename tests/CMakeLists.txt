@@ -124,8 +124,8 @@ target_compile_definitions(codegen_alloc_test PRIVATE FS_GENERATED_DIR="${gen}")
 # The installed package: `cmake --install` into a temporary prefix, then an outside project
 # (tests/consumer) built with find_package(filtersynth) checks closed forms through it.
 filtersynth_test(hostile_input_test LIBS filtersynth_cli_lib)
-filtersynth_test(child_pool_test LIBS filtersynth_cli_lib)
 target_compile_definitions(hostile_input_test PRIVATE FS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+filtersynth_test(child_pool_test LIBS filtersynth_cli_lib)
 
 # The bad-input corpus (tests/bad_inputs, issue 13): every case exits 2 with one line naming the
 # input and writes nothing. Release build only ("slow": the sanitizer pass skips it).

@@ -27,9 +27,13 @@ std::string child_environment(int jobs) {
   return "\n" + text.str();
 }
 
-TEST(ChildPool, ConcurrentChildrenRunOneBlasAndOpenMpThread) {
+void clear_thread_settings() {
   unsetenv("OPENBLAS_NUM_THREADS");
   unsetenv("OMP_NUM_THREADS");
+}
+
+TEST(ChildPool, ConcurrentChildrenRunOneBlasAndOpenMpThread) {
+  clear_thread_settings();
   const std::string env = child_environment(2);
   EXPECT_NE(env.find("\nOPENBLAS_NUM_THREADS=1\n"), std::string::npos) << env;
   EXPECT_NE(env.find("\nOMP_NUM_THREADS=1\n"), std::string::npos) << env;
@@ -37,8 +41,7 @@ TEST(ChildPool, ConcurrentChildrenRunOneBlasAndOpenMpThread) {
 }
 
 TEST(ChildPool, OneJobAndTheCallersOwnSettingAreLeftAlone) {
-  unsetenv("OPENBLAS_NUM_THREADS");
-  unsetenv("OMP_NUM_THREADS");
+  clear_thread_settings();
   const std::string one = child_environment(1);
   EXPECT_EQ(one.find("\nOPENBLAS_NUM_THREADS="), std::string::npos) << one;
   EXPECT_EQ(one.find("\nOMP_NUM_THREADS="), std::string::npos) << one;
@@ -46,7 +49,7 @@ TEST(ChildPool, OneJobAndTheCallersOwnSettingAreLeftAlone) {
   const std::string env = child_environment(2);
   EXPECT_NE(env.find("\nOMP_NUM_THREADS=3\n"), std::string::npos) << env;
   EXPECT_EQ(env.find("\nOMP_NUM_THREADS=1\n"), std::string::npos) << env;
-  unsetenv("OMP_NUM_THREADS");
+  clear_thread_settings();
 }
 
 }  // namespace

@@ -204,11 +204,10 @@ std::vector<std::pair<double, double>> block_maxima(const SdpProblem& p, const E
 // within rounding of it, or just outside by CSDP's dual residual. Every block is affine in x, so
 // on the segment to an earlier iterate x_k strictly inside, lambda_max F_j(x + t (x_k - x)) <=
 // (1 - t) lambda_max F_j(x) + t lambda_max F_j(x_k). The smallest t that puts every block below
-// -kPullBackRoom times its rounding level is taken, from the iterate where it costs the least
+// -kReturnedPointRoom times its rounding level is taken, from the iterate where it costs the least
 // objective. Returns false (x unchanged) when no iterate is strictly inside.
 bool pull_into_interior(const SdpProblem& p, const std::vector<Eigen::VectorXd>& iterates,
                         Eigen::VectorXd* x, CsdpSolverDetails* d) {
-  constexpr double kPullBackRoom = 4.0;
   const auto at_x = block_maxima(p, *x);
   double best_cost = std::numeric_limits<double>::infinity(), best_t = 0.0;
   int best = -1;
@@ -217,7 +216,7 @@ bool pull_into_interior(const SdpProblem& p, const std::vector<Eigen::VectorXd>&
     double t = 0.0;
     bool inside = true;
     for (size_t j = 0; j < at_x.size() && inside; ++j) {
-      const double room = kPullBackRoom * std::max(at_x[j].second, at_k[j].second);
+      const double room = kReturnedPointRoom * std::max(at_x[j].second, at_k[j].second);
       const double e = at_x[j].first, lk = at_k[j].first;
       inside = lk < -room;
       if (inside && e > -room) t = std::max(t, (e + room) / (e - lk));

@@ -32,15 +32,13 @@ Eigen::MatrixXd gram(const Eigen::MatrixXd& A) {
 bool cholesky_lower(Eigen::MatrixXd* A) {
   const int n = int(A->rows()), lda = std::max(1, n);
   if (n < kBlasCholeskyMin) {
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(*A);
-    if (llt.info() != Eigen::Success) return false;
-    A->triangularView<Eigen::StrictlyUpper>().setZero();
-    return true;
+    if (Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>(*A).info() != Eigen::Success) return false;
+  } else {
+    int info = 0;
+    const char uplo = 'L';
+    dpotrf_(&uplo, &n, A->data(), &lda, &info);
+    if (info != 0) return false;
   }
-  int info = 0;
-  const char uplo = 'L';
-  if (n > 0) dpotrf_(&uplo, &n, A->data(), &lda, &info);
-  if (info != 0) return false;
   A->triangularView<Eigen::StrictlyUpper>().setZero();
   return true;
 }

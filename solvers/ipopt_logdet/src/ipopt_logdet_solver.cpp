@@ -40,8 +40,6 @@ constexpr double kLooseGap = 1e-4;
 constexpr double kStallKeep = 1e-1;
 // Relative slack on the gap target when classifying (the target is met up to rounding).
 constexpr double kGapSlack = 1e-7;
-// A returned point clears every block's rounding level by this factor where some centre does.
-constexpr double kClearRoom = 4.0;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
 constexpr double kPhase1Zero = 1e-8;
 using internal::IpoptCentering;
@@ -516,9 +514,9 @@ Eigen::VectorXd LogDetRun::start_point(const Eigen::VectorXd& hint) const {
 // main iteration"). true: it ended at a strictly feasible point with a certified gap (the bound
 // holds over a ball of ten times the iterate's norm, Endgame::certify), at the target or, when it
 // stalled short of it, at most kStallKeep (relative), and some iterate clears every block's
-// rounding level kClearRoom-fold; *out then holds it for classification (solved-inaccurate up to
-// kLooseGap, else numerical-error naming the certified gap). false: the barrier path solves from
-// scratch (infeasible, unbounded, thin interior, a boundary optimum met from outside).
+// rounding level kReturnedPointRoom-fold; *out then holds it for classification (solved-inaccurate
+// up to kLooseGap, else numerical-error naming the certified gap). false: the barrier path solves
+// from scratch (infeasible, unbounded, thin interior, a boundary optimum met from outside).
 bool LogDetRun::primal_dual_main(Path* out) {
   internal::BarrierOptions bopt = barrier_options();
   bopt.radius = 0.0;
@@ -545,7 +543,7 @@ bool LogDetRun::primal_dual_main(Path* out) {
   // An infeasible start meets a boundary optimum from outside: its first "feasible" iterates can
   // lie within rounding of the boundary (an H2 bound is tight at the optimum), where no check
   // can call them strictly feasible. The barrier path approaches from inside.
-  if (!usable || !last_centre_clear_by(eg.iterates, kClearRoom)) return false;
+  if (!usable || !last_centre_clear_by(eg.iterates, kReturnedPointRoom)) return false;
   details_->interior = to_user(eg.iterates.front());  // its first strictly feasible iterate
   out->kind = Path::kCentre;
   out->x = eg.x;
@@ -800,13 +798,11 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
 
 // The last centre whose margins pass the independent check with room above rounding; near the
 // optimum of a problem whose solution lies on the boundary, the very last centre can be within
-// rounding of it. Room means kClearRoom times the rounding level (the CSDP back-end's pull-back
-// asks the same): a point only just clear of it fails the Program-level re-check, which evaluates
-// the same blocks from the expressions with its own rounding (an H2 bound is tight at the optimum).
-// Failing that, the last centre that is clear at all. Dual bounds from later centres stay valid
-// lower bounds.
+// rounding of it. Room means kReturnedPointRoom times the rounding level (the CSDP back-end's
+// pull-back asks the same); failing that, the last centre that is clear at all. Dual bounds from
+// later centres stay valid lower bounds.
 Eigen::VectorXd LogDetRun::last_clear_centre(const Path& ph2) const {
-  for (const double room : {kClearRoom, 1.0})
+  for (const double room : {kReturnedPointRoom, 1.0})
     if (const Eigen::VectorXd* x = last_centre_clear_by(ph2.centres, room)) return *x;
   return ph2.x;
 }
@@ -817,10 +813,8 @@ const Eigen::VectorXd* LogDetRun::last_centre_clear_by(const std::vector<Eigen::
                                                        double room) const {
   for (auto it = centres.rbegin(); it != centres.rend(); ++it) {
     const auto margins = compute_margins(user_, to_user(*it));
-    if (std::all_of(margins.begin(), margins.end(), [room](const LmiMargin& mg) {
-          return strictly_negative(mg.max_eigenvalue, room * mg.rounding, mg.scaled_max_eigenvalue,
-                                   room * mg.scaled_rounding);
-        }))
+    if (std::all_of(margins.begin(), margins.end(),
+                    [room](const LmiMargin& mg) { return mg.clear_by(room); }))
       return &*it;
   }
   return nullptr;

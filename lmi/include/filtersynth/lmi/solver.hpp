@@ -51,10 +51,18 @@ struct LmiMargin {
   double scaled_max_eigenvalue = 0.0;
   double scaled_rounding = std::numeric_limits<double>::infinity();
   /// lambda_max < -rounding, or the scaled test passes.
-  [[nodiscard]] bool strictly_satisfied() const {
-    return strictly_negative(max_eigenvalue, rounding, scaled_max_eigenvalue, scaled_rounding);
+  [[nodiscard]] bool strictly_satisfied() const { return clear_by(1.0); }
+  /// The same test with room times each rounding level (room >= 1).
+  [[nodiscard]] bool clear_by(double room) const {
+    return strictly_negative(max_eigenvalue, room * rounding, scaled_max_eigenvalue,
+                             room * scaled_rounding);
   }
 };
+
+/// How far a back-end keeps the point it returns inside every LMI, in units of the rounding
+/// level: a point only just clear of rounding can fail a re-check that evaluates the same block
+/// another way (the Program-level check from the expressions; an H2 bound is tight at its optimum).
+inline constexpr double kReturnedPointRoom = 4.0;
 
 /// What only one back-end produces (its iteration log, its native status codes), kept out of
 /// the generic result the way Drake keeps CsdpSolverDetails: each back-end derives its own
