@@ -102,6 +102,33 @@ struct StallWatch {
   }
 };
 
+// A certified phase-II path whose best bound has not risen for this many centerings in a row,
+// while its objective moved by less than kFlatMove of the remaining gap, has reached the point
+// where rounding, not the weight t, limits the certificate: later centres' bounds only get worse
+// (measured on the INS LMI: the gap grew from 1.5e-8 to 2e-1 (scaled) over seven more centerings,
+// five of them at Ipopt's 100-iteration limit, half the solve's time, for an objective that moved
+// 1e-10 relative). The path then ends at its centre, with the best certificate it holds.
+constexpr int kFlatCentres = 2;
+constexpr double kFlatMove = 1e-2;
+
+// Counts the certified centerings in a row that neither raise the best bound nor move the
+// objective by kFlatMove of the gap between them.
+struct FlatWatch {
+  int count = 0;
+  double best_bound = -std::numeric_limits<double>::infinity();
+  double last_objective = std::numeric_limits<double>::quiet_NaN();
+  // true once kFlatCentres such centerings follow each other.
+  bool flat(double bound, double objective) {
+    const double gap = objective - best_bound;
+    const bool raised = bound > best_bound;
+    const bool moved = !(std::abs(objective - last_objective) <= kFlatMove * gap);
+    count = raised || moved ? 0 : count + 1;
+    best_bound = std::max(best_bound, bound);
+    last_objective = objective;
+    return count >= kFlatCentres;
+  }
+};
+
 // sqrt(diag(H)) at x, the variable scaling handed to Ipopt; ones where the Hessian is unusable.
 Eigen::VectorXd hessian_scaling(LogDetBarrier& barrier, const Eigen::VectorXd& x) {
   Eigen::VectorXd g;
@@ -188,6 +215,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
   std::function<bool(const Eigen::VectorXd&)> stop = inner_stop;
   int retries = 0;
   StallWatch stall;
+  FlatWatch flat;
   for (;;) {
     if (*ctx.steps >= o.max_centering_steps) {
       path.kind = Path::kIterationLimit;
@@ -271,6 +299,12 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       path.dual = std::move(dual);
     }
     path.centres.push_back(x);
+    if (ctx.phase == 2 && certified && flat.flat(bound, path.objective)) {
+      if (o.verbosity >= 1)
+        std::fprintf(stderr, "phase 2: stop, the bound has stopped rising (rounding-limited)\n");
+      path.kind = Path::kCentre;
+      return path;
+    }
     if (stall.stalled(certified, path.objective)) {
       path.kind = Path::kFailed, path.detail = StallWatch::kDetail;
       return path;
