@@ -82,9 +82,14 @@ constexpr double kCenteringTol = 1e-6;
 // A path whose centerings go this many times in a row without a certificate and without moving
 // the objective (relative kStallMove) has stalled: Ipopt spends its iteration limit at every
 // larger t and nothing changes (measured: phase I of a weakly infeasible LMI, 10 x 100 Ipopt
-// iterations at one margin). It ends as failed instead.
+// iterations at one margin). It ends as failed instead. A centering that ran into Ipopt's
+// iteration limit counts already when it moved the objective by less than kCrawlMove: its Newton
+// systems are too ill-conditioned to give a certificate at any later t either (measured: min gamma
+// on the INS LMI, centres at ||x|| = 1e9 (scaled), seven more uncertified 100-iteration centerings
+// that moved gamma by 5e-4 in all, 55 % of the solve).
 constexpr int kStallCentres = 2;
 constexpr double kStallMove = 1e-12;
+constexpr double kCrawlMove = 1e-3;
 
 // Counts the centerings in a row that neither certify nor move the objective.
 struct StallWatch {
@@ -92,10 +97,11 @@ struct StallWatch {
       "stalled: centerings without a certificate or a change of the objective";
   int count = 0;
   double last = std::numeric_limits<double>::quiet_NaN();
-  // true once kStallCentres such centerings follow each other.
-  bool stalled(bool certified, double objective) {
-    const bool moved =
-        !(std::abs(objective - last) <= kStallMove * std::max(1.0, std::abs(objective)));
+  // true once kStallCentres such centerings follow each other; at_limit: Ipopt stopped at its
+  // iteration limit.
+  bool stalled(bool certified, bool at_limit, double objective) {
+    const double move = at_limit ? kCrawlMove : kStallMove;
+    const bool moved = !(std::abs(objective - last) <= move * std::max(1.0, std::abs(objective)));
     count = certified || moved ? 0 : count + 1;
     last = objective;
     return count >= kStallCentres;
@@ -305,7 +311,8 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       path.kind = Path::kCentre;
       return path;
     }
-    if (stall.stalled(certified, path.objective)) {
+    const bool at_limit = !cr.converged && !cr.failed;
+    if (stall.stalled(certified, at_limit, path.objective)) {
       path.kind = Path::kFailed, path.detail = StallWatch::kDetail;
       return path;
     }
