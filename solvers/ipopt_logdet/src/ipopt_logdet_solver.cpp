@@ -821,10 +821,14 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
   }
   if (eg.converged && !pressed) return;
   handover_ = false;
-  const double t_resume =
-      std::max(t_stop * o_.mu, bar2_->theta() / std::max(ph2.objective - ph2.bound, 1e-300));
+  // A pressed endgame's bound holds for the ball only, and so do the resumed path's, which keeps
+  // the ball: its last point and gap still say where on the path to resume.
+  const bool from_endgame = pressed && eg.certified && !eg.iterates.empty();
+  const double gap = from_endgame ? eg.objective - eg.bound : ph2.objective - ph2.bound;
+  const double t_resume = std::max(t_stop * o_.mu, bar2_->theta() / std::max(gap, 1e-300));
   Path more = follow(
-      ctx, ps_.c, ph2.x, t_resume, [](const Eigen::VectorXd&) { return false; },
+      ctx, ps_.c, from_endgame ? eg.x : ph2.x, t_resume,
+      [](const Eigen::VectorXd&) { return false; },
       [&](const Path& p, bool certified, double t) { return phase2_at_centre(p, certified, t); });
   more.centres.insert(more.centres.begin(), ph2.centres.begin(), ph2.centres.end());
   if (ph2.certified && (!more.certified || ph2.bound > more.bound)) {
