@@ -241,3 +241,42 @@ TEST(Design, UnexcitedStatesAreSolvedAwayWithoutChangingTheOptimum) {
   EXPECT_TRUE(ref.presolve.find("facial") == std::string::npos) << ref.presolve;
   EXPECT_NEAR(d.gamma, ref.gamma, 1e-6 * ref.gamma);
 }
+
+// The H2 channel's noise input counts as an excitation: noise on w leaves no unexcited state.
+TEST(Design, H2NoiseOnAStateExcitesIt) {
+  const AugmentedSystem s = augment(scalar_plant_with_markov_state());
+  const Theorem1Matrices m = theorem1_matrices(s, make_supply_rate("hinf", 1.0, 1, 2), 0.0);
+  EXPECT_EQ(unexcited_states(m, {Matrix{{1.0}, {0.0}}}), std::vector<int>{1});
+  EXPECT_TRUE(unexcited_states(m, {Matrix{{0.0}, {1.0}}}).empty());
+}
+
+// With an H2 channel (noise on x only) and a disk region (w's open-loop pole -1 inside it) the
+// program's added LMIs carry P2 and their own Lyapunov matrices (Xh, the region's X), which
+// build_theorem1's hint does not move; the design's fuller hint moves them too and is verified
+// and taken (presolve says so). Golden: CSDP's optimum of the whole problem without facial
+// reduction (independent reference); the gain does not correct w, and the lifted point passes
+// the dense (29) and region checks of the certificates.
+TEST(Design, UnexcitedStatesAreSolvedAwayWithRegionsAndH2) {
+  DesignOptions o;
+  o.alpha = 0.01, o.lambda1 = o.lambda2 = 1.0;
+  o.objective = Objective::kH2;
+  o.regions = {disk_region(-2.0, 1.8)};
+  o.h2.noise_input = Matrix{{1.0}, {0.0}}, o.h2.noise_intensity = Matrix{{1.0}};
+  o.h2.measurement_intensity = Matrix{{1.0}}, o.h2.output = Matrix{{1.0, 0.0}};
+  o.h2.epsilon = 1e-3;
+  const AugmentedSystem s = augment(scalar_plant_with_markov_state());
+  const Design d = synthesize(s, o, IpoptLogDetSolver());
+  ASSERT_TRUE(d.is_usable()) << to_string(d.status) << ": " << d.message;
+  EXPECT_TRUE(d.is_success()) << to_string(d.status) << ": " << d.message;
+  EXPECT_NE(d.presolve.find("unexcited state(s) of Theorem 1 and its added LMIs"),
+            std::string::npos)
+      << d.presolve;
+  EXPECT_EQ(d.Lbar.row(1).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_TRUE(d.certificates.regions.passed);
+  CsdpSolver::Options co;
+  co.facial_reduction = false;
+  const Design ref = synthesize(s, o, CsdpSolver(co));
+  ASSERT_TRUE(ref.is_success()) << to_string(ref.status) << ": " << ref.message;
+  EXPECT_TRUE(ref.presolve.find("facial") == std::string::npos) << ref.presolve;
+  EXPECT_NEAR(d.h2_bound, ref.h2_bound, 1e-6 * ref.h2_bound);
+}

@@ -15,8 +15,14 @@ namespace {
 
 // The regions (RD) and the H2 channel (H1)-(H3) of docs/regions_h2.md, in solver units (s), on
 // the unshifted Abar; unobservable modes a region excludes are substituted by its interior point.
-void add_regions_and_h2(DesignProgram& dp, const AugmentedSystem& sys, const AugmentedSystem& s,
-                        double kappa) {
+// Returns what the unexcited-state face hint needs of them (add_unexcited_face_hint).
+struct AddedLmis {
+  std::vector<Matrix> inputs;        // the H2 channel's noise input Bn Wn^1/2
+  std::vector<Variable> lyapunov;    // every region's X, and the H2 channel's own Xh
+};
+AddedLmis add_regions_and_h2(DesignProgram& dp, const AugmentedSystem& sys,
+                             const AugmentedSystem& s, double kappa) {
+  AddedLmis added;
   const DesignOptions& opt = dp.options;
   ObservabilityReport& obs = dp.observability;
   for (size_t k = 0; k < opt.regions.size(); ++k) {
@@ -37,12 +43,17 @@ void add_regions_and_h2(DesignProgram& dp, const AugmentedSystem& sys, const Aug
     const double e = r.epsilon > 0            ? r.epsilon
                      : opt.region_epsilon > 0 ? opt.region_epsilon
                                               : opt.alpha;
-    add_region_lmis(*dp.theorem, {abar}, s.Cbar, {r}, e, int(k));
+    for (const Variable& X : add_region_lmis(*dp.theorem, {abar}, s.Cbar, {r}, e, int(k)))
+      added.lyapunov.push_back(X);
   }
   if (opt.h2.enabled()) {
     const H2Channel h = scale_h2(resolve_h2(opt.h2, sys), opt.units, kappa);
     dp.h2 = add_h2_lmis(*dp.theorem, s.Abar, s.Cbar, h, h.epsilon > 0 ? h.epsilon : opt.alpha);
+    const Eigen::Index n = s.Abar.rows(), p = s.Cbar.rows();
+    added.inputs.push_back(h2_noise_matrix(h, Matrix::Zero(n, p)).leftCols(h.noise_input.cols()));
+    if (dp.h2->own_Xh) added.lyapunov.push_back(*dp.h2->own_Xh);
   }
+  return added;
 }
 
 }  // namespace
@@ -92,7 +103,11 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
   topt.gain_mu /= kappa;
   dp.theorem = build_theorem1(m, opt.alpha, opt.lambda1 / kappa, opt.lambda2 / kappa, topt);
   auto& t1 = dp.theorem;
-  add_regions_and_h2(dp, sys, s, kappa);
+  const AddedLmis added = add_regions_and_h2(dp, sys, s, kappa);
+  // build_theorem1's hint fails on the added LMIs: it moves neither their Lyapunov matrices nor
+  // leaves out the states their inputs drive.
+  if (!added.lyapunov.empty() || !added.inputs.empty())
+    add_unexcited_face_hint(*t1, m, added.inputs, added.lyapunov);
   const Expr g = t1->gamma;
   Expr cost;
   if (s.X0) {

@@ -122,7 +122,7 @@ H2Variables add_h2_lmis(Theorem1Program& t, const Matrix& Abar, const Matrix& Cb
   H2.set(1, 0, P2 * Bn - R1 * Vp, "P2 Bw");
   H2.set(1, 1, sym(P2) - Xh, "P2 + P2' - Xh");
   pr.add("h2.covariance", H2 > 0);
-  H2Variables v{Xh, Z, trace(Expr(Z))};
+  H2Variables v{Xh, Z, trace(Expr(Z)), Xv};
   if (s.bound > 0) pr.add("h2.bound", v.trace_Z < Expr(Matrix::Constant(1, 1, s.bound)));
   return v;
 }

@@ -88,13 +88,18 @@ Matrix qminus_factor(const Matrix& Q) {
   return Qm;
 }
 
-std::vector<int> unexcited_states(const Theorem1Matrices& m) {
+std::vector<int> unexcited_states(const Theorem1Matrices& m) { return unexcited_states(m, {}); }
+
+std::vector<int> unexcited_states(const Theorem1Matrices& m, const std::vector<Matrix>& inputs) {
   const Eigen::Index n = m.Abar.rows();
   std::vector<char> excited(size_t(n), 0);
   std::vector<Eigen::Index> front;
-  for (Eigen::Index i = 0; i < n; ++i)
-    if ((m.Gbar.cols() > 0 && m.Gbar.row(i).any()) || (m.Bbar1.cols() > 0 && m.Bbar1.row(i).any()))
-      excited[size_t(i)] = 1, front.push_back(i);
+  auto drives = [](const Matrix& B, Eigen::Index i) { return B.cols() > 0 && B.row(i).any(); };
+  for (Eigen::Index i = 0; i < n; ++i) {
+    bool e = drives(m.Gbar, i) || drives(m.Bbar1, i);
+    for (const Matrix& B : inputs) e = e || drives(B, i);
+    if (e) excited[size_t(i)] = 1, front.push_back(i);
+  }
   while (!front.empty()) {
     const Eigen::Index j = front.back();
     front.pop_back();
@@ -123,9 +128,12 @@ std::optional<Matrix> lyapunov_identity(const Matrix& M) {
   return X;
 }
 
-// The face hint of build_theorem1's comment, when there are unexcited states.
-void add_unexcited_face_hint(Theorem1Program& t, const Theorem1Matrices& m) {
-  const std::vector<int> u = unexcited_states(m);
+}  // namespace
+
+void add_unexcited_face_hint(Theorem1Program& t, const Theorem1Matrices& m,
+                             const std::vector<Matrix>& inputs,
+                             const std::vector<Variable>& lyapunov) {
+  const std::vector<int> u = unexcited_states(m, inputs);
   if (u.empty()) return;
   const Eigen::Index k = Eigen::Index(u.size()), n = m.Abar.rows();
   Matrix M(k, k);
@@ -136,11 +144,12 @@ void add_unexcited_face_hint(Theorem1Program& t, const Theorem1Matrices& m) {
   Matrix D = Matrix::Zero(n, n);
   for (Eigen::Index a = 0; a < k; ++a)
     for (Eigen::Index b = 0; b < k; ++b) D(u[size_t(a)], u[size_t(b)]) = (*X)(a, b);
-  t.program.add_face_hint(std::to_string(k) + " unexcited state(s) of Theorem 1",
-                          {{t.P1, D}, {t.P2, D}});
+  std::vector<std::pair<Variable, Matrix>> direction{{t.P1, D}, {t.P2, D}};
+  for (const Variable& v : lyapunov) direction.emplace_back(v, D);
+  std::string name = std::to_string(k) + " unexcited state(s) of Theorem 1";
+  if (!lyapunov.empty() || !inputs.empty()) name += " and its added LMIs";
+  t.program.add_face_hint(name, direction);
 }
-
-}  // namespace
 
 std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, double alpha,
                                                 double lambda1, double lambda2,
@@ -213,7 +222,7 @@ std::unique_ptr<Theorem1Program> build_theorem1(const Theorem1Matrices& m, doubl
     pr.add("||R1||<=kappa mu", Gb <= 0);
   }
   pr.minimize(g);
-  add_unexcited_face_hint(*out, m);
+  add_unexcited_face_hint(*out, m, {}, {});
   return out;
 }
 

@@ -43,6 +43,8 @@ struct H2Variables {
   Expr Xh;       ///< Its Lyapunov matrix (a new variable, or P1).
   Variable Z;    ///< (k + p) x (k + p); tr Z bounds ||T_h||_2^2.
   Expr trace_Z;  ///< tr Z (1 x 1).
+  /// Xh as a variable when it is separate; empty when it is P1 (common Lyapunov matrix).
+  std::optional<Variable> own_Xh;
 };
 
 /// Adds (H1) "h2.lyapunov", Xh > 0 "h2.Xh>0" (separate only), (H2) "h2.covariance" and, with a

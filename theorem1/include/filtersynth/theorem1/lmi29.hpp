@@ -70,6 +70,20 @@ Matrix qminus_factor(const Matrix& Q);
 /// Structural, hence exact: Abar(U, not U) = 0, Gbar(U, :) = 0, Bbar1(U, :) = 0. In the paper's
 /// INS these are the Gauss-Markov sensor-error states, which only E (the H2 noise) drives.
 std::vector<int> unexcited_states(const Theorem1Matrices& m);
+/// The same with further input matrices (n rows each) whose columns excite states too, such as
+/// the H2 channel's noise input.
+std::vector<int> unexcited_states(const Theorem1Matrices& m, const std::vector<Matrix>& inputs);
+
+/// Adds to t the unexcited-state face hint of build_theorem1 for a program that carries further
+/// LMIs on the same slack P2: `inputs` are their input matrices (the H2 channel's noise input Bn,
+/// in the program's units), `lyapunov` their own Lyapunov variables (the H2 channel's Xh, every
+/// region's X), which move with P1 and P2 by the same t E X E'. In (H1) and the region LMIs (RD)
+/// the rows U then change by the same kind of 2k x 2k matrix as (29)'s, with eps for alpha, and in
+/// (H2) by +t E X E' (docs/theorem1.md, "Unexcited states"). Adds nothing without unexcited
+/// states or when Abar(U, U) is not Hurwitz; presolve verifies the hint from the data.
+void add_unexcited_face_hint(Theorem1Program& t, const Theorem1Matrices& m,
+                             const std::vector<Matrix>& inputs,
+                             const std::vector<Variable>& lyapunov);
 
 /// Builds LMI (29) ("thm1") and P1 > 0 ("P1>0") with alpha, lambda1, lambda2 as parameters (their
 /// values can be changed and the program re-solved). The objective is min gamma; callers may
