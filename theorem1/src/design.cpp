@@ -17,8 +17,8 @@ namespace {
 // the unshifted Abar; unobservable modes a region excludes are substituted by its interior point.
 // Returns what the unexcited-state face hint needs of them (add_unexcited_face_hint).
 struct AddedLmis {
-  std::vector<Matrix> inputs;        // the H2 channel's noise input Bn Wn^1/2
-  std::vector<Variable> lyapunov;    // every region's X, and the H2 channel's own Xh
+  std::vector<Matrix> inputs;      // the H2 channel's noise input Bn Wn^1/2
+  std::vector<Variable> lyapunov;  // every region's X, and the H2 channel's own Xh
 };
 AddedLmis add_regions_and_h2(DesignProgram& dp, const AugmentedSystem& sys,
                              const AugmentedSystem& s, double kappa) {
