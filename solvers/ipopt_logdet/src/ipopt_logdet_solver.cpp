@@ -784,11 +784,13 @@ bool LogDetRun::phase2_at_centre(const Path& p, bool certified, double t) {
     const double gap = (p.objective - p.bound) / sigma, target = gap_target(p.objective);
     if (gap <= target) return true;
     if (handover_ && !p.dual.empty()) return true;
-    // Rounding-limited: accept only once the central-path gap theta/t is below the floor too
-    // (early centres near a nearly singular slack have a large floor and a large gap).
+    // Rounding-limited: accept only once the central-path gap theta/t is below the target too.
+    // The certificate stops improving there, the objective does not: with theta/t below the
+    // floor only (until stop 16), the INS LMI stopped 1.4e-3 above CSDP's optimum (now 2.5e-6);
+    // the flat-bound rule ends the path when more centerings gain nothing.
     const double obj = std::abs(p.objective / sigma);
     return gap <= p.floor / sigma && gap <= 1e-3 * std::max(1.0, obj) &&
-           theta / t / sigma <= std::max(target, p.floor / sigma);
+           theta / t / sigma <= target;
   }
   // Without a certificate the central-path estimate theta/t is all we have.
   if (theta / t / sigma <= 1e-2 * gap_target(p.objective)) {
