@@ -210,6 +210,32 @@ double initial_t(LogDetBarrier& barrier, const Eigen::VectorXd& c, const Eigen::
   return std::clamp(t, 1e-3, 1e12);
 }
 
+// The dual certificate of a centre x at weight t, from its Newton step (docs/solver.md, "Dual
+// bound"): certified when every Y_j is positive definite and the gap is finite.
+struct CentreCertificate {
+  bool certified = false;
+  double bound = -std::numeric_limits<double>::infinity();
+  double residual = 0.0, decrement = 0.0, floor = 0.0;
+  std::vector<Eigen::MatrixXd> dual;
+};
+
+CentreCertificate certify_centre(LogDetBarrier& barrier, const Eigen::VectorXd& c,
+                                 const Eigen::VectorXd& x, double t) {
+  CentreCertificate cc;
+  Eigen::VectorXd g;
+  Eigen::MatrixXd H;
+  if (!barrier.derivatives(x, &g, &H)) return cc;
+  g += t * c;
+  Eigen::VectorXd dx;
+  if (!jacobi_newton_step(H, g, &dx)) return cc;
+  cc.decrement = std::sqrt(std::max(0.0, -g.dot(dx)));
+  double gap = 0.0;
+  cc.certified =
+      barrier.dual_gap(c, dx, t, &gap, &cc.residual, &cc.floor, &cc.dual) && std::isfinite(gap);
+  cc.bound = c.dot(x) - gap;
+  return cc;
+}
+
 // Follows the central path of min c'x from the strictly feasible x0, starting at weight t0.
 //   inner_stop(x): asked at every accepted Ipopt iterate (early exit, e.g. phase I success).
 //   at_centre(path): asked after every certified centering; true ends the loop (kCentre).
@@ -271,38 +297,23 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
           std::min(o.max_variable_bound, kBallGrowth * std::max(x.norm(), ctx.barrier.radius())));
       continue;
     }
-    // Certificate from the Newton step at x (docs/solver.md, "Dual bound").
-    Eigen::VectorXd g;
-    Eigen::MatrixXd H;
-    bool certified = false;
-    double bound = -std::numeric_limits<double>::infinity(), residual = 0.0, decrement = 0.0,
-           floor = 0.0;
-    std::vector<Eigen::MatrixXd> dual;
-    if (ctx.barrier.derivatives(x, &g, &H)) {
-      g += t * c;
-      Eigen::VectorXd dx;
-      if (jacobi_newton_step(H, g, &dx)) {
-        decrement = std::sqrt(std::max(0.0, -g.dot(dx)));
-        double gap = 0.0;
-        certified =
-            ctx.barrier.dual_gap(c, dx, t, &gap, &residual, &floor, &dual) && std::isfinite(gap);
-        bound = c.dot(x) - gap;
-      }
-    }
+    CentreCertificate cc = certify_centre(ctx.barrier, c, x, t);
+    const bool certified = cc.certified;
+    const double bound = cc.bound, floor = cc.floor;
     const IterationRecord rec =
         record(certified ? path.objective - bound : std::numeric_limits<double>::infinity());
     if (o.verbosity >= 1) {
       std::fprintf(stderr,
                    "phase %d  t %.3e  scaled obj %+.10e  gap %.3e  newton-dec %.2e  dual-res %.1e  "
                    "ipopt %d it (%s)\n",
-                   ctx.phase, t, path.objective, rec.gap_bound, decrement, residual, cr.iterations,
-                   cr.ipopt_status.c_str());
+                   ctx.phase, t, path.objective, rec.gap_bound, cc.decrement, cc.residual,
+                   cr.iterations, cr.ipopt_status.c_str());
     }
     if (certified) {
       path.bound = std::max(path.bound, bound);
       path.certified = true;
       path.floor = floor;
-      path.dual = std::move(dual);
+      path.dual = std::move(cc.dual);
     }
     path.centres.push_back(x);
     if (ctx.phase == 2 && certified && flat.flat(bound, path.objective)) {
@@ -333,7 +344,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
       path.kind = Path::kCentre;
       return path;
     }
-    if (!certified && decrement > 0.5 && retries++ < 2) continue;  // re-centre at the same t
+    if (!certified && cc.decrement > 0.5 && retries++ < 2) continue;  // re-centre at the same t
     retries = 0;
     // A ball much larger than the iterate only weakens the bound (it costs R ||r||): shrink it.
     if (ctx.ball_follows && ctx.barrier.radius() > kBallSlack * x.norm() &&
