@@ -46,7 +46,7 @@ filtersynth_test(conditioning_test)
 filtersynth_test(ins_test LIBS filtersynth_ins_experiment)
 filtersynth_test(ins_design_test SLOW LIBS filtersynth_ins_experiment)
 filtersynth_test(search_test SLOW)
-filtersynth_test(problem_file_test LIBS filtersynth::models)
+filtersynth_test(problem_file_test LIBS filtersynth::models filtersynth::csdp)
 target_compile_definitions(problem_file_test PRIVATE FILTERSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---------- Generated filters (issue #5). The INS header comes from examples/ (synth + codegen of

@@ -2,6 +2,7 @@
 
 #include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/models/ins_error_model.hpp"
+#include "filtersynth/solvers/csdp_solver.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/testing/scratch.hpp"
 #include "filtersynth/theorem1/design.hpp"
@@ -144,6 +145,26 @@ TEST(ProblemFile, MinGammaYamlHasAFiniteOptimumAtAModerateGain) {
   EXPECT_TRUE(c.regions.passed);
   for (Eigen::Index i = 0; i < c.poles_real.size(); ++i)
     EXPECT_LT(std::hypot(c.poles_real(i) + 1.0, c.poles_imag(i)), 1.0 + 1e-9) << i;
+}
+
+// paper.yaml (H2 objective) through the builder: presolve removes nabla_N and nabla_E, which
+// neither (29) nor the H2 noise excites (docs/theorem1.md, "With the LMIs a design adds"), and the
+// default back-end then certifies its point (solved or solved-inaccurate). Golden: CSDP's optimum
+// of the same program (independent solver). Measured 2.5e-6 relative above CSDP's; until stop 16
+// the solve ended numerical-error at a point 1.4e-3 above it.
+TEST(ProblemFile, PaperYamlDesignIsCertifiedAtCsdpsOptimum) {
+  const ProblemFile pf =
+      read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
+  const AugmentedSystem s = augment(pf.plant);
+  const Design d = synthesize(s, pf.options, IpoptLogDetSolver());
+  ASSERT_TRUE(d.is_success()) << to_string(d.status) << ": " << d.message;
+  EXPECT_NE(d.presolve.find("unexcited state(s) of Theorem 1 and its added LMIs"),
+            std::string::npos)
+      << d.presolve;
+  EXPECT_TRUE(d.certificates.passed);
+  const Design ref = synthesize(s, pf.options, CsdpSolver());
+  ASSERT_TRUE(ref.is_usable()) << to_string(ref.status) << ": " << ref.message;
+  EXPECT_NEAR(d.h2_bound, ref.h2_bound, 1e-5 * ref.h2_bound);
 }
 
 // The shipped tuned.yaml (issue 12 item 4) is paper.yaml's problem with another H2 channel: the
