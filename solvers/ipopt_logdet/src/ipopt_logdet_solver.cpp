@@ -838,7 +838,9 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
   // the ball: its last point and gap still say where on the path to resume.
   const bool from_endgame = pressed && eg.certified && !eg.iterates.empty();
   const double gap = from_endgame ? eg.objective - eg.bound : ph2.objective - ph2.bound;
-  const double t_resume = std::max(t_stop * o_.mu, bar2_->theta() / std::max(gap, 1e-300));
+  // A gap at or below 0 (rounding) says nothing about the weight: then one step of mu.
+  const double t_resume =
+      gap > 0.0 ? std::max(t_stop * o_.mu, bar2_->theta() / gap) : t_stop * o_.mu;
   Path more = follow(
       ctx, ps_.c, from_endgame ? eg.x : ph2.x, t_resume,
       [](const Eigen::VectorXd&) { return false; },
