@@ -88,10 +88,6 @@ Matrix qminus_factor(const Matrix& Q) {
   return Qm;
 }
 
-std::vector<int> unexcited_states(const Theorem1Matrices& m) {
-  return unexcited_states(m, {});
-}
-
 std::vector<int> unexcited_states(const Theorem1Matrices& m, const std::vector<Matrix>& inputs) {
   const Eigen::Index n = m.Abar.rows();
   std::vector<char> excited(size_t(n), 0);

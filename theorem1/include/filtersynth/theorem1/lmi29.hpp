@@ -69,10 +69,10 @@ Matrix qminus_factor(const Matrix& Q);
 /// columns of Gbar and Bbar1 through the sparsity graph of Abar (j -> i when Abar(i, j) != 0).
 /// Structural, hence exact: Abar(U, not U) = 0, Gbar(U, :) = 0, Bbar1(U, :) = 0. In the paper's
 /// INS these are the Gauss-Markov sensor-error states, which only E (the H2 noise) drives.
-std::vector<int> unexcited_states(const Theorem1Matrices& m);
-/// The same with further input matrices (n rows each) whose columns excite states too, such as
-/// the H2 channel's noise input.
-std::vector<int> unexcited_states(const Theorem1Matrices& m, const std::vector<Matrix>& inputs);
+/// `inputs`: further input matrices (n rows each) whose columns excite states too, such as the
+/// H2 channel's noise input.
+std::vector<int> unexcited_states(const Theorem1Matrices& m,
+                                  const std::vector<Matrix>& inputs = {});
 
 /// Adds to t the unexcited-state face hint of build_theorem1 for a program that carries further
 /// LMIs on the same slack P2: `inputs` are their input matrices (the H2 channel's noise input Bn,
