@@ -23,6 +23,13 @@ constexpr double kStepFraction = 0.9;
 // Gap reductions smaller than this factor over kStallWindow iterations count as a stall.
 constexpr double kStallFactor = 0.5;
 constexpr int kStallWindow = 4;
+// A dual step below kCollapsedDualStep has collapsed: Y, hence every later certificate, barely
+// moves. On degenerate LMIs (no dual interior) it collapses once the Newton system's rounding
+// reaches the face Y must vanish on; after kCollapsedSteps such steps in a row without a better
+// gap no Theorem-1 instance raised its bound again (one collapsed step may recover: thm1_n16;
+// docs/solver.md "Limits").
+constexpr double kCollapsedDualStep = 1e-2;
+constexpr int kCollapsedSteps = 2;
 // Below this smallest eig(Y S) / mu the corrector aims at a point nearer the central path.
 constexpr double kPoorCentrality = 1e-2;
 constexpr double kRecentre = 0.5;
@@ -358,6 +365,7 @@ class Endgame {
   Blocks rP_, Sx_;             // primal residual and true slack -F(x) (infeasible start only)
   std::vector<Scaling> sc_;
   std::vector<double> gaps_;
+  int collapsed_steps_ = 0;  // consecutive iterations whose dual step fell below kCollapsedDualStep
   SchurSolver schur_, gram_;
   Eigen::MatrixXd M_;
   BallCone ball_;
@@ -461,6 +469,9 @@ bool Endgame::finished() {
     res_.detail = "time limit";
   } else if (int(gaps_.size()) > kStallWindow &&
              best_gap > kStallFactor * gaps_[gaps_.size() - 1 - kStallWindow]) {
+    res_.detail = "stalled";
+  } else if (feasible_ && collapsed_steps_ >= kCollapsedSteps &&
+             !(best_gap < gaps_[gaps_.size() - 1 - size_t(kCollapsedSteps)])) {
     res_.detail = "stalled";
   } else if (!feasible_ && primal_residual_at_rounding()) {
     // The interior is thinner than rounding where the iteration looks: a path that scales the
@@ -641,6 +652,7 @@ bool Endgame::take_step(const Eigen::VectorXd& dx) {
     std::fprintf(stderr, "   steps %.3e %.3e  delta %.1e\n", ap, ad, schur_.delta);
   ap = std::min(1.0, kStepFraction * ap);
   ad = std::min(1.0, kStepFraction * ad);
+  collapsed_steps_ = ad < kCollapsedDualStep ? collapsed_steps_ + 1 : 0;
   const bool moved = feasible_ ? take_feasible_step(dx, ap) : take_infeasible_step(dx, ap);
   for (int j = 0; j < nb_; ++j) Y_[size_t(j)] += ad * dY_[size_t(j)];
   if (has_ball_) ball_.z += ad * dz_;
