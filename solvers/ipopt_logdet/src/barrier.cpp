@@ -623,6 +623,31 @@ void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::Ma
   }
 }
 
+void LogDetBarrier::scaled_gram_factor(const std::vector<Eigen::MatrixXd>& G,
+                                       Eigen::MatrixXd* A) const {
+  Eigen::Index rows = 0;
+  for (const Block& b : blocks_) rows += b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
+  A->setZero(rows, m_);
+  Eigen::Index off = 0;
+  for (size_t j = 0; j < blocks_.size(); ++j) {
+    const Block& b = blocks_[j];
+    const Eigen::Index rb = b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
+    std::vector<int> pos(size_t(b.N), -1);
+    for (size_t l = 0; l < b.vars.size(); ++l) {
+      auto col = A->col(b.vars[l]).segment(off, rb);
+      if (!b.diagonal) {
+        gram_column(b, int(l), G[j], pos, col);
+        continue;
+      }
+      for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
+        const Entry& en = b.entries[size_t(e)];
+        col[en.r] += G[j](en.r, 0) * G[j](en.r, 0) * en.v;
+      }
+    }
+    off += rb;
+  }
+}
+
 double LogDetBarrier::ray_max_eigenvalue(const Eigen::VectorXd& d) const {
   // lambda_max(sum_i d_i F_ji) over blocks, in units of its rounding level 64 eps sum_i |d_i|
   // ||F_ji||: a value <= 1 means sum_i d_i F_ji <= 0 to working accuracy.

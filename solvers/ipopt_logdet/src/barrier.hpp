@@ -97,6 +97,10 @@ class LogDetBarrier {
   /// semidefinite where the entry-wise formulas, summing terms of W's full range, lose it
   /// (docs/solver.md, "Primal-dual main iteration").
   void scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::MatrixXd* M) const;
+  /// The Gram factor itself, every block's rows stacked (block j at rows offset_j, packed
+  /// vec(G_j' F_ji G_j) with off-diagonal entries times sqrt 2; diagonal blocks g^2 f), one column
+  /// per variable: scaled_gram's M = A'A.
+  void scaled_gram_factor(const std::vector<Eigen::MatrixXd>& G, Eigen::MatrixXd* A) const;
 
   /// lambda_max of sum_i d_i F_ji over blocks, in units of its rounding level
   /// 64 eps sum_i |d_i| ||F_ji||_F: at most 1 means d is a recession direction to working accuracy.

@@ -1,6 +1,8 @@
 #include "dense_blas.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 extern "C" {
 // Fortran BLAS / LAPACK, reference interfaces.
@@ -9,6 +11,13 @@ void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, con
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
              double* b, const int* ldb, int* info);
+void dgeqrf_(const int* m, const int* n, double* a, const int* lda, double* tau, double* work,
+             const int* lwork, int* info);
+void dorgqr_(const int* m, const int* n, const int* k, double* a, const int* lda, const double* tau,
+             double* work, const int* lwork, int* info);
+void dormqr_(const char* side, const char* trans, const int* m, const int* n, const int* k,
+             const double* a, const int* lda, const double* tau, double* c, const int* ldc,
+             double* work, const int* lwork, int* info);
 }
 
 namespace filtersynth::synthesis::internal {
@@ -48,6 +57,32 @@ void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b) {
   int info = 0;
   const char uplo = 'L';
   if (n > 0) dpotrs_(&uplo, &n, &nrhs, L.data(), &lda, b->data(), &lda, &info);
+}
+
+bool Householder::factor() {
+  const int m = int(qr.rows()), n = int(qr.cols()), lda = std::max(1, m);
+  if (m < n) return false;
+  tau.resize(n);
+  if (n == 0) return true;
+  int info = 0, lwork = -1;
+  double query = 0.0;
+  dgeqrf_(&m, &n, qr.data(), &lda, tau.data(), &query, &lwork, &info);
+  work.resize(size_t(std::max(1, int(query))));
+  lwork = int(work.size());
+  dgeqrf_(&m, &n, qr.data(), &lda, tau.data(), work.data(), &lwork, &info);
+  if (info != 0) return false;
+  const Eigen::VectorXd d = qr.topRows(n).diagonal().cwiseAbs();
+  return d.minCoeff() > 0.0 && std::isfinite(d.maxCoeff());
+}
+
+// The reflectors applied by Eigen, single-threaded: at these sizes OpenBLAS's dormqr on one vector
+// spends more on thread hand-offs than on arithmetic.
+Eigen::VectorXd Householder::apply_qt(const Eigen::VectorXd& v) const {
+  return Eigen::HouseholderSequence<Eigen::MatrixXd, Eigen::VectorXd>(qr, tau).adjoint() * v;
+}
+
+Eigen::VectorXd Householder::apply_q(const Eigen::VectorXd& v) const {
+  return Eigen::HouseholderSequence<Eigen::MatrixXd, Eigen::VectorXd>(qr, tau) * v;
 }
 
 }  // namespace filtersynth::synthesis::internal

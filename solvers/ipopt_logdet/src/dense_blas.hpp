@@ -6,6 +6,9 @@
 // portable x86-64 baseline (SSE2), 3-5x slower on these sizes (docs/solver.md, "Limits").
 
 #include <Eigen/Dense>
+#include <Eigen/Householder>
+
+#include <vector>
 
 namespace filtersynth::synthesis::internal {
 
@@ -20,5 +23,23 @@ bool cholesky_lower(Eigen::MatrixXd* A);
 
 /// Solves L L' y = b in place for the factor of cholesky_lower (LAPACK dpotrs).
 void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b);
+
+/// Householder QR A = Q [R; 0] of a tall matrix (LAPACK dgeqrf, Q applied by dormqr). Solving the
+/// normal equations A'A x = b through R costs two triangular solves with R, whose condition is
+/// the square root of A'A's: the dual equation A'y = b is then met to eps cond(A), where a Cholesky
+/// factor of the formed A'A meets it only to eps cond(A)^2 (docs/solver.md, "Primal-dual main
+/// iteration").
+struct Householder {
+  Eigen::MatrixXd
+      qr;  ///< A before factor(); after it R in the upper triangle, the reflectors below
+  Eigen::VectorXd tau;  ///< reflector scalars
+  std::vector<double> work;
+  /// Factors qr in place. false: fewer rows than columns, or R has a zero or non-finite diagonal.
+  bool factor();
+  Eigen::VectorXd apply_qt(const Eigen::VectorXd& v) const;  ///< Q' v (v: A's row count)
+  Eigen::VectorXd apply_q(const Eigen::VectorXd& v) const;   ///< Q v
+  /// R as a view (read with triangularView<Upper>).
+  auto R() const { return qr.topRows(qr.cols()); }
+};
 
 }  // namespace filtersynth::synthesis::internal

@@ -16,6 +16,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using Blocks = std::vector<Eigen::MatrixXd>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+const double kSqrtHalf = std::sqrt(0.5);
 // Fraction of the distance to the boundary a step may cover. Measured on thm1_n4..n16 (gap at the
 // stall) and the shared set: 0.98 stalls earliest on Theorem-1 LMIs; 0.7-0.8 stall later but end
 // the region/H2 tests within rounding of their boundary optima (independent check fails).
@@ -30,6 +31,12 @@ constexpr int kStallWindow = 4;
 // docs/solver.md "Limits").
 constexpr double kCollapsedDualStep = 1e-2;
 constexpr int kCollapsedSteps = 2;
+// The dual equation's defect after refinement, relative to ||r_D||, above which the normal
+// equations (Cholesky of the formed M = A'A: the dual equation to eps cond(A)^2) hand over to the
+// QR factor of the Gram factor A (eps cond(A)) for the rest of the run. On the Theorem-1 family
+// the defect grows from 1e-2 to 4e2 ||r_D|| over the three iterations before the dual step
+// collapses (mu 1e-6 .. 1e-7); with QR from there mu reaches 1e-12 (docs/solver.md, "Limits").
+constexpr double kQrSwitchDefect = 0.05;
 // Below this smallest eig(Y S) / mu the corrector aims at a point nearer the central path.
 constexpr double kPoorCentrality = 1e-2;
 constexpr double kRecentre = 0.5;
@@ -47,10 +54,11 @@ constexpr int kStepHalvings = 30;
 // NT scaling of one block at (S, Y): W S W = Y, W = G G', G' S G = G^-1 Y G^-T = diag(v).
 struct Scaling {
   bool diagonal = false;
-  Eigen::MatrixXd L;  // chol(S), lower (dense)
-  Eigen::MatrixXd G;  // dense: L^-T U D^{1/4};  diagonal: sqrt(w) as a column
-  Eigen::MatrixXd W;  // dense: G G';           diagonal: w = sqrt(y/s) as a column
-  Eigen::VectorXd v;  // sqrt of the eigenvalues of Y S
+  Eigen::MatrixXd L;     // chol(S), lower (dense)
+  Eigen::MatrixXd G;     // dense: L^-T U D^{1/4};  diagonal: sqrt(w) as a column
+  Eigen::MatrixXd W;     // dense: G G';           diagonal: w = sqrt(y/s) as a column
+  Eigen::MatrixXd Ginv;  // dense: G^-1 = D^{-1/4} U' L'
+  Eigen::VectorXd v;     // sqrt of the eigenvalues of Y S
   Eigen::MatrixXd
       LY;  // chol(Y), lower (dense; empty if Y fails Cholesky), for the dual step length
 };
@@ -79,6 +87,8 @@ bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& 
   sc->G = sc->L.transpose().triangularView<Eigen::Upper>().solve(
       eig.eigenvectors() * d.cwiseSqrt().cwiseSqrt().asDiagonal());
   sc->W.noalias() = sc->G * sc->G.transpose();
+  sc->Ginv.noalias() = d.cwiseSqrt().cwiseSqrt().cwiseInverse().asDiagonal() *
+                       eig.eigenvectors().transpose() * sc->L.transpose();
   return true;
 }
 
@@ -365,6 +375,13 @@ class Endgame {
   Blocks rP_, Sx_;             // primal residual and true slack -F(x) (infeasible start only)
   std::vector<Scaling> sc_;
   std::vector<double> gaps_;
+  // The Newton system through the QR factor of the Gram factor (direction_qr): wanted once the
+  // normal equations lose the dual equation, in use when this iteration's factor is QR.
+  bool qr_wanted_ = false, qr_in_use_ = false;
+  Householder qr_;
+  Eigen::VectorXd direction_qr(const Eigen::VectorXd& rD);
+  Eigen::VectorXd scaled_corrector() const;
+  void set_dY_from_scaled(const Eigen::VectorXd& dYh);
   int collapsed_steps_ = 0;  // consecutive iterations whose dual step fell below kCollapsedDualStep
   SchurSolver schur_, gram_;
   Eigen::MatrixXd M_;
@@ -447,7 +464,7 @@ double Endgame::certify_current() {
     for (const auto& y : Y_) ynorm = std::max(ynorm, y.norm());
     for (const auto& rp : rP_) pres = std::max(pres, rp.norm());
     std::fprintf(stderr,
-                 "endgame %2d  obj %+.12e  bound %+.6e  mu %.3e  dual-res %.2e  primal-res %.2e  "
+                 "endgame %2d  obj %+.12e  bound %+.12e  mu %.3e  dual-res %.2e  primal-res %.2e  "
                  "|x| %.2e  |Y| %.2e\n",
                  res_.iterations, c_.dot(x_), res_.bound, ys / (n_ + (has_ball_ ? 1 : 0)), r.norm(),
                  pres, x_.norm(), ynorm);
@@ -506,6 +523,15 @@ bool Endgame::scale(double mu, double* lo) {
   // formulas sum terms over W's whole range and lose definiteness first.
   Blocks G(static_cast<size_t>(nb_));
   for (int j = 0; j < nb_; ++j) G[size_t(j)] = sc_[size_t(j)].G;
+  // Without rows to spare (more variables than Gram rows) or with a rank-deficient factor the
+  // QR form is not available and the normal equations stay.
+  qr_in_use_ = false;
+  if (qr_wanted_) {
+    op_.scaled_gram_factor(G, &qr_.qr);
+    qr_in_use_ = qr_.factor();
+    qr_wanted_ = qr_in_use_;
+    if (qr_in_use_) return true;
+  }
   op_.scaled_gram(G, &M_);
   if (has_ball_) ball_.add_schur(&M_);
   if (!schur_.factor(M_)) {
@@ -538,6 +564,7 @@ Eigen::VectorXd Endgame::defect_of(const Eigen::VectorXd& rD) const {
 // degenerate LMIs: iterative refinement with A* applied to the dY actually formed, then the Gram
 // projection, keep that residual at rounding level.
 Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
+  if (qr_in_use_) return direction_qr(rD);
   Eigen::VectorXd rhs = rD - adjoint(Rc_);
   if (has_ball_) rhs += tail(rc_ball_);
   if (!feasible_) rhs -= adjoint(scaled_residual());
@@ -560,11 +587,78 @@ Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
       break;
     }
   }
+  if (feasible_ && !has_ball_ && defect_of(rD).norm() > kQrSwitchDefect * rD.norm())
+    qr_wanted_ = true;
   // What refinement could not remove (the regularisation acts on directions along which M is
   // singular) is projected out in the Frobenius metric, with the constant Gram matrix.
   const Eigen::VectorXd z = gram_.solve(defect_of(rD));
   if (z.allFinite())
     for (int j = 0; j < nb_; ++j) dY_[size_t(j)] += op_.apply(j, z);
+  dS_x_ = dx;
+  return dx;
+}
+
+// The corrector's R_c in the NT-scaled space, H = G^-1 R_c G^-T per block (diagonal blocks:
+// R_c / w), packed like the Gram factor's rows (off-diagonal entries times sqrt 2).
+Eigen::VectorXd Endgame::scaled_corrector() const {
+  Eigen::VectorXd h(qr_.qr.rows());
+  Eigen::Index off = 0;
+  for (int j = 0; j < nb_; ++j) {
+    const size_t k = size_t(j);
+    const Scaling& s = sc_[k];
+    if (s.diagonal) {
+      const Eigen::Index N = Rc_[k].rows();
+      h.segment(off, N) = Rc_[k].col(0).array() / s.W.col(0).array();
+      off += N;
+      continue;
+    }
+    const Eigen::MatrixXd H = s.Ginv * Rc_[k] * s.Ginv.transpose();
+    for (Eigen::Index c = 0; c < H.cols(); ++c)
+      for (Eigen::Index r = 0; r <= c; ++r)
+        h[off++] = r == c ? H(r, c) : kSqrtHalf * (H(r, c) + H(c, r));
+  }
+  return h;
+}
+
+// dY = G dY^ G' per block from the packed scaled direction (the inverse of scaled_corrector).
+void Endgame::set_dY_from_scaled(const Eigen::VectorXd& dYh) {
+  Eigen::Index off = 0;
+  for (int j = 0; j < nb_; ++j) {
+    const size_t k = size_t(j);
+    const Scaling& s = sc_[k];
+    const Eigen::Index N = Rc_[k].rows();
+    if (s.diagonal) {
+      dY_[k] = (dYh.segment(off, N).array() * s.W.col(0).array()).matrix();
+      off += N;
+      continue;
+    }
+    Eigen::MatrixXd T(N, N);
+    for (Eigen::Index c = 0; c < N; ++c)
+      for (Eigen::Index r = 0; r <= c; ++r, ++off)
+        T(r, c) = T(c, r) = r == c ? dYh[off] : kSqrtHalf * dYh[off];
+    const Eigen::MatrixXd Y = s.G * T * s.G.transpose();
+    dY_[k] = 0.5 * (Y + Y.transpose());
+  }
+}
+
+// The feasible Newton system in the NT-scaled space, A = Q R the Gram factor (column i: the packed
+// G' F_i G, so A'A = M): dS^ = -A dx, dY^ + dS^ = H, A' dY^ = r_D. Write dY^ = Q Q' dY^ + the rest:
+// then Q' dY^ = y := R^-T r_D, and dY^ = H + Q (y - Q'H), R dx = y - Q'H. The dual equation then
+// holds to the backward error of one triangular solve with R (cond R = sqrt(cond M)), and dY^ does
+// not depend on dx, whose error (cond R) only moves the primal along M's near-null directions.
+Eigen::VectorXd Endgame::direction_qr(const Eigen::VectorXd& rD) {
+  const Eigen::VectorXd h = scaled_corrector();
+  const Eigen::VectorXd qh = qr_.apply_qt(h).head(m_);
+  const auto R = qr_.R();
+  const Eigen::VectorXd u = R.transpose().triangularView<Eigen::Lower>().solve(rD) - qh;
+  const Eigen::VectorXd dx = R.triangularView<Eigen::Upper>().solve(u);
+  Eigen::VectorXd qu = Eigen::VectorXd::Zero(h.size());
+  qu.head(m_) = u;
+  set_dY_from_scaled(h + qr_.apply_q(qu));
+  for (int j = 0; j < nb_; ++j) dS_[size_t(j)] = -op_.apply(j, dx);
+  if (o_.verbosity >= 2)
+    std::fprintf(stderr, "   qr direction  |defect| %.3e  |rD| %.3e\n", defect_of(rD).norm(),
+                 rD.norm());
   dS_x_ = dx;
   return dx;
 }
