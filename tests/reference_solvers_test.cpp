@@ -96,8 +96,9 @@ TEST(ReferenceSolvers, DegenerateTheorem1LmisAreCertifiedAtCsdpsOptimum) {
     EXPECT_LE(ours.suboptimality, 1e-6 * std::abs(ours.objective)) << ours.message;
     EXPECT_LE(ours.dual_bound, ref.objective + 1e-9 * scale);
     EXPECT_LE(ours.objective, ref.objective + 1e-8 * scale);
-    if (ref.status == SolutionStatus::kSolved)
+    if (ref.status == SolutionStatus::kSolved) {
       EXPECT_TRUE(ScalarsNear(ours.objective, ref.objective, 1e-9, 1e-6)) << ours.objective;
+    }
   }
 }
 
