@@ -567,13 +567,24 @@ void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,
   M->triangularView<Eigen::StrictlyUpper>() = M->transpose();
 }
 
-// Column l of the Gram factor A of one dense block: vec(G' F_l G), packed upper triangle with the
+Eigen::Index LogDetBarrier::gram_rows(const Block& b) {
+  return b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
+}
+
+// Column l of the Gram factor A of one block. Dense: vec(G' F_l G), packed upper triangle with the
 // off-diagonal entries times sqrt(2), so that A'A sums tr(G'F_i G G'F_k G). F_l touches only the
 // k rows in touched[l], so G' F_l G = G(t,:)' (F_l G)(t,:) costs 2 N^2 k, not the N^3 of a dense
 // product (Theorem-1 coefficients touch a handful of rows). pos maps a row to its place in t (-1
-// elsewhere) and is left as it was found.
+// elsewhere) and is left as it was found. Diagonal: g^2 f_l, added to col (which starts at 0).
 void LogDetBarrier::gram_column(const Block& b, int l, const Eigen::MatrixXd& G,
                                 std::vector<int>& pos, Eigen::Ref<Eigen::VectorXd> col) const {
+  if (b.diagonal) {
+    for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
+      const Entry& en = b.entries[size_t(e)];
+      col[en.r] += G(en.r, 0) * G(en.r, 0) * en.v;
+    }
+    return;
+  }
   const std::vector<int>& t = b.touched[size_t(l)];
   const Eigen::Index k = Eigen::Index(t.size()), N = b.N;
   for (Eigen::Index a = 0; a < k; ++a) pos[size_t(t[size_t(a)])] = int(a);
@@ -600,22 +611,12 @@ void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::Ma
     const Block& b = blocks_[j];
     const Eigen::Index nv = Eigen::Index(b.vars.size());
     if (nv == 0) continue;
-    const Eigen::Index rows = b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
     // Kept between calls: at n >= 24 the factor exceeds glibc's mmap threshold (32 MB), and a
     // fresh one per iteration cost 1 GB of page faults (2 s of system time) on thm1_n32.
     Eigen::MatrixXd& A = b.gram_factor;
-    A.setZero(rows, nv);
+    A.setZero(gram_rows(b), nv);
     std::vector<int> pos(size_t(b.N), -1);
-    for (Eigen::Index l = 0; l < nv; ++l) {
-      if (!b.diagonal) {
-        gram_column(b, int(l), G[j], pos, A.col(l));
-        continue;
-      }
-      for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
-        const Entry& en = b.entries[size_t(e)];
-        A(en.r, l) += G[j](en.r, 0) * G[j](en.r, 0) * en.v;
-      }
-    }
+    for (Eigen::Index l = 0; l < nv; ++l) gram_column(b, int(l), G[j], pos, A.col(l));
     // The main iteration's dominant cost at n >= 16 (nv^2 N^2 / 2 flops): dense_blas.hpp.
     const Eigen::MatrixXd Mj = gram(A);
     for (Eigen::Index q = 0; q < nv; ++q)
@@ -626,25 +627,15 @@ void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::Ma
 void LogDetBarrier::scaled_gram_factor(const std::vector<Eigen::MatrixXd>& G,
                                        Eigen::MatrixXd* A) const {
   Eigen::Index rows = 0;
-  for (const Block& b : blocks_) rows += b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
+  for (const Block& b : blocks_) rows += gram_rows(b);
   A->setZero(rows, m_);
   Eigen::Index off = 0;
   for (size_t j = 0; j < blocks_.size(); ++j) {
     const Block& b = blocks_[j];
-    const Eigen::Index rb = b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
     std::vector<int> pos(size_t(b.N), -1);
-    for (size_t l = 0; l < b.vars.size(); ++l) {
-      auto col = A->col(b.vars[l]).segment(off, rb);
-      if (!b.diagonal) {
-        gram_column(b, int(l), G[j], pos, col);
-        continue;
-      }
-      for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
-        const Entry& en = b.entries[size_t(e)];
-        col[en.r] += G[j](en.r, 0) * G[j](en.r, 0) * en.v;
-      }
-    }
-    off += rb;
+    for (size_t l = 0; l < b.vars.size(); ++l)
+      gram_column(b, int(l), G[j], pos, A->col(b.vars[l]).segment(off, gram_rows(b)));
+    off += gram_rows(b);
   }
 }
 

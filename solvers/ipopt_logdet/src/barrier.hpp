@@ -139,7 +139,9 @@ class LogDetBarrier {
     Eigen::VectorXd s;  // -f(x) (diagonal kind)
     Eigen::MatrixXd Z;  // (-F(x))^{-1}
   };
-  // Column l of the Gram factor of dense block b (scaled_gram); pos: N entries of -1, workspace.
+  // Rows of block b in the Gram factor: N (diagonal) or N (N + 1) / 2 (packed).
+  static Eigen::Index gram_rows(const Block& b);
+  // Column l of the Gram factor of block b (scaled_gram); pos: N entries of -1, workspace.
   void gram_column(const Block& b, int l, const Eigen::MatrixXd& G, std::vector<int>& pos,
                    Eigen::Ref<Eigen::VectorXd> col) const;
 

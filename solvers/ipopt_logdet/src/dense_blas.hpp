@@ -24,7 +24,7 @@ bool cholesky_lower(Eigen::MatrixXd* A);
 /// Solves L L' y = b in place for the factor of cholesky_lower (LAPACK dpotrs).
 void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b);
 
-/// Householder QR A = Q [R; 0] of a tall matrix (LAPACK dgeqrf, Q applied by dormqr). Solving the
+/// Householder QR A = Q [R; 0] of a tall matrix (LAPACK dgeqrf; Q applied by Eigen). Solving the
 /// normal equations A'A x = b through R costs two triangular solves with R, whose condition is
 /// the square root of A'A's: the dual equation A'y = b is then met to eps cond(A), where a Cholesky
 /// factor of the formed A'A meets it only to eps cond(A)^2 (docs/solver.md, "Primal-dual main

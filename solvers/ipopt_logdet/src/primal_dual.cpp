@@ -57,13 +57,15 @@ struct Scaling {
   Eigen::MatrixXd L;     // chol(S), lower (dense)
   Eigen::MatrixXd G;     // dense: L^-T U D^{1/4};  diagonal: sqrt(w) as a column
   Eigen::MatrixXd W;     // dense: G G';           diagonal: w = sqrt(y/s) as a column
-  Eigen::MatrixXd Ginv;  // dense: G^-1 = D^{-1/4} U' L'
+  Eigen::MatrixXd Ginv;  // dense: G^-1 = D^{-1/4} U' L' (only while the QR finish is wanted)
   Eigen::VectorXd v;     // sqrt of the eigenvalues of Y S
   Eigen::MatrixXd
       LY;  // chol(Y), lower (dense; empty if Y fails Cholesky), for the dual step length
 };
 
-bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& Y, Scaling* sc) {
+// with_inverse: also G^-1 (for the QR finish's scaled right-hand side).
+bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& Y,
+                bool with_inverse, Scaling* sc) {
   sc->diagonal = diagonal;
   if (diagonal) {
     const Eigen::ArrayXd s = S.col(0).array(), y = Y.col(0).array();
@@ -87,8 +89,9 @@ bool nt_scaling(bool diagonal, const Eigen::MatrixXd& S, const Eigen::MatrixXd& 
   sc->G = sc->L.transpose().triangularView<Eigen::Upper>().solve(
       eig.eigenvectors() * d.cwiseSqrt().cwiseSqrt().asDiagonal());
   sc->W.noalias() = sc->G * sc->G.transpose();
-  sc->Ginv.noalias() = d.cwiseSqrt().cwiseSqrt().cwiseInverse().asDiagonal() *
-                       eig.eigenvectors().transpose() * sc->L.transpose();
+  if (with_inverse)
+    sc->Ginv.noalias() = d.cwiseSqrt().cwiseSqrt().cwiseInverse().asDiagonal() *
+                         eig.eigenvectors().transpose() * sc->L.transpose();
   return true;
 }
 
@@ -506,7 +509,8 @@ bool Endgame::finished() {
 bool Endgame::scale(double mu, double* lo) {
   bool ok = !has_ball_ || ball_.scale(x_);
   for (int j = 0; j < nb_ && ok; ++j)
-    ok = nt_scaling(op_.block_is_diagonal(j), S_[size_t(j)], Y_[size_t(j)], &sc_[size_t(j)]);
+    ok = nt_scaling(op_.block_is_diagonal(j), S_[size_t(j)], Y_[size_t(j)], qr_wanted_,
+                    &sc_[size_t(j)]);
   if (!ok) {
     res_.detail = "scaling failed (S or Y not positive definite to working accuracy)";
     return false;
@@ -587,11 +591,11 @@ Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
       break;
     }
   }
-  if (feasible_ && !has_ball_ && defect_of(rD).norm() > kQrSwitchDefect * rD.norm())
-    qr_wanted_ = true;
+  const Eigen::VectorXd defect = defect_of(rD);
+  if (feasible_ && !has_ball_ && defect.norm() > kQrSwitchDefect * rD.norm()) qr_wanted_ = true;
   // What refinement could not remove (the regularisation acts on directions along which M is
   // singular) is projected out in the Frobenius metric, with the constant Gram matrix.
-  const Eigen::VectorXd z = gram_.solve(defect_of(rD));
+  const Eigen::VectorXd z = gram_.solve(defect);
   if (z.allFinite())
     for (int j = 0; j < nb_; ++j) dY_[size_t(j)] += op_.apply(j, z);
   dS_x_ = dx;
