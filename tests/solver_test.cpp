@@ -3,11 +3,14 @@
 // registered in solvers/registry gets the whole set). Closed-form optima are checked here;
 // reference-solver optima in reference_solvers_test.cpp. Back-end specific tests follow
 // (IpoptLogDet.*) or live in their own file (csdp_solver_test.cpp).
+#include "filtersynth/lmi/sdpa.hpp"
 #include "filtersynth/solvers/registry.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
 #include "filtersynth/testing/sdp_examples.hpp"
 
 #include <gmock/gmock.h>
+
+#include <limits>
 
 namespace filtersynth::synthesis {
 namespace {
@@ -115,6 +118,36 @@ TEST_P(EveryBackend, BadInputIsInvalidInputNotACrash) {
   r = solver->solve(p);
   EXPECT_EQ(r.status, SolutionStatus::kInvalidInput);
   EXPECT_THAT(r.message, HasSubstr("block 'b'"));
+}
+
+// min x s.t. x >= 0 (SDPA: one 1x1 block x - 0 >= 0; canonical F(x) = -x <= 0). From the
+// boundary x = 0 towards x_k the step is t = level(x_k) / x_k with level(x_k) = 4 * 64 eps x_k
+// (kReturnedPointRoom times the rounding level 64 eps |F(x_k)|): x_k = 1 lands on x = 256 eps,
+// x_k = 3 (a 3x larger rounding level) on 768 eps at 3x the cost, so candidate 1 is taken
+// (closed form, from the rule in the header).
+TEST(PullIntoInterior, MovesTheBoundaryPointByTheClosedFormStep) {
+  const SdpProblem p = read_sdpa_text("1\n1\n1\n1.0\n1 1 1 1 1.0\n", "x >= 0");
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const double level = kReturnedPointRoom * 64.0 * kEps;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
+  const std::vector<Eigen::VectorXd> candidates{Eigen::VectorXd::Constant(1, 3.0),
+                                                Eigen::VectorXd::Constant(1, 1.0)};
+  const auto pb = pull_into_interior(p, candidates, &x);
+  ASSERT_TRUE(pb.has_value());
+  EXPECT_EQ(pb->from, 1);
+  EXPECT_DOUBLE_EQ(pb->step, level);
+  EXPECT_DOUBLE_EQ(x[0], level);
+  EXPECT_TRUE(compute_margins(p, x)[0].clear_by(kReturnedPointRoom));
+}
+
+// No candidate strictly inside (one on the boundary, one outside): nothing moves.
+TEST(PullIntoInterior, LeavesThePointAloneWithoutAnInteriorCandidate) {
+  const SdpProblem p = read_sdpa_text("1\n1\n1\n1.0\n1 1 1 1 1.0\n", "x >= 0");
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(1, 1e-20);
+  const std::vector<Eigen::VectorXd> candidates{Eigen::VectorXd::Zero(1),
+                                                Eigen::VectorXd::Constant(1, -1.0)};
+  EXPECT_FALSE(pull_into_interior(p, candidates, &x).has_value());
+  EXPECT_EQ(x[0], 1e-20);
 }
 
 TEST(Registry, UnknownNameIsAnErrorNamingIt) {

@@ -1,9 +1,11 @@
 #include "filtersynth/lmi/solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace filtersynth::synthesis {
 namespace {
@@ -84,6 +86,48 @@ std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorX
     add_scaled_margin(b, x, &out.back());
   }
   return out;
+}
+
+namespace {
+
+// lambda_max of every block at x with its rounding level (the plain test of margin_of()).
+std::vector<std::pair<double, double>> block_maxima(const SdpProblem& p, const Eigen::VectorXd& x) {
+  std::vector<std::pair<double, double>> out;
+  for (const auto& b : p.blocks) {
+    const Matrix F = b.value(x);
+    const double lmax = b.diagonal
+                            ? F.diagonal().maxCoeff()
+                            : Eigen::SelfAdjointEigenSolver<Matrix>(F, Eigen::EigenvaluesOnly)
+                                  .eigenvalues()[F.rows() - 1];
+    out.emplace_back(lmax, kRoundingFactor * std::numeric_limits<double>::epsilon() * F.norm());
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<PullBack> pull_into_interior(const SdpProblem& p,
+                                           const std::vector<Eigen::VectorXd>& candidates,
+                                           Eigen::VectorXd* x, double room) {
+  const auto at_x = block_maxima(p, *x);
+  double best_cost = std::numeric_limits<double>::infinity();
+  std::optional<PullBack> best;
+  for (int k = int(candidates.size()) - 1; k >= 0; --k) {
+    const auto at_k = block_maxima(p, candidates[size_t(k)]);
+    double t = 0.0;
+    bool inside = true;
+    for (size_t j = 0; j < at_x.size() && inside; ++j) {
+      const double level = room * std::max(at_x[j].second, at_k[j].second);
+      const double e = at_x[j].first, lk = at_k[j].first;
+      inside = lk < -level;
+      if (inside && e > -level) t = std::max(t, (e + level) / (e - lk));
+    }
+    if (!inside) continue;
+    const double cost = t * p.c.dot(candidates[size_t(k)] - *x);
+    if (cost < best_cost) best_cost = cost, best = PullBack{t, k};
+  }
+  if (best) *x += best->step * (candidates[size_t(best->from)] - *x);
+  return best;
 }
 
 MarginCheck check_margins(const std::vector<LmiMargin>& margins) {

@@ -185,51 +185,15 @@ Outcome classify_ray(const SdpProblem& p, const Eigen::VectorXd& d, const CsdpSo
       "CSDP reported primal infeasibility (return code 1), but its " + ray + " does not verify"};
 }
 
-// lambda_max and rounding level (64 eps ||F_j(x)||_F) of every block at x.
-std::vector<std::pair<double, double>> block_maxima(const SdpProblem& p, const Eigen::VectorXd& x) {
-  std::vector<std::pair<double, double>> out;
-  for (const auto& b : p.blocks) {
-    const Eigen::MatrixXd F = b.value(x);
-    const double lmax =
-        b.diagonal ? F.diagonal().maxCoeff()
-                   : Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(F, Eigen::EigenvaluesOnly)
-                         .eigenvalues()
-                         .maxCoeff();
-    out.emplace_back(lmax, 64.0 * kEps * F.norm());
-  }
-  return out;
-}
-
-// Interior pull-back (header, "Interior pull-back"). CSDP's last point x lies on the boundary:
-// within rounding of it, or just outside by CSDP's dual residual. Every block is affine in x, so
-// on the segment to an earlier iterate x_k strictly inside, lambda_max F_j(x + t (x_k - x)) <=
-// (1 - t) lambda_max F_j(x) + t lambda_max F_j(x_k). The smallest t that puts every block below
-// -kReturnedPointRoom times its rounding level is taken, from the iterate where it costs the least
-// objective. Returns false (x unchanged) when no iterate is strictly inside.
-bool pull_into_interior(const SdpProblem& p, const std::vector<Eigen::VectorXd>& iterates,
-                        Eigen::VectorXd* x, CsdpSolverDetails* d) {
-  const auto at_x = block_maxima(p, *x);
-  double best_cost = std::numeric_limits<double>::infinity(), best_t = 0.0;
-  int best = -1;
-  for (int k = int(iterates.size()) - 1; k >= 0; --k) {
-    const auto at_k = block_maxima(p, iterates[size_t(k)]);
-    double t = 0.0;
-    bool inside = true;
-    for (size_t j = 0; j < at_x.size() && inside; ++j) {
-      const double room = kReturnedPointRoom * std::max(at_x[j].second, at_k[j].second);
-      const double e = at_x[j].first, lk = at_k[j].first;
-      inside = lk < -room;
-      if (inside && e > -room) t = std::max(t, (e + room) / (e - lk));
-    }
-    if (!inside) continue;
-    const double cost = t * p.c.dot(iterates[size_t(k)] - *x);
-    if (cost < best_cost) best_cost = cost, best_t = t, best = k;
-  }
-  if (best < 0) return false;
-  d->interior_point = iterates[size_t(best)];
-  *x += best_t * (d->interior_point - *x);
-  d->interior_step = best_t;
-  d->interior_iterate = best;
+// Interior pull-back (header, "Interior pull-back"; the bound is pull_into_interior()'s in
+// lmi/solver.hpp). Returns false (x unchanged) when no iterate is strictly inside.
+bool pull_back(const SdpProblem& p, const std::vector<Eigen::VectorXd>& iterates,
+               Eigen::VectorXd* x, CsdpSolverDetails* d) {
+  const std::optional<PullBack> pb = synthesis::pull_into_interior(p, iterates, x);
+  if (!pb) return false;
+  d->interior_point = iterates[size_t(pb->from)];
+  d->interior_step = pb->step;
+  d->interior_iterate = pb->from;
   return true;
 }
 
@@ -280,7 +244,7 @@ Outcome phase1(const SdpProblem& p, const std::vector<int>& kept, const CsdpSolv
   const Outcome o1 = run_and_classify(margin_problem(p), kept1, o, deadline, &d1, &r1, false);
   res->iterations += r1.iterations;
   if (r1.x.size() != m + 1) return {};
-  if (pull_into_interior(p, {Eigen::VectorXd(r1.x.head(m))}, x, d)) return {};
+  if (pull_back(p, {Eigen::VectorXd(r1.x.head(m))}, x, d)) return {};
   double scale = 1.0;
   for (const auto& b : p.blocks) scale = std::max(scale, b.coefficient(m).norm());
   const bool certified =
@@ -313,7 +277,7 @@ Outcome run_and_classify(const SdpProblem& p, const std::vector<int>& kept,
   if (solution && check_margins(compute_margins(p, x)).near_zero) {
     std::vector<Eigen::VectorXd> iterates;
     for (const auto& y : run.iterate_y) iterates.push_back(expand(y, kept, p.num_variables()));
-    if (!pull_into_interior(p, iterates, &x, d) && allow_phase1) {
+    if (!pull_back(p, iterates, &x, d) && allow_phase1) {
       const Outcome none = phase1(p, kept, o, deadline, &x, d, res);
       if (none.status == SolutionStatus::kInfeasible) return none;
     }

@@ -15,7 +15,9 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 namespace filtersynth::synthesis {
 namespace {
@@ -40,6 +42,12 @@ constexpr double kLooseGap = 1e-4;
 constexpr double kStallKeep = 1e-1;
 // Relative slack on the gap target when classifying (the target is met up to rounding).
 constexpr double kGapSlack = 1e-7;
+// The interior pull-back of the returned point (returned_point) aims at kReturnedPointRoom times
+// the solver's rounding levels, doubling up to this while the user's check is not met (the two
+// problems' rounding levels differ by the scaling).
+constexpr double kMaxPullRoom = 64.0 * kReturnedPointRoom;
+// Centres, from the last, that compete to be the point returned (returned_point).
+constexpr size_t kReturnCandidates = 8;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
 constexpr double kPhase1Zero = 1e-8;
 using internal::IpoptCentering;
@@ -61,6 +69,7 @@ struct Path {
   bool at_ball = false;                  // ... and the ball has its largest allowed radius
   std::vector<Eigen::VectorXd> centres;  // every centre reached, in order
   std::vector<Eigen::MatrixXd> dual;     // the dual point Y_j of the last certified centre
+  std::vector<internal::DualCertificate> certificates;  // per iterate, runs without a ball
   std::string detail;
 };
 
@@ -486,6 +495,14 @@ class LogDetRun {
   bool phase2_at_centre(const Path& p, bool certified, double t);
   void endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop);
   Eigen::VectorXd last_clear_centre(const Path& ph2) const;
+  struct Returned {
+    Eigen::VectorXd x;  // solver's variables
+    double bound = 0.0, floor = 0.0;
+  };
+  Returned returned_point(const Path& ph2) const;
+  bool clear_for_return(const Eigen::VectorXd& xs) const;
+  std::optional<Eigen::VectorXd> pulled_inside(const Eigen::VectorXd& xs, const Path& ph2) const;
+  std::pair<double, double> bound_for(const Eigen::VectorXd& xs, const Path& ph2) const;
   const Eigen::VectorXd* last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
                                               double room) const;
   bool verified_recession_ray(const Path& ph2) const;
@@ -604,6 +621,7 @@ bool LogDetRun::primal_dual_main(Path* out) {
   out->certified = eg.certified;
   out->floor = eg.floor;
   out->centres = eg.iterates;
+  out->certificates = eg.certificates;
   return true;
 }
 
@@ -867,6 +885,65 @@ Eigen::VectorXd LogDetRun::last_clear_centre(const Path& ph2) const {
   return ph2.x;
 }
 
+// Whether every block of the user's problem clears kReturnedPointRoom times its rounding level at
+// xs (solver's variables).
+bool LogDetRun::clear_for_return(const Eigen::VectorXd& xs) const {
+  const auto margins = compute_margins(user_, to_user(xs));
+  return std::all_of(margins.begin(), margins.end(),
+                     [](const LmiMargin& mg) { return mg.clear_by(kReturnedPointRoom); });
+}
+
+// xs pulled into the interior towards the path's centres (pull_into_interior(), lmi/solver.hpp,
+// in the solver's variables: the bound holds in any affine image of x), with the room doubled
+// while the user's check is not met; nullopt if no pull passes it.
+std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(const Eigen::VectorXd& xs,
+                                                        const Path& ph2) const {
+  if (clear_for_return(xs)) return xs;
+  for (double room = kReturnedPointRoom; room <= kMaxPullRoom; room *= 2.0) {
+    Eigen::VectorXd x = xs;
+    if (!pull_into_interior(ps_, ph2.centres, &x, room)) return std::nullopt;
+    if (clear_for_return(x)) return x;
+  }
+  return std::nullopt;
+}
+
+// The bound that certifies xs: the path's best bound, or, with the main iteration's per-iterate
+// certificates, the best of them over the ball kCertificateRadius ||xs|| (at least
+// variable_bound). A dual point's bound holds over any ball (DualCertificate), so sizing it by the
+// point returned rather than by the last iterate is as rigorous, and it stops charging the drift
+// of the last iterates along a zero-cost recession direction (thm1_n24: ||x|| 194 -> 679 in the
+// last step) to a point that did not drift.
+std::pair<double, double> LogDetRun::bound_for(const Eigen::VectorXd& xs, const Path& ph2) const {
+  if (ph2.certificates.empty()) return {ph2.bound, ph2.floor};
+  const double radius = std::max(o_.variable_bound, internal::kCertificateRadius * xs.norm());
+  std::pair<double, double> best{-std::numeric_limits<double>::infinity(), 0.0};
+  for (const auto& cert : ph2.certificates)
+    if (cert.bound(radius) > best.first) best = {cert.bound(radius), cert.floor};
+  return best;
+}
+
+// The point returned and its bound: of the path's last point and (with per-iterate certificates)
+// its last kReturnCandidates centres, each pulled inside when it does not clear rounding
+// kReturnedPointRoom-fold, the one with the least certified gap; failing all, the last clear
+// centre. Before stop 18 the last clear centre was always taken: on the Theorem-1 family its
+// objective lay up to 1e-6 (relative) above the last iterate's.
+LogDetRun::Returned LogDetRun::returned_point(const Path& ph2) const {
+  const Eigen::VectorXd fallback = last_clear_centre(ph2);
+  const auto [fb_bound, fb_floor] = bound_for(fallback, ph2);
+  Returned best{fallback, fb_bound, fb_floor};
+  std::vector<Eigen::VectorXd> candidates{ph2.x};
+  const size_t nc = ph2.certificates.empty() ? 0 : std::min(ph2.centres.size(), kReturnCandidates);
+  candidates.insert(candidates.end(), ph2.centres.end() - long(nc), ph2.centres.end());
+  for (const auto& xc : candidates) {
+    if (xc.size() != fallback.size()) continue;
+    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2);
+    if (!x) continue;
+    const auto [bound, floor] = bound_for(*x, ph2);
+    if (ps_.c.dot(*x) - bound < ps_.c.dot(best.x) - best.bound) best = {*x, bound, floor};
+  }
+  return best;
+}
+
 // The last of the centres whose every block clears room times its rounding level (in the
 // independent check, user's units), or nullptr.
 const Eigen::VectorXd* LogDetRun::last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
@@ -898,9 +975,11 @@ bool LogDetRun::verified_recession_ray(const Path& ph2) const {
 
 // Classification: the point, its certified bound, and the status the independent check allows.
 SdpResult LogDetRun::classify(Path ph2) {
-  const Eigen::VectorXd chosen = last_clear_centre(ph2);
-  ph2.objective = ps_.c.dot(chosen);
-  res_.x = to_user(chosen);
+  const Returned chosen = returned_point(ph2);
+  ph2.objective = ps_.c.dot(chosen.x);
+  ph2.bound = chosen.bound;
+  ph2.floor = chosen.floor;
+  res_.x = to_user(chosen.x);
   res_.objective = user_.c.dot(res_.x) + user_.c0;
   if (ph2.certified) {
     res_.dual_bound = ph2.bound / sc_.sigma + user_.c0;

@@ -44,8 +44,6 @@ constexpr double kRecentre = 0.5;
 constexpr double kStaticDelta = 1e-14;
 // Iterative refinement rounds on the Newton system, at most.
 constexpr int kRefinements = 8;
-// The certificate's ball: ||x|| <= R with R = kRadiusFactor ||x|| (at least min_radius).
-constexpr double kRadiusFactor = 10.0;
 // A best bound is dropped once an iterate lies beyond this fraction of the bound's ball radius.
 constexpr double kStaleBound = 0.5;
 // Halvings of a primal step whose slack fails its Cholesky factorisation, at most.
@@ -413,21 +411,24 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   // The ball's radius follows a feasible iterate; an infeasible one says nothing of where the
   // minimisers lie, so it certifies nothing.
   if (!feasible_) return;
-  // The bound holds over ||x|| <= radius, at least kRadiusFactor times the iterate's norm. With S =
-  // -F(x) it equals tr(F0 Y) - R (z0 + ||r||) (z: the ball's dual, R its radius) whatever x is;
-  // written from x it avoids the cancellation. A ball
-  // the iterate presses against is thus paid for beyond it: (radius - R)(z0 + ||r||) more.
+  // The bound holds over ||x|| <= radius, at least kCertificateRadius times the iterate's norm.
+  // With S = -F(x) it equals tr(F0 Y) - R (z0 + ||r||) (z: the ball's dual, R its radius) whatever
+  // x is; written from x it avoids the cancellation. A ball the iterate presses against is thus
+  // paid for beyond it: (radius - R)(z0 + ||r||) more.
   const double radius =
-      std::max({has_ball_ ? ball_.R : 0.0, o_.min_radius, kRadiusFactor * x_.norm()});
+      std::max({has_ball_ ? ball_.R : 0.0, o_.min_radius, kCertificateRadius * x_.norm()});
   const double beyond_ball = has_ball_ ? (radius - ball_.R) * (ball_.z[0] + rr.norm()) : 0.0;
   double fl = 0.0;
   for (int j = 0; j < nb_; ++j) fl += Yc[size_t(j)].norm() * op_.block_scale(j, x_);
   const double ball_radius = has_ball_ ? ball_.R : radius;
   const double bound = c_.dot(x_) - (ys_c + x_.dot(rr) + ball_radius * rr.norm()) - beyond_ball;
+  const double floor = double(n_) * std::numeric_limits<double>::epsilon() * fl;
+  if (!has_ball_ && std::isfinite(bound))
+    res_.certificates.push_back({bound + radius * rr.norm(), rr.norm(), floor});
   if (std::isfinite(bound) && bound > res_.bound) {
     res_.bound = bound;
     bound_radius_ = radius;
-    res_.floor = double(n_) * std::numeric_limits<double>::epsilon() * fl;
+    res_.floor = floor;
     res_.certified = true;
   }
 }

@@ -59,6 +59,22 @@ struct EndgameOptions {
   std::vector<Eigen::MatrixXd> initial_slack;
 };
 
+/// The certificate's ball: ||x|| <= R with R = kCertificateRadius ||x|| for the point x it
+/// certifies (at least EndgameOptions::min_radius).
+inline constexpr double kCertificateRadius = 10.0;
+
+/// One dual point's bound as a function of the ball it holds over: for every x with F(x) <= 0
+/// and ||x|| <= R (R >= min_radius), c'x >= intercept - R slope. intercept = tr(F0 Y), written
+/// from the iterate as c'x - tr(Y S) - x'r (no cancellation), slope = ||r||, r = c + A*(Y)
+/// (docs/solver.md, "Dual bound"). Recorded by runs without the barrier's ball.
+struct DualCertificate {
+  double intercept = 0.0;
+  double slope = 0.0;
+  double floor = 0.0;  ///< Rounding level of intercept.
+  /// The bound over ||x|| <= radius.
+  [[nodiscard]] double bound(double radius) const { return intercept - radius * slope; }
+};
+
 /// Outcome of the endgame; x and bound are usable whenever `certified` is true.
 struct EndgameResult {
   bool certified = false;  ///< Some iterate had a PSD dual point (finite gap).
@@ -71,7 +87,10 @@ struct EndgameResult {
   double floor = 0.0;      ///< Rounding level of the gap at the best bound.
   int iterations = 0;      ///< Predictor-corrector iterations taken.
   std::vector<Eigen::VectorXd> iterates;  ///< Every strictly feasible primal iterate, in order.
-  std::string detail;                     ///< Why it stopped.
+  /// Every PSD dual point's certificate, when the run has no ball (empty otherwise): the point
+  /// returned can then be certified over a ball sized by its own norm.
+  std::vector<DualCertificate> certificates;
+  std::string detail;  ///< Why it stopped.
 };
 
 /// Runs predictor-corrector NT steps from the strictly feasible x0 and the PSD dual estimate Y0

@@ -11,6 +11,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -146,6 +147,24 @@ struct MarginCheck {
 };
 /// Classifies margins as above.
 MarginCheck check_margins(const std::vector<LmiMargin>& margins);
+
+/// An interior pull-back: x moved to x + step (candidates[from] - x).
+struct PullBack {
+  double step = 0.0;
+  int from = -1;
+};
+/// Interior pull-back of a point x on (or within rounding of) the boundary of the LMIs, the
+/// last iterate of an interior-point method. Every block is affine in x and lambda_max convex,
+/// so on the segment to a candidate x_k that is strictly inside,
+///     lambda_max F_j(x + t (x_k - x)) <= (1 - t) lambda_max F_j(x) + t lambda_max F_j(x_k).
+/// The smallest t that puts every block below -room times its rounding level (64 eps ||F_j||,
+/// the larger of its values at x and x_k) is taken, from the candidate where it
+/// costs the least objective t c'(x_k - x); a candidate far inside costs least (t is about the
+/// rounding level over its margin). Returns nullopt, x unchanged, when no candidate is inside.
+/// Callers verify the moved point with compute_margins(): the bound is exact in real arithmetic.
+std::optional<PullBack> pull_into_interior(const SdpProblem& p,
+                                           const std::vector<Eigen::VectorXd>& candidates,
+                                           Eigen::VectorXd* x, double room = kReturnedPointRoom);
 
 /// A solved Program: the SdpResult with variable values and margins recomputed from the
 /// program's own expressions (independent of canonicalisation).
