@@ -40,7 +40,9 @@ nlohmann::json result_json(const synthesis::SdpResult& r) {
 void add_sdp_command(CLI::App& app, int* exit_code) {
   struct Args {
     std::string file, json;
-    double rel_tol = 1e-9, time_limit = 600;
+    // The library's target (1e-8, CSDP's objtol too): before stop 18 `sdp` alone asked 1e-9, so
+    // the same file read "solved-inaccurate" here and "solved" in the benchmark.
+    double rel_tol = synthesis::IpoptLogDetSolver::Options{}.rel_gap_tol, time_limit = 600;
     int verbosity = 0;
     synthesis::InputLimits limits;
     bool no_scale = false;
@@ -57,7 +59,7 @@ void add_sdp_command(CLI::App& app, int* exit_code) {
   add_solver_option(cmd, &args->solver);
   CLI::Option* rel_tol =
       cmd->add_option("--rel-tol", args->rel_tol,
-                      "Relative suboptimality target, in (0, 1] (csdp: its objtol, default 1e-8)")
+                      "Relative suboptimality target, in (0, 1] (default 1e-8; csdp: its objtol)")
           ->check(number_in(0.0, 1.0, true));
   cmd->add_option("--time-limit", args->time_limit, "Solver time limit, s (default 600)")
       ->check(positive());

@@ -23,13 +23,37 @@ Eigen::MatrixXd SdpBlock::coefficient(int i) const {
   return M;
 }
 
-Eigen::MatrixXd SdpBlock::value(const Eigen::VectorXd& x) const {
-  const int m = int(data.cols()) - 1;
-  Eigen::MatrixXd F = coefficient(m);
-  for (int i = 0; i < m; ++i) {
-    if (x[i] != 0.0 && data.col(i).nonZeros() > 0) F += x[i] * coefficient(i);
-  }
+namespace {
+
+// F0 term(1, .) + sum_i term(x_i, .) entry by entry, in the order of i, straight from the packed
+// columns: the same sums as adding dense coefficient matrices, without forming one per variable
+// (for a Theorem-1 block of size 74 with 1809 variables, 80 MB of zeros per call).
+template <class Term>
+Eigen::MatrixXd accumulate(const SdpBlock& b, const Eigen::VectorXd& x, Term term) {
+  const int m = int(b.data.cols()) - 1;
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(b.size, b.size);
+  const auto add_column = [&](int i, double xi) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(b.data, i); it; ++it) {
+      const auto [r, c] = SdpBlock::unpack_index(it.row());
+      const double v = term(xi, it.value());
+      F(r, c) += v;
+      if (r != c) F(c, r) += v;
+    }
+  };
+  add_column(m, 1.0);
+  for (int i = 0; i < m; ++i)
+    if (x[i] != 0.0) add_column(i, x[i]);
   return F;
+}
+
+}  // namespace
+
+Eigen::MatrixXd SdpBlock::value(const Eigen::VectorXd& x) const {
+  return accumulate(*this, x, [](double xi, double v) { return xi * v; });
+}
+
+Eigen::MatrixXd SdpBlock::absolute_value_bound(const Eigen::VectorXd& x) const {
+  return accumulate(*this, x, [](double xi, double v) { return std::abs(xi) * std::abs(v); });
 }
 
 std::string SdpProblem::variable_name(int i) const {

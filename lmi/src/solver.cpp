@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace filtersynth::synthesis {
@@ -41,9 +42,7 @@ LmiMargin margin_of(const std::string& name, const Matrix& F, const std::vector<
 // The Jacobi-scaled definiteness test of LmiMargin (see its doc comment).
 void add_scaled_margin(const SdpBlock& b, const Eigen::VectorXd& x, LmiMargin* mg) {
   const Matrix F = b.value(x);
-  Matrix Fabs = b.coefficient(int(x.size())).cwiseAbs();
-  for (int i = 0; i < int(x.size()); ++i)
-    if (x[i] != 0.0) Fabs += std::abs(x[i]) * b.coefficient(i).cwiseAbs();
+  const Matrix Fabs = b.absolute_value_bound(x);
   const Vector d = jacobi_scaling(F.diagonal());
   const Matrix Fs = d.asDiagonal() * F * d.asDiagonal();
   mg->scaled_max_eigenvalue =
@@ -90,30 +89,50 @@ std::vector<LmiMargin> compute_margins(const SdpProblem& p, const Eigen::VectorX
 
 namespace {
 
-// lambda_max of every block at x with its rounding level (the plain test of margin_of()).
-std::vector<std::pair<double, double>> block_maxima(const SdpProblem& p, const Eigen::VectorXd& x) {
-  std::vector<std::pair<double, double>> out;
-  for (const auto& b : p.blocks) {
-    const Matrix F = b.value(x);
-    const double lmax = b.diagonal
-                            ? F.diagonal().maxCoeff()
-                            : Eigen::SelfAdjointEigenSolver<Matrix>(F, Eigen::EigenvaluesOnly)
-                                  .eigenvalues()[F.rows() - 1];
-    out.emplace_back(lmax, kRoundingFactor * std::numeric_limits<double>::epsilon() * F.norm());
-  }
-  return out;
+// lambda_max of F and its rounding level (the plain test of margin_of()), eigenvalues only.
+std::pair<double, double> plain_maximum(const SdpBlock& b, const Matrix& F) {
+  const double lmax = b.diagonal ? F.diagonal().maxCoeff()
+                                 : Eigen::SelfAdjointEigenSolver<Matrix>(F, Eigen::EigenvaluesOnly)
+                                       .eigenvalues()[F.rows() - 1];
+  return {lmax, kRoundingFactor * std::numeric_limits<double>::epsilon() * F.norm()};
 }
 
 }  // namespace
 
+BlockMaxima block_maxima(const SdpProblem& p, const Eigen::VectorXd& x) {
+  BlockMaxima out;
+  for (const auto& b : p.blocks) out.push_back(plain_maximum(b, b.value(x)));
+  return out;
+}
+
+bool clear_by(const SdpProblem& p, const Eigen::VectorXd& x, double room) {
+  for (const auto& b : p.blocks) {
+    LmiMargin mg;
+    std::tie(mg.max_eigenvalue, mg.rounding) = plain_maximum(b, b.value(x));
+    if (mg.clear_by(room)) continue;
+    add_scaled_margin(b, x, &mg);
+    if (!mg.clear_by(room)) return false;
+  }
+  return true;
+}
+
 std::optional<PullBack> pull_into_interior(const SdpProblem& p,
                                            const std::vector<Eigen::VectorXd>& candidates,
+                                           Eigen::VectorXd* x, double room) {
+  std::vector<BlockMaxima> maxima;
+  for (const auto& xk : candidates) maxima.push_back(block_maxima(p, xk));
+  return pull_into_interior(p, candidates, maxima, x, room);
+}
+
+std::optional<PullBack> pull_into_interior(const SdpProblem& p,
+                                           const std::vector<Eigen::VectorXd>& candidates,
+                                           const std::vector<BlockMaxima>& candidate_maxima,
                                            Eigen::VectorXd* x, double room) {
   const auto at_x = block_maxima(p, *x);
   double best_cost = std::numeric_limits<double>::infinity();
   std::optional<PullBack> best;
   for (int k = int(candidates.size()) - 1; k >= 0; --k) {
-    const auto at_k = block_maxima(p, candidates[size_t(k)]);
+    const BlockMaxima& at_k = candidate_maxima[size_t(k)];
     double t = 0.0;
     bool inside = true;
     for (size_t j = 0; j < at_x.size() && inside; ++j) {

@@ -46,6 +46,9 @@ constexpr double kGapSlack = 1e-7;
 // the solver's rounding levels, doubling up to this while the user's check is not met (the two
 // problems' rounding levels differ by the scaling).
 constexpr double kMaxPullRoom = 64.0 * kReturnedPointRoom;
+// The factor between successive rooms: sqrt(2) rather than 2 made thm1_n8 solved (its pulled
+// point's cost is proportional to the room).
+const double kPullRoomGrowth = std::sqrt(2.0);
 // Centres, from the last, that compete to be the point returned (returned_point).
 constexpr size_t kReturnCandidates = 8;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
@@ -501,7 +504,8 @@ class LogDetRun {
   };
   Returned returned_point(const Path& ph2) const;
   bool clear_for_return(const Eigen::VectorXd& xs) const;
-  std::optional<Eigen::VectorXd> pulled_inside(const Eigen::VectorXd& xs, const Path& ph2) const;
+  std::optional<Eigen::VectorXd> pulled_inside(const Eigen::VectorXd& xs, const Path& ph2,
+                                               const std::vector<BlockMaxima>& maxima) const;
   std::pair<double, double> bound_for(const Eigen::VectorXd& xs, const Path& ph2) const;
   const Eigen::VectorXd* last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
                                               double room) const;
@@ -888,20 +892,19 @@ Eigen::VectorXd LogDetRun::last_clear_centre(const Path& ph2) const {
 // Whether every block of the user's problem clears kReturnedPointRoom times its rounding level at
 // xs (solver's variables).
 bool LogDetRun::clear_for_return(const Eigen::VectorXd& xs) const {
-  const auto margins = compute_margins(user_, to_user(xs));
-  return std::all_of(margins.begin(), margins.end(),
-                     [](const LmiMargin& mg) { return mg.clear_by(kReturnedPointRoom); });
+  return clear_by(user_, to_user(xs), kReturnedPointRoom);
 }
 
 // xs pulled into the interior towards the path's centres (pull_into_interior(), lmi/solver.hpp,
-// in the solver's variables: the bound holds in any affine image of x), with the room doubled
-// while the user's check is not met; nullopt if no pull passes it.
-std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(const Eigen::VectorXd& xs,
-                                                        const Path& ph2) const {
+// in the solver's variables: the bound holds in any affine image of x), with the room raised
+// while the user's check is not met; nullopt if no pull passes it. `maxima`: the centres'
+// block_maxima() in the solver's problem.
+std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(
+    const Eigen::VectorXd& xs, const Path& ph2, const std::vector<BlockMaxima>& maxima) const {
   if (clear_for_return(xs)) return xs;
-  for (double room = kReturnedPointRoom; room <= kMaxPullRoom; room *= 2.0) {
+  for (double room = kReturnedPointRoom; room <= kMaxPullRoom; room *= kPullRoomGrowth) {
     Eigen::VectorXd x = xs;
-    if (!pull_into_interior(ps_, ph2.centres, &x, room)) return std::nullopt;
+    if (!pull_into_interior(ps_, ph2.centres, maxima, &x, room)) return std::nullopt;
     if (clear_for_return(x)) return x;
   }
   return std::nullopt;
@@ -934,9 +937,11 @@ LogDetRun::Returned LogDetRun::returned_point(const Path& ph2) const {
   std::vector<Eigen::VectorXd> candidates{ph2.x};
   const size_t nc = ph2.certificates.empty() ? 0 : std::min(ph2.centres.size(), kReturnCandidates);
   candidates.insert(candidates.end(), ph2.centres.end() - long(nc), ph2.centres.end());
+  std::vector<BlockMaxima> maxima;
+  for (const auto& c : ph2.centres) maxima.push_back(block_maxima(ps_, c));
   for (const auto& xc : candidates) {
     if (xc.size() != fallback.size()) continue;
-    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2);
+    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2, maxima);
     if (!x) continue;
     const auto [bound, floor] = bound_for(*x, ph2);
     if (ps_.c.dot(*x) - bound < ps_.c.dot(best.x) - best.bound) best = {*x, bound, floor};
@@ -948,12 +953,8 @@ LogDetRun::Returned LogDetRun::returned_point(const Path& ph2) const {
 // independent check, user's units), or nullptr.
 const Eigen::VectorXd* LogDetRun::last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
                                                        double room) const {
-  for (auto it = centres.rbegin(); it != centres.rend(); ++it) {
-    const auto margins = compute_margins(user_, to_user(*it));
-    if (std::all_of(margins.begin(), margins.end(),
-                    [room](const LmiMargin& mg) { return mg.clear_by(room); }))
-      return &*it;
-  }
+  for (auto it = centres.rbegin(); it != centres.rend(); ++it)
+    if (clear_by(user_, to_user(*it), room)) return &*it;
   return nullptr;
 }
 

@@ -37,6 +37,8 @@ struct SdpBlock {
   static std::pair<int, int> unpack_index(Eigen::Index p);
   /// Dense symmetric F0 + sum_i x_i F_i.
   Eigen::MatrixXd value(const Eigen::VectorXd& x) const;
+  /// Entrywise |F0| + sum_i |x_i| |F_i|: what the rounding of value(x)'s entries is bounded by.
+  Eigen::MatrixXd absolute_value_bound(const Eigen::VectorXd& x) const;
   /// Dense symmetric coefficient matrix of variable i (i == num_variables gives F0).
   Eigen::MatrixXd coefficient(int i) const;
 };

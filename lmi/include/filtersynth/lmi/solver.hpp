@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace filtersynth::synthesis {
@@ -165,6 +166,20 @@ struct PullBack {
 std::optional<PullBack> pull_into_interior(const SdpProblem& p,
                                            const std::vector<Eigen::VectorXd>& candidates,
                                            Eigen::VectorXd* x, double room = kReturnedPointRoom);
+/// (lambda_max, rounding level 64 eps ||F_j(x)||_F) of every block j: the plain test of
+/// compute_margins(), eigenvalues only.
+using BlockMaxima = std::vector<std::pair<double, double>>;
+BlockMaxima block_maxima(const SdpProblem& p, const Eigen::VectorXd& x);
+/// The same pull-back with the candidates' block_maxima() computed once by the caller (who
+/// pulls several points towards the same candidates).
+std::optional<PullBack> pull_into_interior(const SdpProblem& p,
+                                           const std::vector<Eigen::VectorXd>& candidates,
+                                           const std::vector<BlockMaxima>& candidate_maxima,
+                                           Eigen::VectorXd* x, double room = kReturnedPointRoom);
+/// Whether every block of p clears room times its rounding level at x (LmiMargin::clear_by):
+/// compute_margins()'s verdict without its eigenvectors, the Jacobi-scaled test computed only for
+/// blocks that fail the plain one.
+bool clear_by(const SdpProblem& p, const Eigen::VectorXd& x, double room);
 
 /// A solved Program: the SdpResult with variable values and margins recomputed from the
 /// program's own expressions (independent of canonicalisation).
