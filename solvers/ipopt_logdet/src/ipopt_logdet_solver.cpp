@@ -505,7 +505,7 @@ class LogDetRun {
   Returned returned_point(const Path& ph2) const;
   bool clear_for_return(const Eigen::VectorXd& xs) const;
   std::optional<Eigen::VectorXd> pulled_inside(const Eigen::VectorXd& xs, const Path& ph2,
-                                               const std::vector<BlockMaxima>& maxima) const;
+                                               std::vector<BlockMaxima>* maxima) const;
   std::pair<double, double> bound_for(const Eigen::VectorXd& xs, const Path& ph2) const;
   const Eigen::VectorXd* last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
                                               double room) const;
@@ -898,13 +898,15 @@ bool LogDetRun::clear_for_return(const Eigen::VectorXd& xs) const {
 // xs pulled into the interior towards the path's centres (pull_into_interior(), lmi/solver.hpp,
 // in the solver's variables: the bound holds in any affine image of x), with the room raised
 // while the user's check is not met; nullopt if no pull passes it. `maxima`: the centres'
-// block_maxima() in the solver's problem.
-std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(
-    const Eigen::VectorXd& xs, const Path& ph2, const std::vector<BlockMaxima>& maxima) const {
+// block_maxima() in the solver's problem, filled at the first pull.
+std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(const Eigen::VectorXd& xs, const Path& ph2,
+                                                        std::vector<BlockMaxima>* maxima) const {
   if (clear_for_return(xs)) return xs;
+  if (maxima->empty())
+    for (const auto& c : ph2.centres) maxima->push_back(block_maxima(ps_, c));
   for (double room = kReturnedPointRoom; room <= kMaxPullRoom; room *= kPullRoomGrowth) {
     Eigen::VectorXd x = xs;
-    if (!pull_into_interior(ps_, ph2.centres, maxima, &x, room)) return std::nullopt;
+    if (!pull_into_interior(ps_, ph2.centres, *maxima, &x, room)) return std::nullopt;
     if (clear_for_return(x)) return x;
   }
   return std::nullopt;
@@ -937,11 +939,10 @@ LogDetRun::Returned LogDetRun::returned_point(const Path& ph2) const {
   std::vector<Eigen::VectorXd> candidates{ph2.x};
   const size_t nc = ph2.certificates.empty() ? 0 : std::min(ph2.centres.size(), kReturnCandidates);
   candidates.insert(candidates.end(), ph2.centres.end() - long(nc), ph2.centres.end());
-  std::vector<BlockMaxima> maxima;
-  for (const auto& c : ph2.centres) maxima.push_back(block_maxima(ps_, c));
+  std::vector<BlockMaxima> maxima;  // of the centres, computed at the first pull
   for (const auto& xc : candidates) {
-    if (xc.size() != fallback.size()) continue;
-    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2, maxima);
+    if (xc.size() != fallback.size() || xc == fallback) continue;
+    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2, &maxima);
     if (!x) continue;
     const auto [bound, floor] = bound_for(*x, ph2);
     if (ps_.c.dot(*x) - bound < ps_.c.dot(best.x) - best.bound) best = {*x, bound, floor};
