@@ -42,13 +42,15 @@ constexpr double kLooseGap = 1e-4;
 constexpr double kStallKeep = 1e-1;
 // Relative slack on the gap target when classifying (the target is met up to rounding).
 constexpr double kGapSlack = 1e-7;
-// The interior pull-back of the returned point (returned_point) aims at kReturnedPointRoom times
-// the solver's rounding levels, doubling up to this while the user's check is not met (the two
-// problems' rounding levels differ by the scaling).
+// The interior pull-back of the returned point (returned_point, pulled_inside): rooms, in the
+// solver's rounding levels, from kMinPullRoom doubling up to kMaxPullRoom, and the bisections that
+// refine the winner's (to within 2^(1/32) of the least room that passes). The objective cost of a
+// pull is proportional to its room; on the Theorem-1 family (docs/solver.md, "Limits", stop 18) a
+// fixed room of kReturnedPointRoom in the solver's units failed the user's check on thm1_n4 and
+// thm1_n24, and rooms doubled without refinement cost up to twice the least.
+constexpr double kMinPullRoom = 1.0;
 constexpr double kMaxPullRoom = 64.0 * kReturnedPointRoom;
-// The factor between successive rooms: sqrt(2) rather than 2 made thm1_n8 solved (its pulled
-// point's cost is proportional to the room).
-const double kPullRoomGrowth = std::sqrt(2.0);
+constexpr int kRoomBisections = 5;
 // Centres, from the last, that compete to be the point returned (returned_point).
 constexpr size_t kReturnCandidates = 8;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
@@ -505,7 +507,7 @@ class LogDetRun {
   Returned returned_point(const Path& ph2) const;
   bool clear_for_return(const Eigen::VectorXd& xs) const;
   std::optional<Eigen::VectorXd> pulled_inside(const Eigen::VectorXd& xs, const Path& ph2,
-                                               std::vector<BlockMaxima>* maxima) const;
+                                               std::vector<BlockMaxima>* maxima, bool refine) const;
   std::pair<double, double> bound_for(const Eigen::VectorXd& xs, const Path& ph2) const;
   const Eigen::VectorXd* last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
                                               double room) const;
@@ -896,20 +898,36 @@ bool LogDetRun::clear_for_return(const Eigen::VectorXd& xs) const {
 }
 
 // xs pulled into the interior towards the path's centres (pull_into_interior(), lmi/solver.hpp,
-// in the solver's variables: the bound holds in any affine image of x), with the room raised
-// while the user's check is not met; nullopt if no pull passes it. `maxima`: the centres'
-// block_maxima() in the solver's problem, filled at the first pull.
+// in the solver's variables: the bound holds in any affine image of x), at the least room (in
+// the solver's rounding levels) whose point passes the user's check: doubled from kMinPullRoom
+// until it passes, then, with `refine`, bisected kRoomBisections times (in log scale) between the
+// last room that failed and the first that passed. The objective cost of a pull is proportional to
+// its room, and the two problems' rounding levels differ by the scaling. nullopt if no pull passes.
+// `maxima`: the centres' block_maxima() in the solver's problem, filled at the first pull.
 std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(const Eigen::VectorXd& xs, const Path& ph2,
-                                                        std::vector<BlockMaxima>* maxima) const {
+                                                        std::vector<BlockMaxima>* maxima,
+                                                        bool refine) const {
   if (clear_for_return(xs)) return xs;
   if (maxima->empty())
     for (const auto& c : ph2.centres) maxima->push_back(block_maxima(ps_, c));
-  for (double room = kReturnedPointRoom; room <= kMaxPullRoom; room *= kPullRoomGrowth) {
+  std::optional<Eigen::VectorXd> best;
+  double failed = 0.0, passed = 0.0;
+  const auto try_room = [&](double room) {
     Eigen::VectorXd x = xs;
-    if (!pull_into_interior(ps_, ph2.centres, *maxima, &x, room)) return std::nullopt;
-    if (clear_for_return(x)) return x;
-  }
-  return std::nullopt;
+    if (!pull_into_interior(ps_, ph2.centres, *maxima, &x, room)) return false;
+    if (clear_for_return(x)) {
+      best = std::move(x);
+      passed = room;
+    } else {
+      failed = room;
+    }
+    return true;
+  };
+  for (double room = kMinPullRoom; room <= kMaxPullRoom && !best; room *= 2.0)
+    if (!try_room(room)) return std::nullopt;
+  for (int k = 0; refine && best && failed > 0.0 && k < kRoomBisections; ++k)
+    try_room(std::sqrt(failed * passed));
+  return best;
 }
 
 // The bound that certifies xs: the path's best bound, or, with the main iteration's per-iterate
@@ -940,13 +958,18 @@ LogDetRun::Returned LogDetRun::returned_point(const Path& ph2) const {
   const size_t nc = ph2.certificates.empty() ? 0 : std::min(ph2.centres.size(), kReturnCandidates);
   candidates.insert(candidates.end(), ph2.centres.end() - long(nc), ph2.centres.end());
   std::vector<BlockMaxima> maxima;  // of the centres, computed at the first pull
-  for (const auto& xc : candidates) {
-    if (xc.size() != fallback.size() || xc == fallback) continue;
-    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2, &maxima);
-    if (!x) continue;
+  const Eigen::VectorXd* winner = nullptr;
+  const auto consider = [&](const Eigen::VectorXd& xc, bool refine) {
+    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2, &maxima, refine);
+    if (!x) return;
     const auto [bound, floor] = bound_for(*x, ph2);
-    if (ps_.c.dot(*x) - bound < ps_.c.dot(best.x) - best.bound) best = {*x, bound, floor};
-  }
+    if (ps_.c.dot(*x) - bound >= ps_.c.dot(best.x) - best.bound) return;
+    best = {*x, bound, floor};
+    winner = &xc;
+  };
+  for (const auto& xc : candidates)
+    if (xc.size() == fallback.size() && xc != fallback) consider(xc, false);
+  if (winner) consider(*winner, true);  // the room refined for the winner only
   return best;
 }
 
