@@ -8,22 +8,42 @@
 
 #include <filesystem>
 #include <string>
+#include <system_error>
 
 namespace filtersynth::testing {
 
-/// A directory, created if missing, that belongs to the running test case of this process:
-/// <gtest TempDir>/filtersynth_<Suite>_<Test>_<pid>. Parameterised names ('/') become '_'.
-/// Precondition: called from inside a test body.
-inline std::string scratch_dir() {
-  const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string("filtersynth_") + t->test_suite_name() + "_" + t->name() + "_" +
+/// <gtest TempDir>/filtersynth_<Suite>_<Test>_<pid> for test case t of this process.
+/// Parameterised names ('/') become '_'.
+inline std::filesystem::path scratch_dir_of(const ::testing::TestInfo& t) {
+  std::string name = std::string("filtersynth_") + t.test_suite_name() + "_" + t.name() + "_" +
                      std::to_string(::getpid());
   for (char& c : name)
     if (c == '/') c = '_';
-  const std::filesystem::path d = std::filesystem::path(::testing::TempDir()) / name;
+  return std::filesystem::path(::testing::TempDir()) / name;
+}
+
+/// A directory, created if missing, that belongs to the running test case of this process
+/// (scratch_dir_of). It is removed when the test case passes and kept for a look when it fails.
+/// Precondition: called from inside a test body.
+inline std::string scratch_dir() {
+  const std::filesystem::path d =
+      scratch_dir_of(*::testing::UnitTest::GetInstance()->current_test_info());
   std::filesystem::create_directories(d);
   return d.string();
 }
+
+/// Removes a passed test case's scratch directory (registered once per test program below).
+class ScratchCleaner : public ::testing::EmptyTestEventListener {
+  void OnTestEnd(const ::testing::TestInfo& t) override {
+    if (!t.result()->Passed()) return;
+    std::error_code ec;  // nothing to remove, or not removable: leave it
+    std::filesystem::remove_all(scratch_dir_of(t), ec);
+  }
+};
+inline const bool kScratchCleanerRegistered = [] {
+  ::testing::UnitTest::GetInstance()->listeners().Append(new ScratchCleaner);
+  return true;
+}();
 
 /// The path of `file` in scratch_dir().
 inline std::string scratch_path(const std::string& file) {
