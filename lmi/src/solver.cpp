@@ -128,17 +128,25 @@ std::optional<PullBack> pull_into_interior(const SdpProblem& p,
                                            const std::vector<Eigen::VectorXd>& candidates,
                                            const std::vector<BlockMaxima>& candidate_maxima,
                                            Eigen::VectorXd* x, double room) {
+  if (candidate_maxima.size() != candidates.size())
+    throw std::invalid_argument("pull_into_interior: one block_maxima per candidate expected, " +
+                                std::to_string(candidate_maxima.size()) + " for " +
+                                std::to_string(candidates.size()) + " found");
   const auto at_x = block_maxima(p, *x);
   double best_cost = std::numeric_limits<double>::infinity();
   std::optional<PullBack> best;
   for (int k = int(candidates.size()) - 1; k >= 0; --k) {
     const BlockMaxima& at_k = candidate_maxima[size_t(k)];
+    if (at_k.size() != at_x.size())
+      throw std::invalid_argument("pull_into_interior: block_maxima of another problem (" +
+                                  std::to_string(at_k.size()) + " blocks, " +
+                                  std::to_string(at_x.size()) + " expected)");
     double t = 0.0;
     bool inside = true;
     for (size_t j = 0; j < at_x.size() && inside; ++j) {
       const double level = room * std::max(at_x[j].second, at_k[j].second);
       const double e = at_x[j].first, lk = at_k[j].first;
-      inside = lk < -level;
+      inside = lk < -level && !std::isnan(e);  // a NaN at either end decides nothing
       if (inside && e > -level) t = std::max(t, (e + level) / (e - lk));
     }
     if (!inside) continue;

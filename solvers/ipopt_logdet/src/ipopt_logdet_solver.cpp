@@ -931,44 +931,60 @@ std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(const Eigen::VectorXd& x
 }
 
 // The bound that certifies xs: the path's best bound, or, with the main iteration's per-iterate
-// certificates, the best of them over the ball kCertificateRadius ||xs|| (at least
-// variable_bound). A dual point's bound holds over any ball (DualCertificate), so sizing it by the
-// point returned rather than by the last iterate is as rigorous, and it stops charging the drift
-// of the last iterates along a zero-cost recession direction (thm1_n24: ||x|| 194 -> 679 in the
-// last step) to a point that did not drift.
+// certificates, the best of them over the ball kCertificateRadius ||xs|| (at least variable_bound).
+// A dual point's bound holds over any ball (DualCertificate), so sizing it by the point returned
+// rather than by the last iterate is as rigorous, and it stops charging ten times the drift of the
+// last iterates along a zero-cost recession direction (thm1_n24: ||x|| 194 -> 679 in the last step)
+// to a point that did not drift. The ball must not contradict what the solver knows: a strictly
+// feasible centre outside it with an objective below the bound shows that the optimum lies
+// outside, so the ball then grows to hold that centre with the endgame's room (kStaleBound).
 std::pair<double, double> LogDetRun::bound_for(const Eigen::VectorXd& xs, const Path& ph2) const {
   if (ph2.certificates.empty()) return {ph2.bound, ph2.floor};
-  const double radius = std::max(o_.variable_bound, internal::kCertificateRadius * xs.norm());
-  std::pair<double, double> best{-std::numeric_limits<double>::infinity(), 0.0};
-  for (const auto& cert : ph2.certificates)
-    if (cert.bound(radius) > best.first) best = {cert.bound(radius), cert.floor};
+  double radius = std::max(o_.variable_bound, internal::kCertificateRadius * xs.norm());
+  std::pair<double, double> best;
+  for (size_t pass = 0; pass <= ph2.centres.size(); ++pass) {
+    best = {-std::numeric_limits<double>::infinity(), 0.0};
+    for (const auto& cert : ph2.certificates)
+      if (cert.bound(radius) > best.first) best = {cert.bound(radius), cert.floor};
+    double needed = radius;
+    for (const auto& c : ph2.centres)
+      if (c.norm() > radius && ps_.c.dot(c) < best.first)
+        needed = std::max(needed, c.norm() / internal::kStaleBound);
+    if (needed == radius) break;
+    radius = needed;
+  }
   return best;
 }
 
 // The point returned and its bound: of the path's last point and (with per-iterate certificates)
 // its last kReturnCandidates centres, each pulled inside when it does not clear rounding
 // kReturnedPointRoom-fold, the one with the least certified gap; failing all, the last clear
-// centre. Before stop 18 the last clear centre was always taken: on the Theorem-1 family its
-// objective lay up to 1e-6 (relative) above the last iterate's.
+// centre (which may clear rounding only once, or not at all). Before stop 18 that centre was
+// always taken: on the Theorem-1 family its objective lay up to 1e-6 (relative) above the last
+// iterate's.
 LogDetRun::Returned LogDetRun::returned_point(const Path& ph2) const {
   const Eigen::VectorXd fallback = last_clear_centre(ph2);
   const auto [fb_bound, fb_floor] = bound_for(fallback, ph2);
   Returned best{fallback, fb_bound, fb_floor};
+  bool best_clear = clear_for_return(fallback);
   std::vector<Eigen::VectorXd> candidates{ph2.x};
   const size_t nc = ph2.certificates.empty() ? 0 : std::min(ph2.centres.size(), kReturnCandidates);
   candidates.insert(candidates.end(), ph2.centres.end() - long(nc), ph2.centres.end());
   std::vector<BlockMaxima> maxima;  // of the centres, computed at the first pull
   const Eigen::VectorXd* winner = nullptr;
+  // pulled_inside returns only points that clear kReturnedPointRoom-fold: they beat a fallback
+  // that does not, whatever its gap (the status needs the room), and each other by gap.
   const auto consider = [&](const Eigen::VectorXd& xc, bool refine) {
     const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2, &maxima, refine);
     if (!x) return;
     const auto [bound, floor] = bound_for(*x, ph2);
-    if (ps_.c.dot(*x) - bound >= ps_.c.dot(best.x) - best.bound) return;
+    if (best_clear && ps_.c.dot(*x) - bound >= ps_.c.dot(best.x) - best.bound) return;
     best = {*x, bound, floor};
+    best_clear = true;
     winner = &xc;
   };
   for (const auto& xc : candidates)
-    if (xc.size() == fallback.size() && xc != fallback) consider(xc, false);
+    if (xc.size() == fallback.size() && !(best_clear && xc == fallback)) consider(xc, false);
   if (winner) consider(*winner, true);  // the room refined for the winner only
   return best;
 }

@@ -44,8 +44,6 @@ constexpr double kRecentre = 0.5;
 constexpr double kStaticDelta = 1e-14;
 // Iterative refinement rounds on the Newton system, at most.
 constexpr int kRefinements = 8;
-// A best bound is dropped once an iterate lies beyond this fraction of the bound's ball radius.
-constexpr double kStaleBound = 0.5;
 // Halvings of a primal step whose slack fails its Cholesky factorisation, at most.
 constexpr int kStepHalvings = 30;
 
@@ -421,10 +419,11 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   double fl = 0.0;
   for (int j = 0; j < nb_; ++j) fl += Yc[size_t(j)].norm() * op_.block_scale(j, x_);
   const double ball_radius = has_ball_ ? ball_.R : radius;
-  const double bound = c_.dot(x_) - (ys_c + x_.dot(rr) + ball_radius * rr.norm()) - beyond_ball;
+  const double intercept = c_.dot(x_) - (ys_c + x_.dot(rr));
+  const double bound = intercept - ball_radius * rr.norm() - beyond_ball;
   const double floor = double(n_) * std::numeric_limits<double>::epsilon() * fl;
   if (!has_ball_ && std::isfinite(bound))
-    res_.certificates.push_back({bound + radius * rr.norm(), rr.norm(), floor});
+    res_.certificates.push_back({intercept, rr.norm(), floor});
   if (std::isfinite(bound) && bound > res_.bound) {
     res_.bound = bound;
     bound_radius_ = radius;

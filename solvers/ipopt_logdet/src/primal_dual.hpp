@@ -62,10 +62,14 @@ struct EndgameOptions {
 /// The certificate's ball: ||x|| <= R with R = kCertificateRadius ||x|| for the point x it
 /// certifies (at least EndgameOptions::min_radius).
 inline constexpr double kCertificateRadius = 10.0;
+/// A bound is stale once an iterate lies beyond this fraction of its ball's radius: the ball must
+/// hold, with room, every strictly feasible point the solver has met, or one of them could lie
+/// below the bound.
+inline constexpr double kStaleBound = 0.5;
 
 /// One dual point's bound as a function of the ball it holds over: for every x with F(x) <= 0
-/// and ||x|| <= R (R >= min_radius), c'x >= intercept - R slope. intercept = tr(F0 Y), written
-/// from the iterate as c'x - tr(Y S) - x'r (no cancellation), slope = ||r||, r = c + A*(Y)
+/// and ||x|| <= R (any R >= 0), c'x >= intercept - R slope. intercept = tr(F0 Y), written from the
+/// iterate as c'x - tr(Y S) - x'r (no cancellation), slope = ||r||, r = c + A*(Y)
 /// (docs/solver.md, "Dual bound"). Recorded by runs without the barrier's ball.
 struct DualCertificate {
   double intercept = 0.0;
@@ -87,8 +91,10 @@ struct EndgameResult {
   double floor = 0.0;      ///< Rounding level of the gap at the best bound.
   int iterations = 0;      ///< Predictor-corrector iterations taken.
   std::vector<Eigen::VectorXd> iterates;  ///< Every strictly feasible primal iterate, in order.
-  /// Every PSD dual point's certificate, when the run has no ball (empty otherwise): the point
-  /// returned can then be certified over a ball sized by its own norm.
+  /// The certificate of every dual point the run certifies with (the iterate's Y, kept positive
+  /// definite by the step length, and its projection when a Cholesky factorisation shows it PSD),
+  /// when the run has no ball (empty otherwise): the point returned can then be certified over a
+  /// ball sized by its own norm.
   std::vector<DualCertificate> certificates;
   std::string detail;  ///< Why it stopped.
 };

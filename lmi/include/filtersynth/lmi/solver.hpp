@@ -171,7 +171,8 @@ std::optional<PullBack> pull_into_interior(const SdpProblem& p,
 using BlockMaxima = std::vector<std::pair<double, double>>;
 BlockMaxima block_maxima(const SdpProblem& p, const Eigen::VectorXd& x);
 /// The same pull-back with the candidates' block_maxima() computed once by the caller (who
-/// pulls several points towards the same candidates).
+/// pulls several points towards the same candidates). @throws std::invalid_argument when
+/// candidate_maxima is not one entry per candidate with one pair per block of p.
 std::optional<PullBack> pull_into_interior(const SdpProblem& p,
                                            const std::vector<Eigen::VectorXd>& candidates,
                                            const std::vector<BlockMaxima>& candidate_maxima,

@@ -23,7 +23,8 @@ inline std::filesystem::path scratch_dir_of(const ::testing::TestInfo& t) {
 }
 
 /// A directory, created if missing, that belongs to the running test case of this process
-/// (scratch_dir_of). It is removed when the test case passes and kept for a look when it fails.
+/// (scratch_dir_of). It is removed when the test case passes (or is skipped) and kept for a look
+/// when it fails.
 /// Precondition: called from inside a test body.
 inline std::string scratch_dir() {
   const std::filesystem::path d =
@@ -35,8 +36,8 @@ inline std::string scratch_dir() {
 /// Removes a passed test case's scratch directory (registered once per test program below).
 class ScratchCleaner : public ::testing::EmptyTestEventListener {
   void OnTestEnd(const ::testing::TestInfo& t) override {
-    if (!t.result()->Passed()) return;
-    std::error_code ec;  // nothing to remove, or not removable: leave it
+    if (t.result()->Failed()) return;  // passed or skipped: nothing to look at
+    std::error_code ec;                // nothing to remove, or not removable: leave it
     std::filesystem::remove_all(scratch_dir_of(t), ec);
   }
 };
