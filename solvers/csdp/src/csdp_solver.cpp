@@ -274,7 +274,7 @@ Outcome run_and_classify(const SdpProblem& p, const std::vector<int>& kept,
   if (code == 1) return classify_ray(p, x_csdp, o);
   Eigen::VectorXd x = x_csdp;
   const bool solution = code == 0 || code == 3;
-  if (solution && check_margins(compute_margins(p, x)).near_zero) {
+  if (solution && !clear_by(p, x, 1.0)) {  // check_margins' near_zero, without eigenvectors
     std::vector<Eigen::VectorXd> iterates;
     for (const auto& y : run.iterate_y) iterates.push_back(expand(y, kept, p.num_variables()));
     if (!pull_back(p, iterates, &x, d) && allow_phase1) {

@@ -499,7 +499,7 @@ class LogDetRun {
   Path phase2(const Eigen::VectorXd& x);
   bool phase2_at_centre(const Path& p, bool certified, double t);
   void endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop);
-  Eigen::VectorXd last_clear_centre(const Path& ph2) const;
+  std::pair<Eigen::VectorXd, bool> last_clear_centre(const Path& ph2) const;
   struct Returned {
     Eigen::VectorXd x;  // solver's variables
     double bound = 0.0, floor = 0.0;
@@ -884,11 +884,12 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
 // optimum of a problem whose solution lies on the boundary, the very last centre can be within
 // rounding of it. Room means kReturnedPointRoom times the rounding level (the CSDP back-end's
 // pull-back asks the same); failing that, the last centre that is clear at all. Dual bounds from
-// later centres stay valid lower bounds.
-Eigen::VectorXd LogDetRun::last_clear_centre(const Path& ph2) const {
-  for (const double room : {kReturnedPointRoom, 1.0})
-    if (const Eigen::VectorXd* x = last_centre_clear_by(ph2.centres, room)) return *x;
-  return ph2.x;
+// later centres stay valid lower bounds. second: whether it clears the full room.
+std::pair<Eigen::VectorXd, bool> LogDetRun::last_clear_centre(const Path& ph2) const {
+  if (const Eigen::VectorXd* x = last_centre_clear_by(ph2.centres, kReturnedPointRoom))
+    return {*x, true};
+  if (const Eigen::VectorXd* x = last_centre_clear_by(ph2.centres, 1.0)) return {*x, false};
+  return {ph2.x, false};
 }
 
 // Whether every block of the user's problem clears kReturnedPointRoom times its rounding level at
@@ -963,10 +964,10 @@ std::pair<double, double> LogDetRun::bound_for(const Eigen::VectorXd& xs, const 
 // always taken: on the Theorem-1 family its objective lay up to 1e-6 (relative) above the last
 // iterate's.
 LogDetRun::Returned LogDetRun::returned_point(const Path& ph2) const {
-  const Eigen::VectorXd fallback = last_clear_centre(ph2);
+  const auto [fallback, fallback_clear] = last_clear_centre(ph2);
   const auto [fb_bound, fb_floor] = bound_for(fallback, ph2);
   Returned best{fallback, fb_bound, fb_floor};
-  bool best_clear = clear_for_return(fallback);
+  bool best_clear = fallback_clear;
   std::vector<Eigen::VectorXd> candidates{ph2.x};
   const size_t nc = ph2.certificates.empty() ? 0 : std::min(ph2.centres.size(), kReturnCandidates);
   candidates.insert(candidates.end(), ph2.centres.end() - long(nc), ph2.centres.end());
