@@ -143,6 +143,14 @@ void check_operator(const SdpProblem& p, unsigned seed, Formula formula) {
     for (int k = 0; k < m; ++k) Mref(i, k) = (b.coefficient(i) * W * b.coefficient(k) * W).trace();
   }
   EXPECT_TRUE(MatricesNear(adj, adj_ref, 1e-12 * std::max(1.0, adj_ref.lpNorm<Eigen::Infinity>())));
+  // The floor's pairings <|W|, |F_i|> and <|W|, |F_0|>, assembled densely.
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(m), w_ref(m);
+  const double w0 = bar.absolute_pairings(0, Wv, &w);
+  for (int i = 0; i < m; ++i)
+    w_ref[i] = (b.coefficient(i).cwiseAbs().array() * W.cwiseAbs().array()).sum();
+  EXPECT_TRUE(MatricesNear(w, w_ref, 1e-12 * std::max(1.0, w_ref.lpNorm<Eigen::Infinity>())));
+  EXPECT_NEAR(w0, (b.coefficient(m).cwiseAbs().array() * W.cwiseAbs().array()).sum(),
+              1e-12 * std::max(1.0, std::abs(w0)));
   EXPECT_TRUE(MatricesNear(M, Mref, 1e-12 * std::max(1.0, Mref.lpNorm<Eigen::Infinity>())));
   // The Gram form (the primal-dual Schur complement) is the same matrix by another route.
   Eigen::MatrixXd Mg;
@@ -154,6 +162,40 @@ TEST(Barrier, EndgameOperatorMatchesDenseAssembly) {
   check_operator(random_problem(30, 12, false, 0.02, 7), 1, Formula::kEntryPair);
   check_operator(random_problem(8, 12, false, 0.9, 8), 2, Formula::kWFW);
   check_operator(random_problem(7, 10, true, 1.0, 9), 3, Formula::kDiagonal);
+}
+
+// The rounding floor of dual_gap is entrywise, so a diagonal congruence F -> D F D of the block
+// (which maps the central path's dual Y to D^-1 Y D^-1) leaves it unchanged. The Frobenius-norm
+// floor used before stop 19, ||Y||_F (||F_0||_F + sum |x_i| ||F_i||_F), changes by the spread of D.
+TEST(Barrier, DualGapFloorIsInvariantUnderDiagonalCongruence) {
+  const SdpProblem p = random_problem(6, 5, false, 0.6, 11);
+  SdpProblem q = p;
+  Eigen::VectorXd d(5);
+  d << 1e-3, 1.0, 1e2, 1e4, 0.5;
+  const int m = p.num_variables();
+  std::vector<Eigen::Triplet<double>> t;
+  for (int k = 0; k < q.blocks[0].data.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(q.blocks[0].data, k); it; ++it) {
+      const auto [r, c] = SdpBlock::unpack_index(it.row());
+      t.emplace_back(int(it.row()), int(it.col()), d[r] * it.value() * d[c]);
+    }
+  q.blocks[0].data.setFromTriplets(t.begin(), t.end());
+  q.c = Eigen::VectorXd::LinSpaced(m, 1.0, 2.0);
+  const Eigen::VectorXd x = 0.05 * Eigen::VectorXd::Ones(m), dx = 0.01 * Eigen::VectorXd::Ones(m);
+  double floors[2], gaps[2];
+  std::vector<Eigen::MatrixXd> duals[2];
+  for (int k = 0; k < 2; ++k) {
+    LogDetBarrier bar(k == 0 ? p : q, {});
+    Eigen::VectorXd g;
+    ASSERT_TRUE(bar.derivatives(x, &g, nullptr));
+    double residual = 0;
+    bar.dual_gap(q.c, dx, 10.0, &gaps[k], &residual, &floors[k], &duals[k]);
+  }
+  const Eigen::MatrixXd Dinv = d.cwiseInverse().asDiagonal();
+  EXPECT_TRUE(MatricesNear(duals[1][0], Dinv * duals[0][0] * Dinv, 1e-9 * duals[1][0].norm()));
+  EXPECT_NEAR(gaps[1], gaps[0], 1e-9 * std::abs(gaps[0]));
+  EXPECT_GT(floors[0], 0.0);
+  EXPECT_NEAR(floors[1], floors[0], 1e-9 * floors[0]);
 }
 
 TEST(Barrier, OutsideTheDomainIsReportedNotThrown) {

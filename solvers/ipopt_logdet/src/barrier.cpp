@@ -469,6 +469,7 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
                              std::vector<Eigen::MatrixXd>* dual) {
   if (dual) dual->clear();
   Eigen::VectorXd res = c;
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(m_);  // absolute pairings, for the floor
   double fl = 0.0;
   double ys = 0.0;  // sum_j tr(Y_j S_j) * t
   bool psd = true;
@@ -487,13 +488,14 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
       psd = psd && Eigen::LLT<Eigen::MatrixXd>(Y).info() == Eigen::Success;
       ys += double(b.N) + (b.Z.array() * dF.array()).sum();
     }
-    fl += Y.norm() * block_scale(j, last_x_);
+    fl += absolute_pairings(j, Y, &w);
     add_adjoint(j, Y, &res);
     if (dual) dual->push_back(std::move(Y));
   }
   *residual = res.norm();
   // min over ||x|| <= R of r'x is -R ||r||: the price of the ball.
   *gap = ys / t + last_x_.dot(res) + (radius_ > 0.0 ? radius_ * *residual : 0.0);
+  fl += last_x_.cwiseAbs().dot(w) + radius_ * w.norm();  // tr(Y S), x'r and R ||r||
   *floor = double(theta_) * std::numeric_limits<double>::epsilon() * fl;
   return psd;
 }
@@ -551,6 +553,28 @@ Eigen::VectorXd LogDetBarrier::coefficient_norms(int j) const {
 double LogDetBarrier::block_scale(int j, const Eigen::VectorXd& x) const {
   const Block& b = blocks_[size_t(j)];
   return (b.diagonal ? b.f0.norm() : b.F0.norm()) + magnitude(b, x);
+}
+
+// The entrywise pairings of |Y| with |F_j0| (returned) and with every |F_ji| (added to (*w)[i]).
+// Each entry of F_j(x) errs by a small multiple of eps times the same entry of
+// |F_j0| + sum |x_i| |F_ji|, so tr(Y S_j) computed from the rounded S_j errs by eps times
+// <|Y|, |F_j0|> + sum_i |x_i| w_i at most, and the i-th entry of the rounded adjoint A_j^*(Y) by
+// eps w_i. By Cauchy-Schwarz these sums are at most ||Y||_F times ||F_j0||_F, ||F_ji||_F (the
+// floor used before stop 19); unlike those products they are invariant under a diagonal
+// congruence of the block, and they ignore the size of Y where F_j has no entry.
+double LogDetBarrier::absolute_pairings(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* w) const {
+  const Block& b = blocks_[size_t(j)];
+  for (size_t l = 0; l < b.vars.size(); ++l) {
+    double v = 0.0;
+    for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
+      const Entry& en = b.entries[e];
+      v += b.diagonal ? std::abs(Y(en.r, 0) * en.v)
+                      : mult(en.r, en.c) * std::abs(Y(en.r, en.c) * en.v);
+    }
+    (*w)[b.vars[l]] += v;
+  }
+  return b.diagonal ? b.f0.cwiseAbs().dot(Y.col(0).cwiseAbs())
+                    : (b.F0.cwiseAbs().array() * Y.cwiseAbs().array()).sum();
 }
 
 void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,

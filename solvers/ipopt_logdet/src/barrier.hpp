@@ -65,9 +65,9 @@ class LogDetBarrier {
   /// c'x - *gap is a lower bound on min c'x over {F_j(x) <= 0, ||x|| <= R}:
   ///   gap = sum_j tr(Y_j S_j) + x'r + R ||r||,   tr(Y_j S_j) = (N_j + tr(Z_j dF_j)) / t,
   /// (S_j = -F_j(x)), which avoids the cancellation in c'x - sum_j tr(Y_j F_j0); *residual = ||r||.
-  /// *floor estimates the rounding level of the gap: N eps sum_j ||Y_j||_F (||F_j0||_F + sum_i
-  /// |x_i| ||F_ji||_F). If `dual` is given it receives the Y_j (diagonal blocks as N x 1 columns,
-  /// as for apply()).
+  /// *floor estimates the rounding level of the gap: theta eps (sum_j <|Y_j|, |F_j0|> + |x|'w +
+  /// R ||w||), w_i = sum_j <|Y_j|, |F_ji|> (absolute_pairings). If `dual` is given it receives the
+  /// Y_j (diagonal blocks as N x 1 columns, as for apply()).
   bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap,
                 double* residual, double* floor, std::vector<Eigen::MatrixXd>* dual = nullptr);
 
@@ -85,6 +85,10 @@ class LogDetBarrier {
   void add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const;
   /// ||F_j0||_F + sum_i |x_i| ||F_ji||_F: the size of the terms that cancel in F_j(x).
   double block_scale(int j, const Eigen::VectorXd& x) const;
+  /// <|Y|, |F_j0|>, returned, and <|Y|, |F_ji|> added to (*w)[i] (entrywise absolute values, w of
+  /// size m): eps times these bound the rounding of tr(Y S_j) and of A_j^*(Y). Y as for apply()
+  /// (diagonal blocks: N x 1).
+  double absolute_pairings(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* w) const;
   /// ||F_ji||_F for i = 0..m-1 (0 where variable i is not in block j), then ||F_j0||_F.
   Eigen::VectorXd coefficient_norms(int j) const;
   /// M_ik = sum_j tr(F_ji W_j F_jk W_j) for symmetric W_j (diagonal blocks: their diagonal w, an

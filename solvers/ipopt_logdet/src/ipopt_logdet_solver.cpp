@@ -946,7 +946,7 @@ std::pair<double, double> LogDetRun::bound_for(const Eigen::VectorXd& xs, const 
   for (size_t pass = 0; pass <= ph2.centres.size(); ++pass) {
     best = {-std::numeric_limits<double>::infinity(), 0.0};
     for (const auto& cert : ph2.certificates)
-      if (cert.bound(radius) > best.first) best = {cert.bound(radius), cert.floor};
+      if (cert.bound(radius) > best.first) best = {cert.bound(radius), cert.floor_at(radius)};
     double needed = radius;
     for (const auto& c : ph2.centres)
       if (c.norm() > radius && ps_.c.dot(c) < best.first)

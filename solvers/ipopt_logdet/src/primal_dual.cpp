@@ -416,14 +416,18 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   const double radius =
       std::max({has_ball_ ? ball_.R : 0.0, o_.min_radius, kCertificateRadius * x_.norm()});
   const double beyond_ball = has_ball_ ? (radius - ball_.R) * (ball_.z[0] + rr.norm()) : 0.0;
+  // Rounding of tr(Y S) and x'r (fl) and of r itself (w), barrier.hpp absolute_pairings.
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(x_.size());
   double fl = 0.0;
-  for (int j = 0; j < nb_; ++j) fl += Yc[size_t(j)].norm() * op_.block_scale(j, x_);
+  for (int j = 0; j < nb_; ++j) fl += op_.absolute_pairings(j, Yc[size_t(j)], &w);
+  fl += x_.cwiseAbs().dot(w);
+  const double eps_n = double(n_) * std::numeric_limits<double>::epsilon();
   const double ball_radius = has_ball_ ? ball_.R : radius;
   const double intercept = c_.dot(x_) - (ys_c + x_.dot(rr));
   const double bound = intercept - ball_radius * rr.norm() - beyond_ball;
-  const double floor = double(n_) * std::numeric_limits<double>::epsilon() * fl;
+  const double floor = eps_n * (fl + ball_radius * w.norm());
   if (!has_ball_ && std::isfinite(bound))
-    res_.certificates.push_back({intercept, rr.norm(), floor});
+    res_.certificates.push_back({intercept, rr.norm(), eps_n * fl, eps_n * w.norm()});
   if (std::isfinite(bound) && bound > res_.bound) {
     res_.bound = bound;
     bound_radius_ = radius;

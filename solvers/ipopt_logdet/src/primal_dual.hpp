@@ -74,9 +74,12 @@ inline constexpr double kStaleBound = 0.5;
 struct DualCertificate {
   double intercept = 0.0;
   double slope = 0.0;
-  double floor = 0.0;  ///< Rounding level of intercept.
+  double floor = 0.0;        ///< Rounding level of intercept.
+  double floor_slope = 0.0;  ///< Rounding level of slope.
   /// The bound over ||x|| <= radius.
   [[nodiscard]] double bound(double radius) const { return intercept - radius * slope; }
+  /// The rounding level of bound(radius).
+  [[nodiscard]] double floor_at(double radius) const { return floor + radius * floor_slope; }
 };
 
 /// Outcome of the endgame; x and bound are usable whenever `certified` is true.
