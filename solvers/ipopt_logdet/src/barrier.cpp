@@ -495,8 +495,10 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
   *residual = res.norm();
   // min over ||x|| <= R of r'x is -R ||r||: the price of the ball.
   *gap = ys / t + last_x_.dot(res) + (radius_ > 0.0 ? radius_ * *residual : 0.0);
-  fl += last_x_.cwiseAbs().dot(w) + radius_ * w.norm();  // tr(Y S), x'r and R ||r||
-  *floor = double(theta_) * std::numeric_limits<double>::epsilon() * fl;
+  // tr(Y S) and x'r; R ||r||, whose entries' errors add up like a random walk (docs/solver.md).
+  const double eps = std::numeric_limits<double>::epsilon();
+  *floor = eps * (double(theta_) * (fl + last_x_.cwiseAbs().dot(w)) +
+                  std::sqrt(double(theta_)) * radius_ * w.norm());
   return psd;
 }
 

@@ -37,6 +37,15 @@ constexpr int kCollapsedSteps = 2;
 // the defect grows from 1e-2 to 4e2 ||r_D|| over the three iterations before the dual step
 // collapses (mu 1e-6 .. 1e-7); with QR from there mu reaches 1e-12 (docs/solver.md, "Limits").
 constexpr double kQrSwitchDefect = 0.05;
+// Early iterations form M entry-wise, M_ik = sum_j tr(F_ji W_j F_jk W_j) (SDPA's formulas,
+// LogDetBarrier::scaled_hessian), which uses the coefficients' sparsity: on thm1_n32 it costs
+// 0.04 s against the Gram form's 0.18 s. It sums terms over W's whole range, so it loses accuracy
+// first; the run goes over to the Gram form for good once Cholesky needs more than kStaticDelta
+// or the refined dual-equation defect exceeds kEntrywiseDefect ||r_D||. Measured on the
+// Theorem-1 family (docs/solver.md, "Limits", stop 19): with 1e-3 the switch came at mu of about
+// 1e-6 and the runs ended with larger certified gaps (7 of 15 solved, against 8 for the Gram form
+// throughout); with 1e-9 it comes after 5-8 iterations, with 9 of 15 solved, 10-15 % faster.
+constexpr double kEntrywiseDefect = 1e-9;
 // Below this smallest eig(Y S) / mu the corrector aims at a point nearer the central path.
 constexpr double kPoorCentrality = 1e-2;
 constexpr double kRecentre = 0.5;
@@ -377,6 +386,9 @@ class Endgame {
   // The Newton system through the QR factor of the Gram factor (direction_qr): wanted once the
   // normal equations lose the dual equation, in use when this iteration's factor is QR.
   bool qr_wanted_ = false, qr_in_use_ = false;
+  // M formed entry-wise (kEntrywiseDefect) until it loses accuracy.
+  bool entrywise_ = true;
+  bool factor_entrywise();
   Householder qr_;
   Eigen::VectorXd direction_qr(const Eigen::VectorXd& rD);
   Eigen::VectorXd scaled_corrector() const;
@@ -422,12 +434,13 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   for (int j = 0; j < nb_; ++j) fl += op_.absolute_pairings(j, Yc[size_t(j)], &w);
   fl += x_.cwiseAbs().dot(w);
   const double eps_n = double(n_) * std::numeric_limits<double>::epsilon();
+  const double eps_r = std::sqrt(double(n_)) * std::numeric_limits<double>::epsilon();  // of r
   const double ball_radius = has_ball_ ? ball_.R : radius;
   const double intercept = c_.dot(x_) - (ys_c + x_.dot(rr));
   const double bound = intercept - ball_radius * rr.norm() - beyond_ball;
-  const double floor = eps_n * (fl + ball_radius * w.norm());
+  const double floor = eps_n * fl + eps_r * ball_radius * w.norm();
   if (!has_ball_ && std::isfinite(bound))
-    res_.certificates.push_back({intercept, rr.norm(), eps_n * fl, eps_n * w.norm()});
+    res_.certificates.push_back({intercept, rr.norm(), eps_n * fl, eps_r * w.norm()});
   if (std::isfinite(bound) && bound > res_.bound) {
     res_.bound = bound;
     bound_radius_ = radius;
@@ -534,6 +547,7 @@ bool Endgame::scale(double mu, double* lo) {
   // Without rows to spare (more variables than Gram rows) or with a rank-deficient factor the
   // QR form is not available and the normal equations stay.
   qr_in_use_ = false;
+  if (entrywise_ && !qr_wanted_ && factor_entrywise()) return true;
   if (qr_wanted_) {
     op_.scaled_gram_factor(G, &qr_.qr);
     qr_in_use_ = qr_.factor();
@@ -547,6 +561,21 @@ bool Endgame::scale(double mu, double* lo) {
     return false;
   }
   return true;
+}
+
+// M entry-wise from the NT scalings W_j (kEntrywiseDefect), factored; false (and the Gram form
+// from now on) when the factorisation needs regularisation beyond kStaticDelta.
+bool Endgame::factor_entrywise() {
+  Blocks W(static_cast<size_t>(nb_));
+  for (int j = 0; j < nb_; ++j) W[size_t(j)] = sc_[size_t(j)].W;
+  op_.scaled_hessian(W, &M_);
+  if (has_ball_) ball_.add_schur(&M_);
+  entrywise_ = schur_.factor(M_) && schur_.delta <= kStaticDelta;
+  if (!entrywise_ && o_.verbosity >= 1)
+    std::fprintf(stderr,
+                 "   Schur complement: the Gram form from here (entry-wise M needs delta %.1e)\n",
+                 schur_.delta);
+  return entrywise_;
 }
 
 // dS, dY (and dz for the ball) from dx and the right-hand side R_c.
@@ -596,6 +625,12 @@ Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
     }
   }
   const Eigen::VectorXd defect = defect_of(rD);
+  if (entrywise_ && defect.norm() > kEntrywiseDefect * rD.norm()) {
+    entrywise_ = false;
+    if (o_.verbosity >= 1)
+      std::fprintf(stderr, "   Schur complement: the Gram form from here (defect %.1e of %.1e)\n",
+                   defect.norm(), rD.norm());
+  }
   if (feasible_ && !has_ball_ && defect.norm() > kQrSwitchDefect * rD.norm()) qr_wanted_ = true;
   // What refinement could not remove (the regularisation acts on directions along which M is
   // singular) is projected out in the Frobenius metric, with the constant Gram matrix.
