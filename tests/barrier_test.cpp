@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 namespace filtersynth::synthesis::internal {
@@ -184,12 +186,21 @@ TEST(Barrier, DualGapFloorIsInvariantUnderDiagonalCongruence) {
   const Eigen::VectorXd x = 0.05 * Eigen::VectorXd::Ones(m), dx = 0.01 * Eigen::VectorXd::Ones(m);
   double floors[2], gaps[2];
   std::vector<Eigen::MatrixXd> duals[2];
+  BarrierOptions with_ball;
+  with_ball.radius = 50.0;  // exercises the floor's R ||w|| term
   for (int k = 0; k < 2; ++k) {
-    LogDetBarrier bar(k == 0 ? p : q, {});
+    LogDetBarrier bar(k == 0 ? p : q, with_ball);
     Eigen::VectorXd g;
     ASSERT_TRUE(bar.derivatives(x, &g, nullptr));
     double residual = 0;
     bar.dual_gap(q.c, dx, 10.0, &gaps[k], &residual, &floors[k], &duals[k]);
+    // The floor is the documented sum (barrier.hpp, dual_gap), term by term.
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(m);
+    const double pairs = bar.absolute_pairings(0, duals[k][0], &w) +
+                         bar.inverse_rounding(0, duals[k][0]) + 2.0 * x.cwiseAbs().dot(w);
+    const double theta = bar.theta(), eps = std::numeric_limits<double>::epsilon();
+    EXPECT_NEAR(floors[k], eps * (theta * pairs + std::sqrt(theta) * 50.0 * w.norm()),
+                1e-12 * floors[k]);
   }
   const Eigen::MatrixXd Dinv = d.cwiseInverse().asDiagonal();
   EXPECT_TRUE(MatricesNear(duals[1][0], Dinv * duals[0][0] * Dinv, 1e-9 * duals[1][0].norm()));

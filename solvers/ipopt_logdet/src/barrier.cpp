@@ -489,15 +489,17 @@ bool LogDetBarrier::dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx
       ys += double(b.N) + (b.Z.array() * dF.array()).sum();
     }
     fl += absolute_pairings(j, Y, &w);
+    if (!b.diagonal) fl += inverse_rounding(j, Y);
     add_adjoint(j, Y, &res);
     if (dual) dual->push_back(std::move(Y));
   }
   *residual = res.norm();
   // min over ||x|| <= R of r'x is -R ||r||: the price of the ball.
   *gap = ys / t + last_x_.dot(res) + (radius_ > 0.0 ? radius_ * *residual : 0.0);
-  // tr(Y S) and x'r; R ||r||, whose entries' errors add up like a random walk (docs/solver.md).
+  // tr(Y S) (F(x) and Z = S^-1 rounded) and x'r (|x|'w each); R ||r||, whose entries' errors
+  // add up like a random walk (docs/solver.md, "Dual bound").
   const double eps = std::numeric_limits<double>::epsilon();
-  *floor = eps * (double(theta_) * (fl + last_x_.cwiseAbs().dot(w)) +
+  *floor = eps * (double(theta_) * (fl + 2.0 * last_x_.cwiseAbs().dot(w)) +
                   std::sqrt(double(theta_)) * radius_ * w.norm());
   return psd;
 }
@@ -577,6 +579,16 @@ double LogDetBarrier::absolute_pairings(int j, const Eigen::MatrixXd& Y, Eigen::
   }
   return b.diagonal ? b.f0.cwiseAbs().dot(Y.col(0).cwiseAbs())
                     : (b.F0.cwiseAbs().array() * Y.cwiseAbs().array()).sum();
+}
+
+// sum_kl |Y_kl| sqrt(S_kk S_ll). dual_gap takes tr(Y S) as (N + tr(Z dF)) / t, which holds for
+// Z = S^-1 exactly; the computed Z is the inverse of S + dS with |dS| <= c N eps |L| |L'| (the
+// Cholesky factor's backward error), and (|L| |L'|)_kl <= sqrt(S_kk S_ll) by Cauchy-Schwarz on the
+// rows of L, so N eps times this bounds the rounding of that identity. It is invariant under a
+// diagonal congruence of the block, like absolute_pairings.
+double LogDetBarrier::inverse_rounding(int j, const Eigen::MatrixXd& Y) const {
+  const Eigen::VectorXd s = slack(j, last_x_).diagonal().cwiseMax(0.0).cwiseSqrt();
+  return s.dot(Y.cwiseAbs() * s);
 }
 
 void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,

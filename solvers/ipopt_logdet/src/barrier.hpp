@@ -65,8 +65,9 @@ class LogDetBarrier {
   /// c'x - *gap is a lower bound on min c'x over {F_j(x) <= 0, ||x|| <= R}:
   ///   gap = sum_j tr(Y_j S_j) + x'r + R ||r||,   tr(Y_j S_j) = (N_j + tr(Z_j dF_j)) / t,
   /// (S_j = -F_j(x)), which avoids the cancellation in c'x - sum_j tr(Y_j F_j0); *residual = ||r||.
-  /// *floor estimates the rounding level of the gap: theta eps (sum_j <|Y_j|, |F_j0|> + |x|'w +
-  /// R ||w||), w_i = sum_j <|Y_j|, |F_ji|> (absolute_pairings). If `dual` is given it receives the
+  /// *floor estimates the rounding level of the gap: theta eps (sum_j <|Y_j|, |F_j0|> +
+  /// inverse_rounding(j, Y_j) + 2 |x|'w) + sqrt(theta) eps R ||w||, w_i = sum_j <|Y_j|, |F_ji|>
+  /// (absolute_pairings; docs/solver.md, "Dual bound"). If `dual` is given it receives the
   /// Y_j (diagonal blocks as N x 1 columns, as for apply()).
   bool dual_gap(const Eigen::VectorXd& c, const Eigen::VectorXd& dx, double t, double* gap,
                 double* residual, double* floor, std::vector<Eigen::MatrixXd>* dual = nullptr);
@@ -89,6 +90,9 @@ class LogDetBarrier {
   /// size m): eps times these bound the rounding of tr(Y S_j) and of A_j^*(Y). Y as for apply()
   /// (diagonal blocks: N x 1).
   double absolute_pairings(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* w) const;
+  /// sum_kl |Y_kl| sqrt(S_kk S_ll) at the last evaluated x (dense kinds): N eps times this bounds
+  /// the rounding of tr(Y S) = (N + tr(Z dF)) / t that comes from the computed inverse Z.
+  double inverse_rounding(int j, const Eigen::MatrixXd& Y) const;
   /// ||F_ji||_F for i = 0..m-1 (0 where variable i is not in block j), then ||F_j0||_F.
   Eigen::VectorXd coefficient_norms(int j) const;
   /// M_ik = sum_j tr(F_ji W_j F_jk W_j) for symmetric W_j (diagonal blocks: their diagonal w, an

@@ -44,7 +44,8 @@ constexpr double kQrSwitchDefect = 0.05;
 // or the refined dual-equation defect exceeds kEntrywiseDefect ||r_D||. Measured on the
 // Theorem-1 family (docs/solver.md, "Limits", stop 19): with 1e-3 the switch came at mu of about
 // 1e-6 and the runs ended with larger certified gaps (7 of 15 solved, against 8 for the Gram form
-// throughout); with 1e-9 it comes after 5-8 iterations, with 9 of 15 solved, 10-15 % faster.
+// throughout); with 1e-9 it comes after 7-8 iterations, with 9 of 15 solved, 10-15 % faster.
+// Endgames that start from a barrier centre (small mu) use the Gram form throughout.
 constexpr double kEntrywiseDefect = 1e-9;
 // Below this smallest eig(Y S) / mu the corrector aims at a point nearer the central path.
 constexpr double kPoorCentrality = 1e-2;
@@ -259,6 +260,7 @@ class Endgame {
     }
     if (o.initial_slack.size() == nbs) {  // infeasible start: rP = S + F(x) != 0
       feasible_ = false;
+      entrywise_ = true;  // an endgame from a barrier centre starts at small mu: the Gram form
       rP_.resize(nbs);
       for (size_t k = 0; k < nbs; ++k) rP_[k] = o.initial_slack[k] - S_[k];
       Sx_ = std::move(S_);
@@ -387,7 +389,7 @@ class Endgame {
   // normal equations lose the dual equation, in use when this iteration's factor is QR.
   bool qr_wanted_ = false, qr_in_use_ = false;
   // M formed entry-wise (kEntrywiseDefect) until it loses accuracy.
-  bool entrywise_ = true;
+  bool entrywise_ = false;  // set for a cold start, whose first iterations have mu large
   bool factor_entrywise();
   Householder qr_;
   Eigen::VectorXd direction_qr(const Eigen::VectorXd& rD);
@@ -432,13 +434,13 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   Eigen::VectorXd w = Eigen::VectorXd::Zero(x_.size());
   double fl = 0.0;
   for (int j = 0; j < nb_; ++j) fl += op_.absolute_pairings(j, Yc[size_t(j)], &w);
-  fl += x_.cwiseAbs().dot(w);
+  fl += 2.0 * x_.cwiseAbs().dot(w);  // in tr(Y S) through F(x), and in x'r
   const double eps_n = double(n_) * std::numeric_limits<double>::epsilon();
   const double eps_r = std::sqrt(double(n_)) * std::numeric_limits<double>::epsilon();  // of r
   const double ball_radius = has_ball_ ? ball_.R : radius;
   const double intercept = c_.dot(x_) - (ys_c + x_.dot(rr));
   const double bound = intercept - ball_radius * rr.norm() - beyond_ball;
-  const double floor = eps_n * fl + eps_r * ball_radius * w.norm();
+  const double floor = eps_n * fl + eps_r * radius * w.norm();  // radius: the ball paid for
   if (!has_ball_ && std::isfinite(bound))
     res_.certificates.push_back({intercept, rr.norm(), eps_n * fl, eps_r * w.norm()});
   if (std::isfinite(bound) && bound > res_.bound) {
@@ -540,14 +542,15 @@ bool Endgame::scale(double mu, double* lo) {
   *lo = l * l / mu;
   if (o_.verbosity >= 2)
     std::fprintf(stderr, "   centrality: eig(YS)/mu in [%.3e, %.3e]\n", *lo, hi * hi / mu);
-  // M as the Gram matrix of vec(G' F_i G): near the optimum of a degenerate LMI the entry-wise
-  // formulas sum terms over W's whole range and lose definiteness first.
+  // M entry-wise while it is accurate (kEntrywiseDefect), then as the Gram matrix of
+  // vec(G' F_i G): near the optimum of a degenerate LMI the entry-wise formulas sum terms over W's
+  // whole range and lose definiteness first.
   Blocks G(static_cast<size_t>(nb_));
   for (int j = 0; j < nb_; ++j) G[size_t(j)] = sc_[size_t(j)].G;
   // Without rows to spare (more variables than Gram rows) or with a rank-deficient factor the
   // QR form is not available and the normal equations stay.
   qr_in_use_ = false;
-  if (entrywise_ && !qr_wanted_ && factor_entrywise()) return true;
+  if (entrywise_ && factor_entrywise()) return true;
   if (qr_wanted_) {
     op_.scaled_gram_factor(G, &qr_.qr);
     qr_in_use_ = qr_.factor();
@@ -570,11 +573,11 @@ bool Endgame::factor_entrywise() {
   for (int j = 0; j < nb_; ++j) W[size_t(j)] = sc_[size_t(j)].W;
   op_.scaled_hessian(W, &M_);
   if (has_ball_) ball_.add_schur(&M_);
-  entrywise_ = schur_.factor(M_) && schur_.delta <= kStaticDelta;
+  const bool factored = schur_.factor(M_);
+  entrywise_ = factored && schur_.delta <= kStaticDelta;
   if (!entrywise_ && o_.verbosity >= 1)
-    std::fprintf(stderr,
-                 "   Schur complement: the Gram form from here (entry-wise M needs delta %.1e)\n",
-                 schur_.delta);
+    std::fprintf(stderr, "   Schur complement: the Gram form from here (entry-wise M %s)\n",
+                 factored ? "needs regularisation" : "fails Cholesky");
   return entrywise_;
 }
 
@@ -631,7 +634,10 @@ Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
       std::fprintf(stderr, "   Schur complement: the Gram form from here (defect %.1e of %.1e)\n",
                    defect.norm(), rD.norm());
   }
-  if (feasible_ && !has_ball_ && defect.norm() > kQrSwitchDefect * rD.norm()) qr_wanted_ = true;
+  if (feasible_ && !has_ball_ && defect.norm() > kQrSwitchDefect * rD.norm()) {
+    qr_wanted_ = true;
+    entrywise_ = false;
+  }
   // What refinement could not remove (the regularisation acts on directions along which M is
   // singular) is projected out in the Frobenius metric, with the constant Gram matrix.
   const Eigen::VectorXd z = gram_.solve(defect);

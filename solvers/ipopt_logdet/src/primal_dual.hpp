@@ -18,10 +18,11 @@
 // From its first strictly feasible iterate on, S = -F(x) > 0 exactly (S is recomputed from x), so
 // each iterate is a strictly feasible primal point and each Y a PSD dual point whose bound is
 // certified as in LogDetBarrier::dual_gap: c'x - gap with gap = sum_j tr(Y_j S_j) + x'r + R ||r||,
-// r = c + A*(Y); infeasible iterates certify nothing. M is formed as a Gram matrix
-// (LogDetBarrier::scaled_gram), Jacobi-scaled, regularised (1e-14 I) and refined; what the
-// regularisation leaves in the dual equation is projected out with the Gram matrix [tr(F_i F_k)],
-// so r stays at rounding level.
+// r = c + A*(Y); infeasible iterates certify nothing. M is formed entry-wise in the first
+// iterations of a cold start (LogDetBarrier::scaled_hessian, while it stays accurate), then as a
+// Gram matrix (LogDetBarrier::scaled_gram), Jacobi-scaled, regularised (1e-14 I) and refined; what
+// the regularisation leaves in the dual equation is projected out with the Gram matrix [tr(F_i
+// F_k)], so r stays at rounding level.
 
 #include "barrier.hpp"
 
