@@ -534,16 +534,24 @@ Eigen::MatrixXd LogDetBarrier::slack(int j, const Eigen::VectorXd& x) const {
   return -S;
 }
 
-void LogDetBarrier::add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const {
-  const Block& b = blocks_[size_t(j)];
+// out_i += <Y, F_i> over block b's variables, or <|Y|, |F_i|> with Absolute (the same sums over
+// the stored upper triangle, off-diagonal entries twice).
+template <bool Absolute>
+void LogDetBarrier::add_pairings(const Block& b, const Eigen::MatrixXd& Y,
+                                 Eigen::VectorXd* out) const {
   for (size_t l = 0; l < b.vars.size(); ++l) {
     double v = 0.0;
     for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
       const Entry& en = b.entries[e];
-      v += b.diagonal ? Y(en.r, 0) * en.v : mult(en.r, en.c) * Y(en.r, en.c) * en.v;
+      const double term = (b.diagonal ? Y(en.r, 0) : Y(en.r, en.c)) * en.v;
+      v += (b.diagonal ? 1.0 : mult(en.r, en.c)) * (Absolute ? std::abs(term) : term);
     }
     (*out)[b.vars[l]] += v;
   }
+}
+
+void LogDetBarrier::add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const {
+  add_pairings<false>(blocks_[size_t(j)], Y, out);
 }
 
 Eigen::VectorXd LogDetBarrier::coefficient_norms(int j) const {
@@ -568,15 +576,7 @@ double LogDetBarrier::block_scale(int j, const Eigen::VectorXd& x) const {
 // congruence of the block, and they ignore the size of Y where F_j has no entry.
 double LogDetBarrier::absolute_pairings(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* w) const {
   const Block& b = blocks_[size_t(j)];
-  for (size_t l = 0; l < b.vars.size(); ++l) {
-    double v = 0.0;
-    for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
-      const Entry& en = b.entries[e];
-      v += b.diagonal ? std::abs(Y(en.r, 0) * en.v)
-                      : mult(en.r, en.c) * std::abs(Y(en.r, en.c) * en.v);
-    }
-    (*w)[b.vars[l]] += v;
-  }
+  add_pairings<true>(b, Y, w);
   return b.diagonal ? b.f0.cwiseAbs().dot(Y.col(0).cwiseAbs())
                     : (b.F0.cwiseAbs().array() * Y.cwiseAbs().array()).sum();
 }

@@ -159,6 +159,10 @@ class LogDetBarrier {
                    Eigen::MatrixXd& H) const;
   void add_hessian_gemm(const Block& b, const Eigen::MatrixXd& Z, Eigen::MatrixXd& H) const;
   double magnitude(const Block& b, const Eigen::VectorXd& x) const;
+  // out_i += <Y, F_i> (Absolute: <|Y|, |F_i|>) for block b's variables; add_adjoint and
+  // absolute_pairings.
+  template <bool Absolute>
+  void add_pairings(const Block& b, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const;
 
   int m_ = 0;
   int theta_ = 0;

@@ -47,6 +47,8 @@ constexpr double kQrSwitchDefect = 0.05;
 // throughout); with 1e-9 it comes after 7-8 iterations, with 9 of 15 solved, 10-15 % faster.
 // Endgames that start from a barrier centre (small mu) use the Gram form throughout.
 constexpr double kEntrywiseDefect = 1e-9;
+// A defect that asks for the QR finish has ended the entry-wise M too (scale() tries it first).
+static_assert(kEntrywiseDefect < kQrSwitchDefect);
 // Below this smallest eig(Y S) / mu the corrector aims at a point nearer the central path.
 constexpr double kPoorCentrality = 1e-2;
 constexpr double kRecentre = 0.5;
@@ -260,7 +262,7 @@ class Endgame {
     }
     if (o.initial_slack.size() == nbs) {  // infeasible start: rP = S + F(x) != 0
       feasible_ = false;
-      entrywise_ = true;  // an endgame from a barrier centre starts at small mu: the Gram form
+      entrywise_ = true;  // mu starts large (kEntrywiseDefect)
       rP_.resize(nbs);
       for (size_t k = 0; k < nbs; ++k) rP_[k] = o.initial_slack[k] - S_[k];
       Sx_ = std::move(S_);
@@ -634,10 +636,7 @@ Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
       std::fprintf(stderr, "   Schur complement: the Gram form from here (defect %.1e of %.1e)\n",
                    defect.norm(), rD.norm());
   }
-  if (feasible_ && !has_ball_ && defect.norm() > kQrSwitchDefect * rD.norm()) {
-    qr_wanted_ = true;
-    entrywise_ = false;
-  }
+  if (feasible_ && !has_ball_ && defect.norm() > kQrSwitchDefect * rD.norm()) qr_wanted_ = true;
   // What refinement could not remove (the regularisation acts on directions along which M is
   // singular) is projected out in the Frobenius metric, with the constant Gram matrix.
   const Eigen::VectorXd z = gram_.solve(defect);
