@@ -105,7 +105,11 @@ if(FILTERSYNTH_SANITIZE)
 endif()
 add_dependencies(codegen_harnesses ins_generated_filter random_generated_filters)
 
+# The digest is taken at configure time; re-configure when the file changes, or the test would
+# compare the new header with the old digest.
 file(SHA256 ${PROJECT_SOURCE_DIR}/examples/ins_alignment/paper.yaml paper_yaml_sha256)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/examples/ins_alignment/paper.yaml)
 filtersynth_test(codegen_test LIBS codegen_harnesses filtersynth_ins_experiment filtersynth_cli_lib)
 target_include_directories(codegen_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/codegen)
 target_compile_definitions(codegen_test PRIVATE

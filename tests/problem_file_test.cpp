@@ -47,80 +47,58 @@ static bool near(const Matrix& a, const Matrix& b) {
 }
 
 // The shipped paper.yaml must describe exactly the plant models::ins_plant builds from the
-// printed numbers (two independent routes to the same matrices).
-TEST(ProblemFile, PaperYamlMatchesTheInsModel) {
+// printed numbers (two independent routes to the same matrices); only the performance channel
+// differs (docs/sweeps.md, "The INS benchmark"): d is the sensor white noise (5 columns), the
+// fault rate enters through Ff = k sf, every column of dbar carries the unit factor k = 1e5
+// (gamma with z_d in 1e-5 rad), and a disk region bounds the bandwidth.
+TEST(ProblemFile, PaperYamlIsTheInsModelWithSensorNoiseInD) {
   const ProblemFile pf =
       read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
   const Plant q = filtersynth::models::ins_plant({});
   const Plant& p = pf.plant;
-  EXPECT_TRUE(near(p.A, q.A));
-  EXPECT_TRUE(near(p.C, q.C));
-  EXPECT_TRUE(near(p.G, q.G));
-  EXPECT_TRUE(near(p.H, q.H));
-  EXPECT_TRUE(near(p.B, q.B));
-  EXPECT_TRUE(near(p.D, q.D));
-  EXPECT_TRUE(near(p.W, q.W));
-  EXPECT_TRUE(near(p.E, q.E));
-  EXPECT_TRUE(near(p.B1, q.B1));
-  EXPECT_TRUE(near(p.D1, q.D1));
-  EXPECT_TRUE(near(p.Bf, q.Bf));
-  EXPECT_TRUE(near(p.Df, q.Df));
-  EXPECT_TRUE(near(p.U1, q.U1));
-  EXPECT_TRUE(near(p.U2, q.U2));
-  EXPECT_TRUE(near(p.Cd, q.Cd));
-  EXPECT_TRUE(near(p.C2, q.C2));
+  const std::vector<std::pair<const Matrix*, const Matrix*>> same{
+      {&p.A, &q.A},   {&p.C, &q.C},   {&p.G, &q.G},   {&p.H, &q.H},   {&p.B, &q.B},
+      {&p.D, &q.D},   {&p.W, &q.W},   {&p.E, &q.E},   {&p.Bf, &q.Bf}, {&p.Df, &q.Df},
+      {&p.U1, &q.U1}, {&p.U2, &q.U2}, {&p.Cd, &q.Cd}, {&p.C2, &q.C2}};
+  for (size_t k = 0; k < same.size(); ++k) EXPECT_TRUE(near(*same[k].first, *same[k].second)) << k;
   // Printed values of Section 4: A(1,2) = -0.467752e-4, A(2,3) = 0.559426e-4, C(1,2) = 9.801609.
   EXPECT_NEAR(p.A(0, 1), -0.467752e-4, 1e-10);
   EXPECT_NEAR(p.A(1, 2), 0.559426e-4, 1e-10);
   EXPECT_DOUBLE_EQ(p.C(0, 1), 9.801609);
   EXPECT_EQ(pf.sha256.size(), 64u);
-}
-
-// The sweep benchmark min_gamma.yaml is paper.yaml's plant; only the performance channel differs
-// (docs/sweeps.md, "The INS benchmark"): d is the sensor white noise (5 columns), the fault state
-// is in units of k sf, every column of dbar carries the unit factor k = 1e5 (gamma with z_d in
-// 1e-5 rad), Cd, C2, X0 are the paper's, and a disk region bounds the bandwidth.
-TEST(ProblemFile, MinGammaYamlIsThePaperPlantWithSensorNoiseInD) {
-  const ProblemFile pf =
-      read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/min_gamma.yaml");
-  const Plant q = filtersynth::models::ins_plant({});
-  const Plant& p = pf.plant;
-  const std::vector<std::pair<const Matrix*, const Matrix*>> same{
-      {&p.A, &q.A}, {&p.C, &q.C}, {&p.G, &q.G},   {&p.H, &q.H},   {&p.B, &q.B},   {&p.D, &q.D},
-      {&p.W, &q.W}, {&p.E, &q.E}, {&p.U1, &q.U1}, {&p.U2, &q.U2}, {&p.Cd, &q.Cd}, {&p.C2, &q.C2}};
-  for (size_t k = 0; k < same.size(); ++k) EXPECT_TRUE(near(*same[k].first, *same[k].second)) << k;
   const double deg = M_PI / 180, k = 1e5, sg = k * 0.05 * deg / 3600 / 10,
                sa = k * 50e-6 * 9.801609 / 10, sf = k * 1 * deg / 3600 / std::sqrt(10.0);
-  Matrix B1 = Matrix::Zero(3, 5), D1 = Matrix::Zero(3, 5), Bf = Matrix::Zero(3, 1);
+  Matrix B1 = Matrix::Zero(3, 5), D1 = Matrix::Zero(3, 5);
   B1(0, 0) = B1(1, 1) = B1(2, 2) = sg;
   D1(0, 3) = D1(1, 4) = sa;
   D1(2, 1) = sg;  // the east gyro's noise is seen by y3 = w_E, as eps_E is
-  Bf(2, 0) = sf;
   EXPECT_TRUE(near(p.B1, B1));
   EXPECT_TRUE(near(p.D1, D1));
-  EXPECT_TRUE(near(p.Bf, Bf));
-  EXPECT_TRUE(near(p.Df, q.Df));
-  EXPECT_EQ(pf.options.objective, filtersynth::synthesis::Objective::kGamma);
+  EXPECT_TRUE(near(p.Ff, Matrix::Constant(1, 1, sf)));
+  // Augmented, the fault-rate input is Ff (plant.hpp, eq. (23) with wf' = Ff v).
+  EXPECT_NEAR(augment(p).Bbar1(8, 5), sf, 1e-12 * sf);
   ASSERT_EQ(pf.options.regions.size(), 1u);
   EXPECT_EQ(pf.options.regions[0].kind, "disk");
   EXPECT_EQ(pf.options.regions[0].parameters, (std::vector<double>{-1.0, 1.0}));
   EXPECT_EQ(pf.options.regions[0].epsilon, 0.1);
 }
 
-// min gamma on min_gamma.yaml is finite, attained at a moderate gain, and the default back-end
-// reaches the independent reference's value. Golden values, none from this back-end:
+// min gamma on paper.yaml (what a sweep point solves: --objective gamma) is finite, attained at
+// a moderate gain, and the default back-end reaches the independent reference's value. Golden
+// values, none from this back-end:
 // - the static (DC) alignment limit, by hand: at DC the best estimate reads phi_N = -f_E / g,
 //   phi_E = f_N / g and phi_D = (y3 - W_D phi_N) / W_N, so the linear error system's H-infinity
 //   norm squared is at least k^2 [(0.01 sg / W_N)^2 + (0.1 sa / g)^2 + ((0.1 - 0.01 W_D / W_N)
 //   sa / g)^2] = 0.192360 (sg, sa the unscaled densities); the bounded-real LMI over all observer
 //   gains, solved by the csdp binary (benchmarks/sweep/linear_hinf_reference.py, no filtersynth
 //   LMI code), gives 0.1923598, the same to 2e-6;
-// - Theorem 1's optimum at the file's tuning (alpha 0.1, lambda 1e-3, disk |z + 1| < 1) by CSDP
-//   (`filtersynth synth min_gamma.yaml --solver csdp`, solved-inaccurate, recomputed relative
-//   gap -2.2e-5): 0.40148; the default back-end's own dual bound is 0.400577 (docs/sweeps.md).
-TEST(ProblemFile, MinGammaYamlHasAFiniteOptimumAtAModerateGain) {
-  const ProblemFile pf =
-      read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/min_gamma.yaml");
+// - Theorem 1's optimum at alpha 0.1, lambda 1e-3 with the disk |z + 1| < 1 by CSDP (`filtersynth
+//   synth paper.yaml --objective gamma --alpha 0.1 --lambda1 1e-3 --lambda2 1e-3 --solver csdp`,
+//   status solved): 0.401475785.
+TEST(ProblemFile, PaperYamlMinGammaHasAFiniteOptimumAtAModerateGain) {
+  ProblemFile pf = read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
+  pf.options.objective = filtersynth::synthesis::Objective::kGamma;
+  pf.options.alpha = 0.1, pf.options.lambda1 = pf.options.lambda2 = 1e-3;
   const double deg = M_PI / 180, g = 9.801609, om = 7.292115e-5, lat = 39.9 * deg;
   const double wn = om * std::cos(lat), wd = om * std::sin(lat), k = 1e5;
   const double sg = 0.05 * deg / 3600 / 10, sa = 50e-6 * g / 10;
@@ -130,12 +108,7 @@ TEST(ProblemFile, MinGammaYamlHasAFiniteOptimumAtAModerateGain) {
   EXPECT_NEAR(floor, 0.192360, 1e-6);
   const Design d = synthesize(augment(pf.plant), pf.options, IpoptLogDetSolver());
   ASSERT_TRUE(d.is_usable()) << d.message;
-  // Between a lower bound and CSDP's feasible 0.40148 (+0.1 %): a back-end that solves further
-  // may land anywhere in between. The lower bound 0.4005 is below the dual bound 0.400577 that
-  // `filtersynth sdp` certifies on the exported SDPA file and below the csdp binary's 0.401042
-  // (objtol 1e-10, partial success).
-  EXPECT_GE(d.gamma, 0.4005);
-  EXPECT_LE(d.gamma, 1.001 * 0.40148);
+  EXPECT_NEAR(d.gamma, 0.401475785, 1e-6 * 0.401475785);  // the 1e-6 relative
   const Certificates& c = d.certificates;
   EXPECT_TRUE(c.passed);
   EXPECT_GE(c.hinf_squared, floor * (1 - 1e-6));
@@ -145,6 +118,10 @@ TEST(ProblemFile, MinGammaYamlHasAFiniteOptimumAtAModerateGain) {
   EXPECT_TRUE(c.regions.passed);
   for (Eigen::Index i = 0; i < c.poles_real.size(); ++i)
     EXPECT_LT(std::hypot(c.poles_real(i) + 1.0, c.poles_imag(i)), 1.0 + 1e-9) << i;
+  // The H2 channel has neither a bound nor a weight here: reported (exact norm), not imposed.
+  EXPECT_TRUE(c.h2.enabled);
+  EXPECT_EQ(c.h2.claimed, 0.0);
+  EXPECT_TRUE(std::isfinite(c.h2.squared));
 }
 
 // paper.yaml (H2 objective) through the builder: presolve removes nabla_N and nabla_E, which
@@ -177,7 +154,7 @@ TEST(ProblemFile, TunedYamlIsThePaperProblemWithThePhysicalNoise) {
   const ProblemFile p =
       read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
   for (auto m : {&Plant::A, &Plant::C, &Plant::B, &Plant::D, &Plant::W, &Plant::E, &Plant::Bf,
-                 &Plant::U1, &Plant::Cd, &Plant::C2})
+                 &Plant::U1, &Plant::Cd, &Plant::C2})  // the plant; B1, D1, Ff are the channel
     EXPECT_EQ((t.plant.*m - p.plant.*m).norm(), 0.0);
   EXPECT_EQ(t.options.alpha, p.options.alpha);
   EXPECT_EQ(t.options.objective, p.options.objective);

@@ -232,6 +232,53 @@ TEST(H2, CommonLyapunovIsNoBetterThanSeparate) {
   EXPECT_GE(com.h2_bound, com.certificates.h2.squared * (1 - 1e-9));
 }
 
+// An H2 channel with neither a bound nor a weight in the objective is reported, not imposed
+// (design.cpp, h2_constrains): its LMIs would add only the dilation's conservatism and a free tr Z.
+// Plant x' = -x + d1, y = x + d2, z_d = x: the error transfer is [1, -L] / (s + 1 + L), so
+// ||G||_inf^2 = (1 + L^2) / (1 + L)^2, least at L = 1 with 1/2 (closed form); Theorem 1 with
+// alpha 1e-3 and U1 = U2 = 0 reaches it up to the dilation. The certificate's exact H2 norm is
+// the closed-form variance (q + L^2 r) / (2 (L - a)) at the returned gain.
+TEST(H2, ChannelWithoutBoundOrWeightIsReportedNotImposed) {
+  const double a = -1.0, q = 1.0, r = 1.0;
+  Plant p = scalar_plant(a);
+  p.B1 = Matrix(1, 2), p.D1 = Matrix(1, 2);
+  p.B1 << 1, 0;
+  p.D1 << 0, 1;
+  const AugmentedSystem s = augment(p);
+  DesignOptions o;
+  o.alpha = 1e-3, o.lambda1 = o.lambda2 = 1.0;
+  o.h2 = scalar_channel(q, r);
+  o.objective = Objective::kGamma;
+  const auto has_h2_block = [&](const DesignOptions& opt) {
+    const DesignProgram dp = build_design_program(s, opt);
+    bool any = false;
+    for (const auto& l : dp.theorem->program.lmis()) any = any || l.name.rfind("h2.", 0) == 0;
+    return any;
+  };
+  EXPECT_FALSE(has_h2_block(o));
+  DesignOptions bounded = o;
+  bounded.h2.bound = 10.0;
+  EXPECT_TRUE(has_h2_block(bounded));
+  DesignOptions weighted = o;
+  weighted.objective = Objective::kWeighted, weighted.weight_gamma = 1, weighted.weight_cost = 0;
+  weighted.weight_h2 = 0.5;
+  EXPECT_TRUE(has_h2_block(weighted));
+  weighted.weight_h2 = 0;
+  EXPECT_FALSE(has_h2_block(weighted));
+
+  const Design d = synthesize(s, o, IpoptLogDetSolver());
+  ASSERT_TRUE(d.is_usable()) << to_string(d.status) << ": " << d.message;
+  EXPECT_NEAR(d.gamma, 0.5, 0.01);
+  EXPECT_NEAR(d.Lbar(0, 0), 1.0, 0.1);
+  EXPECT_TRUE(d.certificates.h2.enabled);
+  EXPECT_EQ(d.certificates.h2.claimed, 0.0);
+  EXPECT_NEAR(d.certificates.h2.squared, scalar_variance(a, q, r, d.Lbar(0, 0)), 1e-9);
+  bool noted = false;
+  for (const auto& n : d.observability.notes)
+    noted = noted || n.find("not imposed") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
 // A stable unobservable mode at -2 and a decay rate of 3: the decay applies to the observable part
 // (the note says so) instead of making the LMI infeasible, and the certificate names the mode.
 TEST(Observability, UnobservableModeIsReportedAndLeftAlone) {

@@ -591,13 +591,13 @@ Matrix plant_matrix_or_empty(const YAML::Node& pl, const char* name, Eigen::Inde
 void check_plant_keys(const YAML::Node& pl, const Ctx& c) {
   for (const auto& kv : pl) {
     const std::string k = kv.first.as<std::string>();
-    static const char* known[] = {"A",  "G",  "B",  "C",  "H",  "D",  "W",  "E", "B1",
-                                  "D1", "Bf", "Df", "U1", "U2", "Cd", "C2", "X0"};
+    static const char* known[] = {"A",  "G",  "B",  "C",  "H",  "D",  "W",  "E",  "B1",
+                                  "D1", "Bf", "Df", "Ff", "U1", "U2", "Cd", "C2", "X0"};
     bool ok = false;
     for (const char* q : known) ok = ok || k == q;
     if (!ok)
       c.fail_at(kv.first, "plant." + k,
-                "unknown matrix (A, G, B, C, H, D, W, E, B1, D1, Bf, Df, U1, U2, Cd, C2, X0)");
+                "unknown matrix (A, G, B, C, H, D, W, E, B1, D1, Bf, Df, Ff, U1, U2, Cd, C2, X0)");
   }
 }
 
@@ -623,6 +623,9 @@ Plant read_plant(const YAML::Node& root, const Ctx& c) {
   p.D1 = plant_matrix_or_empty(pl, "D1", ny, c);
   p.Bf = plant_matrix_or_empty(pl, "Bf", nx, c);
   p.Df = plant_matrix_or_empty(pl, "Df", ny, c);
+  p.Ff = plant_matrix(pl, "Ff", false, c);
+  if (pl["Ff"] && p.Ff.size() == 0)
+    c.fail("plant.Ff", "an nf x nf matrix expected (nf = Bf's columns), an empty one found");
   p.U1 = plant_matrix(pl, "U1", false, c);
   if (!pl["U1"]) p.U1 = Matrix::Zero(p.G.cols(), nx);
   p.U2 = plant_matrix(pl, "U2", false, c);

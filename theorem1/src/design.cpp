@@ -20,6 +20,16 @@ struct AddedLmis {
   std::vector<Matrix> inputs;      // the H2 channel's noise input Bn Wn^1/2
   std::vector<Variable> lyapunov;  // every region's X, and the H2 channel's own Xh
 };
+// An H2 channel with neither a bound nor a weight in the objective restricts nothing the user
+// asked for: its LMIs would only add the dilation's conservatism (H1 needs alpha |pole| small
+// enough, docs/regions_h2.md) and a zero-cost recession direction (Z -> Z + tI). Such a channel
+// is reported, not imposed: the certificate still gives its exact norm (Lyapunov equation).
+bool h2_constrains(const DesignOptions& opt) {
+  if (!opt.h2.enabled()) return false;
+  return opt.h2.bound > 0 || opt.objective == Objective::kH2 ||
+         (opt.objective == Objective::kWeighted && opt.weight_h2 != 0);
+}
+
 AddedLmis add_regions_and_h2(DesignProgram& dp, const AugmentedSystem& sys,
                              const AugmentedSystem& s, double kappa) {
   AddedLmis added;
@@ -46,12 +56,16 @@ AddedLmis add_regions_and_h2(DesignProgram& dp, const AugmentedSystem& sys,
     for (const Variable& X : add_region_lmis(*dp.theorem, {abar}, s.Cbar, {r}, e, int(k)))
       added.lyapunov.push_back(X);
   }
-  if (opt.h2.enabled()) {
+  if (h2_constrains(opt)) {
     const H2Channel h = scale_h2(resolve_h2(opt.h2, sys), opt.units, kappa);
     dp.h2 = add_h2_lmis(*dp.theorem, s.Abar, s.Cbar, h, h.epsilon > 0 ? h.epsilon : opt.alpha);
     const Eigen::Index n = s.Abar.rows(), p = s.Cbar.rows();
     added.inputs.push_back(h2_noise_matrix(h, Matrix::Zero(n, p)).leftCols(h.noise_input.cols()));
     if (dp.h2->own_Xh) added.lyapunov.push_back(*dp.h2->own_Xh);
+  } else if (opt.h2.enabled()) {
+    obs.notes.push_back(
+        "H2 channel reported, not imposed: it has no bound and no weight in the objective "
+        "(its exact norm is in the certificates)");
   }
   return added;
 }

@@ -4,7 +4,7 @@
 //   x'  = A x + G g(x) + B w + Bf wf + B1 d        (14), fault through Bf instead of B
 //   y   = C x + H h(x) + D w + Df wf + D1 d
 //   w'  = W w + E delta                             (15), sensor errors (Gauss-Markov)
-//   wf' = unknown, treated as a disturbance          (the d/dt wf part of dbar)
+//   wf' = Ff v, v unknown, treated as a disturbance  (the d/dt wf part of dbar; Ff = I default)
 //
 // The paper writes the fault through B and D (all nw sensor-error channels); with every channel
 // the fault integrators are unobservable and LMI (29) is infeasible, so the fault enters through
@@ -12,7 +12,7 @@
 //
 // Augmented error state X = [x~ (nx); w~ (nw); wf~ (nf)], N = nx + nw + nf, eq. (23):
 //   Abar = [A B Bf; 0 W 0; 0 0 0],  Cbar = [C D Df],  Gbar = [G; 0; 0],
-//   Bbar1 = [B1 0; 0 0; 0 I_nf],   Dbar1 = [D1 0],    dbar = [d; d/dt wf],
+//   Bbar1 = [B1 0; 0 0; 0 Ff],     Dbar1 = [D1 0],    dbar = [d; v],
 //   U1bar = [U1 0 0], U2bar = [U2 0 0] (the nonlinearities depend on x only).
 
 #include "filtersynth/lmi/expression.hpp"
@@ -24,11 +24,14 @@ namespace filtersynth::synthesis {
 
 /// A plant in the form (14)-(15). Sizes: A nx x nx, G nx x ng, B nx x nw, C p x nx, H p x nh,
 /// D p x nw, W nw x nw, E nw x ne, B1 nx x nd0, D1 p x nd0, Bf nx x nf, Df p x nf, U1 ng x nx,
-/// U2 nh x nx, Cd nz x N or nz x (nx + nw) (then padded with zeros for the fault states, as the
-/// paper prints it), C2 likewise, X0 N or nx + nw entries (optional). Any of ng, nh, nw, nf, nz,
-/// n2 may be 0. Units are the user's (the INS uses rad, rad/s, m/s^2).
+/// U2 nh x nx, Ff nf x nf or empty (identity), Cd nz x N or nz x (nx + nw) (then padded with zeros
+/// for the fault states, as the paper prints it), C2 likewise, X0 N or nx + nw entries (optional).
+/// Any of ng, nh, nw, nf, nz, n2 may be 0. Units are the user's (the INS uses rad, rad/s, m/s^2).
 struct Plant {
   Matrix A, G, B, C, H, D, W, E, B1, D1, Bf, Df, U1, U2, Cd, C2;
+  /// The fault-rate input gain, wf' = Ff v: sizes the fault's rate of change against d in the
+  /// supply rate while wf keeps the units Bf gives it (empty: I, the paper's d/dt wf).
+  Matrix Ff;
   std::optional<Vector> X0;  ///< Initial error for the guaranteed cost (28).
 
   int nx() const { return int(A.rows()); }
