@@ -37,8 +37,7 @@ void print_regions_h2(const synthesis::Certificates& c) {
                   v.unobservable ? " (unobservable mode, fixed by the plant)" : "");
   }
   if (c.h2.enabled && c.h2.claimed <= 0 && c.h2.imposed <= 0)
-    std::printf("H2: ||T_h||_2^2 %.6e (Lyapunov equation; reported, not imposed)\n",
-                c.h2.squared);
+    std::printf("H2: ||T_h||_2^2 %.6e (Lyapunov equation; reported, not imposed)\n", c.h2.squared);
   else if (c.h2.enabled)
     std::printf("H2: ||T_h||_2^2 %.6e (Lyapunov equation) vs tr Z %.6e%s (%s)\n", c.h2.squared,
                 c.h2.claimed,

@@ -8,9 +8,12 @@
 #include "filtersynth/theorem1/design.hpp"
 
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -122,6 +125,54 @@ TEST(ProblemFile, PaperYamlMinGammaHasAFiniteOptimumAtAModerateGain) {
   EXPECT_TRUE(c.h2.enabled);
   EXPECT_EQ(c.h2.claimed, 0.0);
   EXPECT_TRUE(std::isfinite(c.h2.squared));
+}
+
+// The all-five-channel INS LMI (issue 11): paper.yaml with a fault on every sensor-error channel
+// (Bf = B, Df = D; its 1x1 Ff then scales all five fault rates), no H2 channel, objective cost.
+// The fault integrators duplicate the sensor errors' dynamics, so five integrators at 0 are
+// unobservable (closed form: Cbar (e_w - e_wf) = D - D = 0 and Abar (e_w - e_wf) = W e_w) and (29),
+// which needs a Hurwitz error system, is infeasible. The back-end's Farkas certificate Y is
+// re-checked here from the SDP data with dense Eigen, independently of lmi/farkas.cpp:
+// Y >= 0, tr(Y F_i) = 0 to rounding for every variable, tr(Y F_0) > 0.
+TEST(ProblemFile, PaperYamlWithAllFiveFaultChannelsIsCertifiedInfeasible) {
+  ProblemFile pf = read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
+  pf.plant.Bf = pf.plant.B, pf.plant.Df = pf.plant.D;
+  pf.options.h2 = H2Channel();
+  pf.options.state_labels.clear();   // the file names 9 states; there are 13 now
+  pf.options.supply = SupplyRate();  // hinf again, sized for the 10 inputs of dbar
+  pf.options.objective = Objective::kCost;
+  Eigen::VectorXd units(13);
+  units << pf.options.units.state.head(8), Eigen::VectorXd::Constant(5, pf.options.units.state(8));
+  pf.options.units.state = units;
+  const AugmentedSystem s = augment(pf.plant);
+  ASSERT_EQ(s.Abar.rows(), 13);
+  const SdpProblem sdp = build_design_program(s, pf.options).theorem->program.canonicalize();
+  const SdpResult r = IpoptLogDetSolver().solve(sdp);
+  ASSERT_EQ(r.status, SolutionStatus::kInfeasible) << r.message;
+  ASSERT_EQ(r.farkas.size(), sdp.blocks.size());
+  EXPECT_TRUE(r.farkas_check.passed) << r.farkas_check.summary;
+  const int m = sdp.num_variables();
+  Eigen::VectorXd pairing = Eigen::VectorXd::Zero(m + 1);  // tr(Y F_i), i = 0..m-1, then F_0
+  // Rounding levels, estimated here: eps times the sizes of the terms each pairing sums.
+  double f0_terms = 0.0, coefficient_terms = 0.0, trace = 0.0;
+  for (size_t j = 0; j < sdp.blocks.size(); ++j) {
+    const auto& blk = sdp.blocks[j];
+    const Matrix Y = blk.diagonal ? Matrix(r.farkas[j].col(0).asDiagonal()) : r.farkas[j];
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Matrix>(Y).eigenvalues().minCoeff(), -1e-12 * Y.norm())
+        << j;
+    trace += Y.trace();
+    for (int i = 0; i <= m; ++i) {
+      const Matrix Fi = blk.coefficient(i);
+      pairing[i] += (Y.cwiseProduct(Fi)).sum();
+      (i < m ? coefficient_terms : f0_terms) += Y.norm() * Fi.norm();
+    }
+  }
+  EXPECT_GT(trace, 0.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  EXPECT_GT(pairing[m], 1e3 * eps * f0_terms) << "tr(Y F0) > 0 clear of rounding";
+  EXPECT_LT(pairing.head(m).norm(), 1e3 * eps * coefficient_terms) << "A*(Y) = 0 to rounding";
+  std::printf("tr(Y F0) %.3e (rounding %.1e), ||A*(Y)|| %.3e (rounding %.1e)\n", pairing[m],
+              eps * f0_terms, pairing.head(m).norm(), eps * coefficient_terms);
 }
 
 // paper.yaml (H2 objective) through the builder: presolve removes nabla_N and nabla_E, which

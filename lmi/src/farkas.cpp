@@ -90,6 +90,7 @@ FarkasCheck check_farkas(const SdpProblem& p, std::vector<Eigen::MatrixXd>* Y) {
   const bool strong = out.value > eps * b_scale && out.proven_radius > 0.0;
   const bool exact = out.value >= -eps * b_scale && out.residual <= eps * r_scale;
   out.passed = strong || exact;
+  out.everywhere = strong && exact;
   char buf[240];
   if (exact) {
     std::snprintf(buf, sizeof buf,

@@ -53,7 +53,10 @@ void Plant::validate() const {
   expect("Df", Df, p_, Bf.cols());
   expect("U1", U1, G.cols(), n);
   expect("U2", U2, H.cols(), n);
-  if (Ff.size() > 0) expect("Ff", Ff, Bf.cols(), Bf.cols());
+  // Ff may be 1x1: the same scale on every fault rate (a file then keeps working when its fault
+  // channels change).
+  if (Ff.size() > 0 && !(Ff.rows() == 1 && Ff.cols() == 1)) expect("Ff", Ff, Bf.cols(), Bf.cols());
+  if (!Ff.allFinite()) throw std::invalid_argument("plant: Ff contains NaN or Inf");
   const int N = n_aug(), short_n = nx() + nw();
   (void)pad_columns("Cd", Cd, short_n, N);
   (void)pad_columns("C2", C2, short_n, N);
@@ -89,8 +92,13 @@ AugmentedSystem augment(const Plant& pl) {
   // Blocks of an empty matrix are skipped: an offset into its null data is undefined behaviour
   // (found by tests/fuzz/problem_yaml under UBSan).
   if (nd0 > 0) s.Bbar1.block(0, 0, nx, nd0) = pl.B1;
-  if (nf > 0 && pl.Ff.size() > 0) s.Bbar1.block(nx + nw, nd0, nf, nf) = pl.Ff;
-  if (nf > 0 && pl.Ff.size() == 0) s.Bbar1.block(nx + nw, nd0, nf, nf).setIdentity();
+  if (nf > 0) {
+    const double scale = pl.Ff.size() == 1 ? pl.Ff(0, 0) : 1.0;
+    if (pl.Ff.size() > 1)
+      s.Bbar1.block(nx + nw, nd0, nf, nf) = pl.Ff;
+    else
+      s.Bbar1.block(nx + nw, nd0, nf, nf) = scale * Matrix::Identity(nf, nf);
+  }
   s.Dbar1 = Matrix::Zero(p, nd);
   if (nd0 > 0) s.Dbar1.leftCols(nd0) = pl.D1;
   s.Ebar = Matrix::Zero(N, pl.E.cols());

@@ -496,6 +496,8 @@ class LogDetRun {
                      const Eigen::VectorXd& x1, int* zero_growths);
   bool phase1_verdict(const Path& ph1, int zero_growths);
   std::string farkas_certificate(const std::vector<Eigen::MatrixXd>& dual);
+  FarkasCheck check_dual_as_farkas(const std::vector<Eigen::MatrixXd>& dual,
+                                   std::vector<Eigen::MatrixXd>* Y) const;
   Path phase2(const Eigen::VectorXd& x);
   bool phase2_at_centre(const Path& p, bool certified, double t);
   void endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop);
@@ -677,8 +679,11 @@ Path LogDetRun::follow_phase1(LogDetBarrier& bar1, PathContext& ctx, const SdpPr
     if (!positive && !zero) return false;
     if (!p.pressed || p.at_ball) return true;  // certified, or nothing within the largest ball
     // A margin of 0 along an unbounded ray (weak infeasibility) presses the ball however large it
-    // is: a few growths tell it apart from a feasible point further out.
+    // is: a few growths tell it apart from a feasible point further out, unless the centre's dual
+    // already proves that there is none (each growth costs a full centering).
     if (zero && !positive && (*zero_growths)++ >= kPhase1ZeroGrowths) return true;
+    std::vector<Eigen::MatrixXd> Y;
+    if (zero && check_dual_as_farkas(p.dual, &Y).everywhere) return true;
     bar1.set_radius(std::min(o_.max_variable_bound, kBallGrowth * bar1.radius()));
     return false;
   };
@@ -758,19 +763,32 @@ bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
 // Phase I's dual at its last certified centre, mapped to the user's units (F~ = D F D, so
 // Y = D Y~ D), refined and checked on the user's data (lmi/farkas.hpp). Returns "; <summary>".
 std::string LogDetRun::farkas_certificate(const std::vector<Eigen::MatrixXd>& dual) {
-  if (dual.size() != ps_.blocks.size()) return "";
-  std::vector<Eigen::MatrixXd> Y = dual;
-  for (size_t j = 0; j < Y.size(); ++j) {
-    const Eigen::VectorXd& d = sc_.d[j];
-    Y[j] = ps_.blocks[j].diagonal ? Eigen::MatrixXd(d.cwiseProduct(Y[j].col(0)).cwiseProduct(d))
-                                  : Eigen::MatrixXd(d.asDiagonal() * Y[j] * d.asDiagonal());
-  }
-  Y = pre_.to_original_dual(Y);  // zero on the rows presolve removed (lmi/presolve.hpp)
-  if (Y.size() != user_.blocks.size()) return "";
-  refine_farkas(user_, &Y);
-  res_.farkas_check = check_farkas(user_, &Y);
+  std::vector<Eigen::MatrixXd> Y;
+  const FarkasCheck check = check_dual_as_farkas(dual, &Y);
+  if (Y.empty()) return "";
+  res_.farkas_check = check;
   res_.farkas = std::move(Y);
   return "; " + res_.farkas_check.summary;
+}
+
+// The mapping and check of farkas_certificate, without recording: *Y is left empty when the
+// dual does not fit the problem.
+FarkasCheck LogDetRun::check_dual_as_farkas(const std::vector<Eigen::MatrixXd>& dual,
+                                            std::vector<Eigen::MatrixXd>* Y) const {
+  Y->clear();
+  if (dual.size() != ps_.blocks.size()) return {};
+  std::vector<Eigen::MatrixXd> Ys = dual;
+  for (size_t j = 0; j < Ys.size(); ++j) {
+    const Eigen::VectorXd& d = sc_.d[j];
+    Ys[j] = ps_.blocks[j].diagonal ? Eigen::MatrixXd(d.cwiseProduct(Ys[j].col(0)).cwiseProduct(d))
+                                   : Eigen::MatrixXd(d.asDiagonal() * Ys[j] * d.asDiagonal());
+  }
+  Ys = pre_.to_original_dual(Ys);  // zero on the rows presolve removed (lmi/presolve.hpp)
+  if (Ys.size() != user_.blocks.size()) return {};
+  refine_farkas(user_, &Ys);
+  const FarkasCheck check = check_farkas(user_, &Ys);
+  *Y = std::move(Ys);
+  return check;
 }
 
 // Phase II: the central path of min c'x from the strictly feasible x. With the endgame on, the

@@ -24,13 +24,15 @@ namespace filtersynth::synthesis {
 
 /// A plant in the form (14)-(15). Sizes: A nx x nx, G nx x ng, B nx x nw, C p x nx, H p x nh,
 /// D p x nw, W nw x nw, E nw x ne, B1 nx x nd0, D1 p x nd0, Bf nx x nf, Df p x nf, U1 ng x nx,
-/// U2 nh x nx, Ff nf x nf or empty (identity), Cd nz x N or nz x (nx + nw) (then padded with zeros
-/// for the fault states, as the paper prints it), C2 likewise, X0 N or nx + nw entries (optional).
-/// Any of ng, nh, nw, nf, nz, n2 may be 0. Units are the user's (the INS uses rad, rad/s, m/s^2).
+/// U2 nh x nx, Ff nf x nf, 1x1 (a scale) or empty (identity), Cd nz x N or nz x (nx + nw) (then
+/// padded with zeros for the fault states, as the paper prints it), C2 likewise, X0 N or nx + nw
+/// entries (optional). Any of ng, nh, nw, nf, nz, n2 may be 0. Units are the user's (the INS uses
+/// rad, rad/s, m/s^2).
 struct Plant {
   Matrix A, G, B, C, H, D, W, E, B1, D1, Bf, Df, U1, U2, Cd, C2;
   /// The fault-rate input gain, wf' = Ff v: sizes the fault's rate of change against d in the
-  /// supply rate while wf keeps the units Bf gives it (empty: I, the paper's d/dt wf).
+  /// supply rate while wf keeps the units Bf gives it. nf x nf, or 1x1 for the same scale on
+  /// every fault rate; empty: I, the paper's d/dt wf.
   Matrix Ff;
   std::optional<Vector> X0;  ///< Initial error for the guaranteed cost (28).
 
