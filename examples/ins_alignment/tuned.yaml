@@ -1,7 +1,9 @@
 # The shipped INS design (issue 12 item 4): the fine-alignment problem of paper.yaml with an H2
 # channel tuned to the simulator's noise and to what a stationary base can observe. The plant,
-# Theorem 1's tuning and the objective are paper.yaml's; only the h2 section differs (its
-# comments give the reasons). ins_alignment shows it as `adft`, beside the paper-literal design
+# Theorem 1's tuning and the objective are paper.yaml's; the h2 section differs (its comments give
+# the reasons), and so does the performance channel: tuned.yaml keeps the paper's printed scalar d
+# (B1, D1) and no region, while paper.yaml carries the sensor-noise channel and the disk region
+# since stop 20 (docs/sweeps.md, "The INS benchmark"). gamma carries weight 0 here. ins_alignment shows it as `adft`, beside the paper-literal design
 # (`adft_paper_literal`), and scripts/main.sh ships it through codegen and deploy.
 # The fine-alignment problem of Section 4 of the seed paper (stationary-base strapdown INS,
 # latitude 39.9 deg N), written for `filtersynth synth`. Units: rad, s, m/s^2.

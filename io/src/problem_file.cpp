@@ -624,7 +624,7 @@ Plant read_plant(const YAML::Node& root, const Ctx& c) {
   p.Bf = plant_matrix_or_empty(pl, "Bf", nx, c);
   p.Df = plant_matrix_or_empty(pl, "Df", ny, c);
   p.Ff = plant_matrix(pl, "Ff", false, c);
-  if (pl["Ff"] && p.Ff.size() == 0)
+  if (pl["Ff"] && p.Ff.size() == 0 && p.Bf.cols() > 0)
     c.fail("plant.Ff", "an nf x nf matrix expected (nf = Bf's columns), an empty one found");
   p.U1 = plant_matrix(pl, "U1", false, c);
   if (!pl["U1"]) p.U1 = Matrix::Zero(p.G.cols(), nx);

@@ -48,6 +48,20 @@ double clip(const SdpProblem& p, std::vector<Eigen::MatrixXd>* Y) {
   return lo;
 }
 
+// Whether every r_i is within rounding of its own terms: |r_i| <= eps sum_j ||Y_j|| ||F_ji||. A
+// lumped test (||r|| against all coefficients at once) lets a variable with small coefficients
+// carry a pairing that is real for it, and such a variable is what a far-out feasible point moves.
+bool each_pairing_at_rounding(const SdpProblem& p, const std::vector<Eigen::MatrixXd>& Y,
+                              const Eigen::VectorXd& r, double eps) {
+  const int m = p.num_variables();
+  Eigen::VectorXd level = Eigen::VectorXd::Zero(m);
+  for (size_t j = 0; j < p.blocks.size(); ++j)
+    for (int i = 0; i < m; ++i)
+      if (p.blocks[j].data.col(i).nonZeros() > 0)
+        level[i] += Y[j].norm() * p.blocks[j].data.col(i).norm() * std::sqrt(2.0);
+  return (r.array().abs() <= eps * level.array()).all();
+}
+
 double trace(const SdpProblem& p, const std::vector<Eigen::MatrixXd>& Y) {
   double t = 0.0;
   for (size_t j = 0; j < p.blocks.size(); ++j)
@@ -88,7 +102,8 @@ FarkasCheck check_farkas(const SdpProblem& p, std::vector<Eigen::MatrixXd>* Y) {
   // Strong: b > 0 proves a ball of radius b/||r|| empty. Exact: b >= 0 with r at rounding level
   // proves every x infeasible for the strict LMI (tr(Y F(x)) = b + r'x would have to be < 0).
   const bool strong = out.value > eps * b_scale && out.proven_radius > 0.0;
-  const bool exact = out.value >= -eps * b_scale && out.residual <= eps * r_scale;
+  const bool exact = out.value >= -eps * b_scale && out.residual <= eps * r_scale &&
+                     each_pairing_at_rounding(p, *Y, r, eps);
   out.passed = strong || exact;
   out.everywhere = strong && exact;
   char buf[240];

@@ -27,8 +27,10 @@ struct FarkasCheck {
   /// With Y clipped to the PSD cone: b > 0 beyond rounding (a ball of radius b/||r|| holds no
   /// strictly feasible point), or b >= 0 with r at rounding level (no strictly feasible point).
   bool passed = false;
-  /// Both at once: b > 0 beyond rounding and r at rounding level. What a path may stop on
-  /// before its ball has grown: no strictly feasible x to working accuracy, however far out.
+  /// Both at once: no strictly feasible x to working accuracy, however far out. What a path
+  /// may stop on before its ball has grown. "r at rounding level" is tested per variable,
+  /// |r_i| <= eps sum_j ||Y_j|| ||F_ji|| (a lumped test would let a variable with small
+  /// coefficients carry a pairing that is real for it).
   bool everywhere = false;
   std::string summary;  ///< One line for messages.
 };

@@ -19,7 +19,9 @@ struct Design {
   std::string message;
   double gamma = 0.0, objective = 0.0, lambda1 = 0.0, lambda2 = 0.0;
   Matrix P1, P2, R1, Lbar, L, K1, K2;
-  double h2_bound = 0.0;  ///< tr Z: the solve's bound on ||T_h||_2^2 (0 without an H2 channel).
+  /// tr Z: the solve's bound on ||T_h||_2^2. 0 without an H2 channel, and for a channel with
+  /// neither a bound nor a weight, which is reported (certificates.h2), not imposed.
+  double h2_bound = 0.0;
   /// PBH report of (Abar, Cbar) in solver units, computed before the solve, with the notes on
   /// what the regions and the decay rate left to the unobservable modes.
   ObservabilityReport observability;
