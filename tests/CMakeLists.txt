@@ -48,6 +48,8 @@ filtersynth_test(ins_design_test SLOW LIBS filtersynth_ins_experiment)
 filtersynth_test(search_test SLOW)
 filtersynth_test(problem_file_test LIBS filtersynth::models filtersynth::csdp)
 target_compile_definitions(problem_file_test PRIVATE FILTERSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+filtersynth_test(ins_infeasible_test SLOW)
+target_compile_definitions(ins_infeasible_test PRIVATE FILTERSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---------- Generated filters (issue #5). The INS header comes from examples/ (synth + codegen of
 # paper.yaml); three random plants are written by make_random_problem, synthesised and generated
