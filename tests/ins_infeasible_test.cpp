@@ -1,5 +1,6 @@
-// The all-five-channel INS LMI (issue 11), in an executable of its own: about 13 s in Release,
-// so it carries the "slow" label that the sanitizer pass skips (scripts/test.sh).
+// The all-five-channel INS LMI (issue 11), in an executable of its own: about 2.5 s in Release
+// (13 s before stop 21) and far longer under the sanitizers, so it carries the "slow" label that
+// the sanitizer pass skips (scripts/test.sh).
 #include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/solvers/ipopt_logdet_solver.hpp"
 #include "filtersynth/theorem1/design.hpp"
@@ -19,8 +20,8 @@ using namespace filtersynth::synthesis;
 // re-checked here from the SDP data with dense Eigen, independently of lmi/farkas.cpp: with
 // b = tr(Y F_0) > 0 and r_i = tr(Y F_i), tr(Y F(x)) = b + r'x > 0 wherever ||x|| < b / ||r||, so no
 // x in that ball has F(x) < 0 (Y >= 0 holds by construction: check_farkas clips it). Measured: b /
-// ||r|| = 4.1e5 (solver units; r is above rounding for some variables, so the certificate is of
-// that ball, not of every x).
+// ||r|| = 3.2e8 (4.1e5 before stop 21; r is above rounding for some variables, so the certificate
+// is of that ball, not of every x).
 TEST(ProblemFile, PaperYamlWithAllFiveFaultChannelsIsCertifiedInfeasible) {
   ProblemFile pf = read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
   pf.plant.Bf = pf.plant.B, pf.plant.Df = pf.plant.D;

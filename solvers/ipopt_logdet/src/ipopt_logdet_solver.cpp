@@ -88,6 +88,11 @@ struct PathContext {
   int phase;
   int* steps;         // centering steps used so far (shared by both phases)
   bool ball_follows;  // phase II: the ball grows when pressed and shrinks when loose
+  // Set by an at_centre test that changed the ball: the next centering stays at the same weight
+  // t. Raising t as well would only add rounding: past the weight where the certified gap is
+  // below the test's tolerance, Ipopt spends its iteration limit on every centering (measured:
+  // phase I of the all-five-channel INS LMI, four 100-iteration centerings, 4.5 of its 6.9 s).
+  bool hold_weight = false;
 };
 
 // Ipopt's gradient tolerance in the Hessian-scaled variables (see IpoptCentering::run): there the
@@ -365,7 +370,7 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
         ctx.barrier.radius() > o.variable_bound) {
       ctx.barrier.set_radius(std::max(o.variable_bound, kBallShrinkTo * x.norm()));
     }
-    t *= o.mu;
+    if (!std::exchange(ctx.hold_weight, false)) t *= o.mu;
   }
 }
 
@@ -495,6 +500,7 @@ class LogDetRun {
   Path follow_phase1(LogDetBarrier& bar, PathContext& ctx, const SdpProblem& p1,
                      const Eigen::VectorXd& x1, int* zero_growths);
   bool phase1_verdict(const Path& ph1, int zero_growths);
+  Path keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best, double radius) const;
   std::string farkas_certificate(const std::vector<Eigen::MatrixXd>& dual);
   FarkasCheck check_dual_as_farkas(const std::vector<Eigen::MatrixXd>& dual,
                                    std::vector<Eigen::MatrixXd>* Y) const;
@@ -669,6 +675,8 @@ Path LogDetRun::follow_phase1(LogDetBarrier& bar1, PathContext& ctx, const SdpPr
                               const Eigen::VectorXd& x1, int* zero_growths) {
   const int mr = ps_.num_variables();
   auto feasible_enough = [mr](const Eigen::VectorXd& xv) { return xv[mr] < -kPhase1Target; };
+  double best_radius = 0.0;                  // of the best Farkas certificate met on the way
+  std::vector<Eigen::MatrixXd> best_farkas;  // its dual
   auto at_centre = [&](const Path& p, bool certified, double) {
     if (p.objective < 0.0) return true;  // strictly feasible
     // Infeasibility needs a bound clear of rounding; a gap at rounding level around 0 means the
@@ -683,8 +691,14 @@ Path LogDetRun::follow_phase1(LogDetBarrier& bar1, PathContext& ctx, const SdpPr
     // already proves that there is none (each growth costs a full centering).
     if (zero && !positive && (*zero_growths)++ >= kPhase1ZeroGrowths) return true;
     std::vector<Eigen::MatrixXd> Y;
-    if (zero && check_dual_as_farkas(p.dual, &Y).everywhere) return true;
+    const FarkasCheck fc = zero ? check_dual_as_farkas(p.dual, &Y) : FarkasCheck();
+    if (fc.everywhere) return true;
+    if (fc.passed && fc.proven_radius > best_radius)
+      best_radius = fc.proven_radius, best_farkas = p.dual;
     bar1.set_radius(std::min(o_.max_variable_bound, kBallGrowth * bar1.radius()));
+    // A centre whose dual already proves a ball empty needs no larger t: the bigger ball alone
+    // is what the next centering tests.
+    ctx.hold_weight = fc.passed;
     return false;
   };
   bool handed_over = false;
@@ -696,16 +710,30 @@ Path LogDetRun::follow_phase1(LogDetBarrier& bar1, PathContext& ctx, const SdpPr
                                     !(p.objective < 0.0) && !p.pressed;
                       return handed_over || at_centre(p, certified, t);
                     });
-  if (!handed_over) return ph1;
+  if (!handed_over) return keep_best_farkas(ph1, best_farkas, best_radius);
   internal::EndgameOptions eo;
   eo.gap_target = [](double) { return kPhase1Zero; };
   eo.stop = feasible_enough;
   const internal::EndgameResult eg = run_endgame(ctx, eo, p1.c, ph1, t_stop);
   record_endgame(details_->history, 1, eg, ph1.bound);
-  if (!eg.stopped) return follow(ctx, p1.c, ph1.x, t_stop * o_.mu, feasible_enough, at_centre);
+  if (!eg.stopped)
+    return keep_best_farkas(follow(ctx, p1.c, ph1.x, t_stop * o_.mu, feasible_enough, at_centre),
+                            best_farkas, best_radius);
   ph1.x = eg.x;
   ph1.objective = eg.objective;
   ph1.kind = Path::kStopped;
+  return ph1;
+}
+
+// A path that grew its ball past the centres whose duals proved a ball empty ends with the dual
+// of its last centre, whose ball term may leave it no certificate at all: the verdict then
+// carries the best certificate met on the way (the largest proven radius).
+Path LogDetRun::keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best,
+                                 double radius) const {
+  if (best.empty() || !(ph1.objective >= 0.0)) return ph1;
+  std::vector<Eigen::MatrixXd> Y;
+  const FarkasCheck last = check_dual_as_farkas(ph1.dual, &Y);
+  if (!last.passed || last.proven_radius < radius) ph1.dual = std::move(best);
   return ph1;
 }
 
