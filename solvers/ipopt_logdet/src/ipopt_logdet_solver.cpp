@@ -78,6 +78,13 @@ struct Path {
   std::string detail;
 };
 
+// The margin with the largest max eigenvalue (end() when there is none).
+std::vector<LmiMargin>::const_iterator worst_margin(const std::vector<LmiMargin>& m) {
+  return std::max_element(m.begin(), m.end(), [](const LmiMargin& a, const LmiMargin& b) {
+    return a.max_eigenvalue < b.max_eigenvalue;
+  });
+}
+
 struct PathContext {
   LogDetBarrier& barrier;
   IpoptCentering& centering;
@@ -501,6 +508,7 @@ class LogDetRun {
                      const Eigen::VectorXd& x1, int* zero_growths);
   bool phase1_verdict(const Path& ph1, int zero_growths);
   Path keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best, double radius) const;
+  std::vector<LmiMargin> least_violated_margins(const Path& ph1) const;
   std::string farkas_certificate(const std::vector<Eigen::MatrixXd>& dual);
   FarkasCheck check_dual_as_farkas(const std::vector<Eigen::MatrixXd>& dual,
                                    std::vector<Eigen::MatrixXd>* Y) const;
@@ -737,6 +745,23 @@ Path LogDetRun::keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best,
   return ph1;
 }
 
+// The margins of the phase-I point (a centre or the end point) whose worst eigenvalue, in the
+// user's units, is least. Phase I minimises the margin in scaled units, and a centre pushed far
+// out by ball growths can be the best there and still violate the user's blocks by 1e11 (the
+// all-five-channel INS LMI's reduced problem): a report of the "best point" names the best one.
+std::vector<LmiMargin> LogDetRun::least_violated_margins(const Path& ph1) const {
+  const int mr = ps_.num_variables();
+  std::vector<LmiMargin> best = compute_margins(user_, to_user(ph1.x.head(mr)));
+  for (const Eigen::VectorXd& xc : ph1.centres) {
+    std::vector<LmiMargin> m = compute_margins(user_, to_user(xc.head(mr)));
+    if (worst_margin(m) != m.end() &&
+        (worst_margin(best) == best.end() ||
+         worst_margin(m)->max_eigenvalue < worst_margin(best)->max_eigenvalue))
+      best = std::move(m);
+  }
+  return best;
+}
+
 // Ends the solve unless phase I found a strictly feasible point.
 bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
   const int mr = ps_.num_variables();
@@ -761,10 +786,8 @@ bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
   }
   if (s_best < 0.0) return true;
   // Infeasible: the best margin in the user's units, computed independently.
-  res_.margins = compute_margins(user_, to_user(ph1.x.head(mr)));
-  const auto worst = std::max_element(
-      res_.margins.begin(), res_.margins.end(),
-      [](const LmiMargin& a, const LmiMargin& b) { return a.max_eigenvalue < b.max_eigenvalue; });
+  res_.margins = least_violated_margins(ph1);
+  const auto worst = worst_margin(res_.margins);
   const double lmax = worst == res_.margins.end() ? 0.0 : worst->max_eigenvalue;
   const char* where = worst == res_.margins.end() ? "" : worst->name.c_str();
   char buf[320];
