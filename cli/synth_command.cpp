@@ -56,62 +56,43 @@ void add_command(CLI::App& app, void (*add_options)(CLI::App*, Args*),
   cmd->callback([args, run, exit_code] { run(*args, exit_code); });
 }
 
-// synth: Theorem 1 for one problem file, with command-line overrides.
-
-struct SynthArgs {
-  static constexpr const char* kName = "synth";
-  static constexpr const char* kDescription =
-      "Theorem 1: synthesise the ADFT filter gain for a YAML problem file";
-  std::string problem, json, setting;
+// The command-line overrides of a problem file's design options, shared by synth and export-sdpa
+// so that an exported SDP is the one synth solves with the same flags.
+struct DesignOverrides {
+  std::string setting;
   std::string objective;  // --objective: empty keeps the problem file's
-  double theta = -1, alpha = 0, lambda1 = 0, lambda2 = 0, time_limit = 600;
-  int verbosity = 0;
-  std::string solver = synthesis::kDefaultSolver;
-  synthesis::InputLimits limits;
+  double theta = -1, alpha = 0, lambda1 = 0, lambda2 = 0;
   std::vector<std::string> regions;  // --region, added to the problem file's
   double region_epsilon = 0, h2_bound = 0;
-  bool condition_p1 = false;
 };
 
-void add_synth_options(CLI::App* synth, SynthArgs* a) {
-  synth->add_option("problem", a->problem, "YAML problem file")->required()->check(input_file());
-  synth->add_option("--json", a->json, "Result JSON (written atomically)")->required();
-  synth->add_option("--setting", a->setting, "Supply rate preset: hinf, passive or dissipative")
+void add_override_options(CLI::App* cmd, DesignOverrides* a) {
+  cmd->add_option("--setting", a->setting, "Supply rate preset: hinf, passive or dissipative")
       ->check(one_of({"hinf", "passive", "dissipative"}));
-  synth->add_option("--theta", a->theta, "Parameter of the dissipative family, in [0, 1]")
+  cmd->add_option("--theta", a->theta, "Parameter of the dissipative family, in [0, 1]")
       ->check(number_in(0.0, 1.0));
-  synth->add_option("--alpha", a->alpha, "Tuning scalar alpha (> 0)")->check(positive());
-  synth->add_option("--lambda1", a->lambda1, "lambda1 (> 0)")->check(positive());
-  synth->add_option("--lambda2", a->lambda2, "lambda2 (> 0)")->check(positive());
-  synth->add_option("--time-limit", a->time_limit, "Solver time limit, s")->check(positive());
-  synth
-      ->add_option("--objective", a->objective,
-                   "Minimise gamma, cost (X(0)'P1 X(0)) or h2 (tr Z) instead of the problem "
-                   "file's objective (default: the file's)")
+  cmd->add_option("--alpha", a->alpha, "Tuning scalar alpha (> 0)")->check(positive());
+  cmd->add_option("--lambda1", a->lambda1, "lambda1 (> 0)")->check(positive());
+  cmd->add_option("--lambda2", a->lambda2, "lambda2 (> 0)")->check(positive());
+  cmd->add_option("--objective", a->objective,
+                  "Minimise gamma, cost (X(0)'P1 X(0)) or h2 (tr Z) instead of the problem "
+                  "file's objective (default: the file's)")
       ->check(one_of({"gamma", "cost", "h2"}));
-  add_solver_option(synth, &a->solver);
-  synth->add_option("-v,--verbosity", a->verbosity, "Solver log level")->check(integer_in(0, 12));
-  synth->add_option("--region", a->regions,
-                    "LMI region for the error poles, repeatable: half_plane:H (Re z < -H), "
-                    "disk:C,R, sector:THETA_DEG, strip:H1,H2 (-H2 < Re z < -H1); added to the "
-                    "problem file's (docs/regions_h2.md)");
-  synth
-      ->add_option("--region-epsilon", a->region_epsilon,
-                   "Dilation scalar of the region LMIs (default: alpha)")
+  cmd->add_option("--region", a->regions,
+                  "LMI region for the error poles, repeatable: half_plane:H (Re z < -H), "
+                  "disk:C,R, sector:THETA_DEG, strip:H1,H2 (-H2 < Re z < -H1); added to the "
+                  "problem file's (docs/regions_h2.md)");
+  cmd->add_option("--region-epsilon", a->region_epsilon,
+                  "Dilation scalar of the region LMIs (default: alpha)")
       ->check(positive());
-  synth
-      ->add_option("--h2-bound", a->h2_bound,
-                   "Impose ||T_h||_2^2 < BOUND on the problem file's H2 channel")
+  cmd->add_option("--h2-bound", a->h2_bound,
+                  "Impose ||T_h||_2^2 < BOUND on the problem file's H2 channel")
       ->check(positive());
-  synth->add_flag("--condition-p1", a->condition_p1,
-                  "Then pick the best-conditioned P1 among points within 1e-3 of the objective "
-                  "(up to 1e-2 where needed; two more solves; docs/theorem1.md)");
-  add_limit_option(synth, &a->limits);
 }
 
 // --theta belongs to the dissipative family only: hinf and passive fix it (1 and 0). Checked
 // before the problem file is read, so that the message does not depend on the file.
-void check_theta(const SynthArgs& a) {
+void check_theta(const DesignOverrides& a) {
   if ((a.setting == "hinf" && a.theta >= 0 && a.theta != 1.0) ||
       (a.setting == "passive" && a.theta >= 0 && a.theta != 0.0))
     throw std::invalid_argument("--theta " + std::to_string(a.theta) +
@@ -121,8 +102,9 @@ void check_theta(const SynthArgs& a) {
 
 // The command-line options override the problem file's: supply rate, objective, tuning scalars,
 // regions (added to the file's) and the H2 bound (only on a channel the file defines).
-void apply_synth_overrides(const SynthArgs& a, const synthesis::Plant& plant,
-                           synthesis::DesignOptions* o) {
+// `problem` names the file in messages.
+void apply_overrides(const DesignOverrides& a, const std::string& problem,
+                     const synthesis::Plant& plant, synthesis::DesignOptions* o) {
   if (!a.setting.empty() || a.theta >= 0) {
     const auto sys0 = synthesis::augment(plant);
     o->supply = synthesis::make_supply_rate(
@@ -132,20 +114,46 @@ void apply_synth_overrides(const SynthArgs& a, const synthesis::Plant& plant,
   if (!a.objective.empty()) {
     o->objective = synthesis::parse_objective(a.objective);
     if (o->objective == synthesis::Objective::kH2 && !o->h2.enabled())
-      throw std::invalid_argument("--objective h2: " + a.problem +
-                                  " has no h2 channel (h2.output)");
+      throw std::invalid_argument("--objective h2: " + problem + " has no h2 channel (h2.output)");
   }
   if (a.alpha > 0) o->alpha = a.alpha;
   if (a.lambda1 > 0) o->lambda1 = a.lambda1;
   if (a.lambda2 > 0) o->lambda2 = a.lambda2;
   for (const auto& r : a.regions) o->regions.push_back(synthesis::parse_region(r));
   if (a.region_epsilon > 0) o->region_epsilon = a.region_epsilon;
-  if (a.condition_p1) o->condition_p1 = true;
   if (a.h2_bound > 0) {
     if (!o->h2.enabled())
-      throw std::invalid_argument("--h2-bound: " + a.problem + " has no h2 channel (h2.output)");
+      throw std::invalid_argument("--h2-bound: " + problem + " has no h2 channel (h2.output)");
     o->h2.bound = a.h2_bound;
   }
+}
+
+// synth: Theorem 1 for one problem file, with command-line overrides.
+
+struct SynthArgs {
+  static constexpr const char* kName = "synth";
+  static constexpr const char* kDescription =
+      "Theorem 1: synthesise the ADFT filter gain for a YAML problem file";
+  std::string problem, json;
+  DesignOverrides overrides;
+  double time_limit = 600;
+  int verbosity = 0;
+  std::string solver = synthesis::kDefaultSolver;
+  synthesis::InputLimits limits;
+  bool condition_p1 = false;
+};
+
+void add_synth_options(CLI::App* synth, SynthArgs* a) {
+  synth->add_option("problem", a->problem, "YAML problem file")->required()->check(input_file());
+  synth->add_option("--json", a->json, "Result JSON (written atomically)")->required();
+  add_override_options(synth, &a->overrides);
+  synth->add_option("--time-limit", a->time_limit, "Solver time limit, s")->check(positive());
+  add_solver_option(synth, &a->solver);
+  synth->add_option("-v,--verbosity", a->verbosity, "Solver log level")->check(integer_in(0, 12));
+  synth->add_flag("--condition-p1", a->condition_p1,
+                  "Then pick the best-conditioned P1 among points within 1e-3 of the objective "
+                  "(up to 1e-2 where needed; two more solves; docs/theorem1.md)");
+  add_limit_option(synth, &a->limits);
 }
 
 // The sampled Lipschitz ratios of g and h over the file's region (20000 samples, seed 1), when
@@ -181,9 +189,10 @@ void print_synth_summary(const synthesis::Design& d, const json& j) {
 void run_synth(const SynthArgs& a, int* exit_code) {
   name_input(a.problem);
   check_output_path(a.json, {a.problem});  // before the solve, not after it
-  check_theta(a);
+  check_theta(a.overrides);
   synthesis::ProblemFile pf = synthesis::read_problem_file(a.problem, a.limits);
-  apply_synth_overrides(a, pf.plant, &pf.options);
+  apply_overrides(a.overrides, a.problem, pf.plant, &pf.options);
+  if (a.condition_p1) pf.options.condition_p1 = true;
   const synthesis::DesignOptions& o = pf.options;
   const synthesis::AugmentedSystem sys = synthesis::augment(pf.plant);
   synthesis::Design d =
@@ -309,21 +318,26 @@ void run_search(const SearchArgs& sa, int* exit_code) {
 struct ExportArgs {
   static constexpr const char* kName = "export-sdpa";
   static constexpr const char* kDescription =
-      "Write LMI (29) of a YAML problem as an SDPA sparse file (solver units)";
+      "Write LMI (29) of a YAML problem as an SDPA sparse file (solver units), with synth's "
+      "overrides";
   std::string problem, out;
+  DesignOverrides overrides;
   synthesis::InputLimits limits;
 };
 
 void add_export_sdpa_options(CLI::App* exp, ExportArgs* a) {
   exp->add_option("problem", a->problem, "YAML problem file")->required()->check(input_file());
   exp->add_option("out", a->out, "Output .dat-s file")->required();
+  add_override_options(exp, &a->overrides);
   add_limit_option(exp, &a->limits);
 }
 
 void run_export_sdpa(const ExportArgs& a, int* exit_code) {
   name_input(a.problem);
   check_output_path(a.out, {a.problem});
-  const synthesis::ProblemFile pf = synthesis::read_problem_file(a.problem, a.limits);
+  check_theta(a.overrides);
+  synthesis::ProblemFile pf = synthesis::read_problem_file(a.problem, a.limits);
+  apply_overrides(a.overrides, a.problem, pf.plant, &pf.options);
   const auto dp = synthesis::build_design_program(synthesis::augment(pf.plant), pf.options);
   std::ostringstream text;
   synthesis::write_sdpa(dp.theorem->program.canonicalize(), text);

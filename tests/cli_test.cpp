@@ -1,14 +1,18 @@
 // The `filtersynth` executable: exit statuses, one-line errors, and the JSON it writes.
+#include "filtersynth/io/problem_file.hpp"
 #include "filtersynth/lmi/sdpa.hpp"
 #include "filtersynth/testing/reference_solvers.hpp"
 #include "filtersynth/testing/scratch.hpp"
 #include "filtersynth/testing/sdp_examples.hpp"
+#include "filtersynth/theorem1/design.hpp"
 
 #include <gmock/gmock.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 
 namespace {
 
@@ -173,6 +177,40 @@ TEST(Cli, SynthWritesASelfContainedResultThatCertifies) {
   EXPECT_EQ(ex.exit_code, 0) << ex.output;
   EXPECT_NO_THROW(filtersynth::synthesis::read_sdpa_file(sdpa));
   for (const auto& p : {yaml, json, badp, sdpa}) fs::remove(p);
+}
+
+// export-sdpa takes synth's overrides, so that a peer solver gets the SDP synth solves with the
+// same flags. The expected file is built in-process from the problem file with the options set
+// by hand (objective gamma, alpha 2, the hinf setting), so the test checks the command's
+// plumbing, not the builder; with objective gamma the cost vector is gamma's unit vector.
+TEST(Cli, ExportSdpaAppliesSynthsOverrides) {
+  using namespace filtersynth::synthesis;
+  const std::string yaml = write_temp("small_export.yaml", kSmallProblem);
+  const std::string sdpa = temp("small_export.dat-s"), plain = temp("small_plain.dat-s");
+  const auto ex = run_command("'" + kCli + "' export-sdpa '" + yaml + "' '" + sdpa +
+                              "' --objective gamma --alpha 2 --setting hinf");
+  ASSERT_EQ(ex.exit_code, 0) << ex.output;
+  ProblemFile pf = read_problem_file(yaml);
+  pf.options.objective = Objective::kGamma, pf.options.alpha = 2.0;
+  std::ostringstream expected;
+  write_sdpa(build_design_program(augment(pf.plant), pf.options).theorem->program.canonicalize(),
+             expected);
+  std::ifstream in(sdpa);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, expected.str());
+  const SdpProblem p = read_sdpa_file(sdpa);
+  EXPECT_EQ((p.c.array() != 0.0).count(), 1) << "min gamma: one variable carries the cost";
+  EXPECT_DOUBLE_EQ(p.c.cwiseAbs().maxCoeff(), 1.0);
+  ASSERT_EQ(run_command("'" + kCli + "' export-sdpa '" + yaml + "' '" + plain + "'").exit_code, 0);
+  std::ifstream in2(plain);
+  const std::string text2((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text2, text) << "the file's own objective (weighted) and alpha differ";
+  const auto bad = run_command("'" + kCli + "' export-sdpa '" + yaml + "' '" + temp("bad.dat-s") +
+                               "' --objective h2");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr("has no h2 channel"));
+  EXPECT_FALSE(fs::exists(temp("bad.dat-s"))) << "nothing half-written";
+  for (const auto& f : {yaml, sdpa, plain}) fs::remove(f);
 }
 
 TEST(Cli, BadProblemFilesNameTheEntry) {
