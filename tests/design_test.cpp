@@ -138,11 +138,16 @@ TEST(Design, BadInputsNameTheProblem) {
 // start). The step count is compared on the barrier path alone: with the primal-dual endgame
 // (default) the count depends on where the endgame stalls on this degenerate LMI (cold 300, warm
 // 337 at stop 9), and the endgame's own test is
-// IpoptLogDet.EndgameReachesTheClosedFormInFewerIterations.
+// IpoptLogDet.EndgameReachesTheClosedFormInFewerIterations. The step count is compared without
+// the balanced units (DesignOptions::balance_units, default since stop 21): they take the cold
+// solve from 454 to 345 steps and leave the warm one at 357, so on this plant the warm start no
+// longer saves steps; the check keeps measuring what warm starting itself saves, and the
+// balanced solve's warm start is checked for the cold optimum below.
 TEST(Design, WarmStartReachesTheColdOptimumInFewerSteps) {
   DesignOptions o;
   o.alpha = 0.5, o.lambda1 = o.lambda2 = 1.0;
   o.objective = Objective::kWeighted;
+  o.balance_units = false;
   IpoptLogDetSolver::Options barrier_only;
   barrier_only.primal_dual_endgame = false;
   IpoptLogDetSolver solver(barrier_only);
@@ -168,6 +173,53 @@ TEST(Design, WarmStartReachesTheColdOptimumInFewerSteps) {
   ASSERT_TRUE(cold_e.is_success() && warm_e.is_success())
       << cold_e.message << " / " << warm_e.message;
   EXPECT_NEAR(warm_e.objective, cold_e.objective, 1e-6 * cold_e.objective);
+  // Balanced units: the interior point of the balanced solve at alpha 0.5 (the units depend on
+  // the plant alone, so they are the same at 0.55) warm-starts the balanced solve to its optimum.
+  o.balance_units = true, o.alpha = 0.5;
+  const Design first_b = synthesize(s, o, with_endgame);
+  ASSERT_TRUE(first_b.is_success()) << first_b.message;
+  o.alpha = 0.55;
+  const Design cold_b = synthesize(s, o, with_endgame),
+               warm_b = synthesize(s, o, with_endgame, first_b.interior_point);
+  ASSERT_TRUE(cold_b.is_success() && warm_b.is_success())
+      << cold_b.message << " / " << warm_b.message;
+  EXPECT_NEAR(warm_b.objective, cold_b.objective, 1e-6 * cold_b.objective);
+  EXPECT_NEAR(cold_b.objective, cold_e.objective, 1e-6 * cold_e.objective) << "units do not matter";
+}
+
+// balanced_units (plant.hpp): at its result the function it minimises is stationary in every
+// log t_i, that is each state's row energy (off-diagonal Abar entries and the input rows, divided
+// by t_i^2) equals its column energy (off-diagonal Abar entries and the output columns, times
+// t_i^2), and each output row of [Cbar Dbar1 H] has norm 1. Checked on the scaled system by
+// summing its entries here, independently of the iteration. Covariance: starting from any other
+// units D gives the same units (the minimiser does not depend on the start).
+TEST(Design, BalancedUnitsAreStationaryAndDoNotDependOnTheStart) {
+  const AugmentedSystem sys = augment(small_plant());
+  const Units u = balanced_units(sys, Units::identity(int(sys.Abar.rows()), int(sys.Cbar.rows())));
+  const AugmentedSystem b = to_scaled(sys, u);
+  const Eigen::Index N = b.Abar.rows();
+  for (Eigen::Index i = 0; i < N; ++i) {
+    double rows = b.Bbar1.row(i).squaredNorm() + b.Gbar.row(i).squaredNorm(),
+           cols = b.Cbar.col(i).squaredNorm() + b.Cd.col(i).squaredNorm() +
+                  b.C2.col(i).squaredNorm() + b.U1.col(i).squaredNorm() + b.U2.col(i).squaredNorm();
+    if (b.Ebar.size()) rows += b.Ebar.row(i).squaredNorm();
+    if (b.X0) rows += (*b.X0)[i] * (*b.X0)[i];
+    for (Eigen::Index j = 0; j < N; ++j)
+      if (j != i) rows += b.Abar(i, j) * b.Abar(i, j), cols += b.Abar(j, i) * b.Abar(j, i);
+    EXPECT_NEAR(rows, cols, 1e-8 * (rows + cols)) << "state " << i;
+  }
+  for (Eigen::Index k = 0; k < b.Cbar.rows(); ++k)
+    EXPECT_NEAR(
+        b.Cbar.row(k).squaredNorm() + b.Dbar1.row(k).squaredNorm() + b.H.row(k).squaredNorm(), 1.0,
+        1e-8)
+        << "output " << k;
+  Units start = Units::identity(int(N), int(sys.Cbar.rows()));
+  for (Eigen::Index i = 0; i < N; ++i) start.state[i] = std::pow(10.0, double(i % 5) - 2.0);
+  start.output[0] = 1e4;
+  const Units v = balanced_units(sys, start);
+  for (Eigen::Index i = 0; i < N; ++i) EXPECT_NEAR(v.state[i], u.state[i], 1e-6 * u.state[i]);
+  for (Eigen::Index k = 0; k < v.output.size(); ++k)
+    EXPECT_NEAR(v.output[k], u.output[k], 1e-6 * u.output[k]);
 }
 
 // small_plant's Gauss-Markov state w (augmented index 2) is driven by nothing in LMI (29): E

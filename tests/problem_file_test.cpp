@@ -124,6 +124,28 @@ TEST(ProblemFile, PaperYamlMinGammaHasAFiniteOptimumAtAModerateGain) {
   EXPECT_TRUE(std::isfinite(c.h2.squared));
 }
 
+// The solve runs in balanced units (DesignOptions::balance_units), so the units a problem file
+// is written in change nothing: paper.yaml's min gamma with every state unit replaced (the
+// fault in 1 deg/h instead of k sf, the sensor errors in 1 and 1e3 times theirs, the angles in
+// mrad) ends at the same certified optimum. Golden: CSDP's 0.401475785 on the file as written
+// (independent solver, the test above). Until stop 20 the fault in 1 deg/h alone made the solve
+// end numerical-error at gamma 3.4e7.
+TEST(ProblemFile, PaperYamlMinGammaDoesNotDependOnTheUnitsItIsWrittenIn) {
+  ProblemFile pf = read_problem_file(FILTERSYNTH_SOURCE_DIR "/examples/ins_alignment/paper.yaml");
+  pf.options.objective = filtersynth::synthesis::Objective::kGamma;
+  pf.options.alpha = 0.1, pf.options.lambda1 = pf.options.lambda2 = 1e-3;
+  const double deg_h = M_PI / 180 / 3600;
+  Vector units(9);
+  units << 1e-3, 1e-3, 1e-3, deg_h, 1e3 * deg_h, 0.05 * deg_h, 4.9e-4, 4.9e-1, deg_h;
+  pf.options.units.state = units;
+  pf.options.units.output = Vector::Ones(3);
+  const Design d = synthesize(augment(pf.plant), pf.options, IpoptLogDetSolver());
+  ASSERT_TRUE(d.is_usable()) << to_string(d.status) << ": " << d.message;
+  EXPECT_EQ(d.status, SolutionStatus::kSolved) << d.message;
+  EXPECT_NEAR(d.gamma, 0.401475785, 1e-6 * 0.401475785);
+  EXPECT_TRUE(d.certificates.passed);
+}
+
 // plant.Ff (plant.hpp, eq. (23) with wf' = Ff v): the fault-rate block of Bbar1 is Ff itself
 // (nf x nf, here a non-diagonal 2 x 2), a 1 x 1 Ff times I, or I when absent; any other size is
 // refused naming Ff.

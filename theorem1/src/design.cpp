@@ -95,6 +95,7 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
   if (opt.supply.Q.size() == 0 && nz > 0 && opt.supply.S.size() == 0)
     opt.supply = make_supply_rate("hinf", 1.0, nz, nd);
   if (opt.units.state.size() == 0) opt.units = Units::identity(N, p);
+  if (opt.balance_units) opt.units = balanced_units(sys, opt.units);
   if ((opt.objective == Objective::kCost ||
        (opt.objective == Objective::kWeighted && opt.weight_cost > 0)) &&
       !sys.X0)

@@ -1,5 +1,7 @@
 #include "filtersynth/theorem1/plant.hpp"
 
+#include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 
 namespace filtersynth::synthesis {
@@ -156,6 +158,75 @@ AugmentedSystem to_scaled(const AugmentedSystem& sys, const Units& u) {
   s.C2 = sys.C2 * u.state.asDiagonal();
   if (sys.X0) s.X0 = tinv.asDiagonal() * *sys.X0;
   return s;
+}
+
+namespace {
+
+// Sweeps of the balancing iteration at most, and its stopping rule: the largest change of a log
+// scale in one sweep. Coordinate descent on a strictly convex function: measured on the INS
+// problems, 20-40 sweeps reach 1e-10.
+constexpr int kBalanceSweeps = 200;
+constexpr double kBalanceLogTol = 1e-10;
+
+Vector squared_row_norms(std::initializer_list<const Matrix*> blocks, Eigen::Index n) {
+  Vector r = Vector::Zero(n);
+  for (const Matrix* m : blocks)
+    if (m->size()) r += m->rowwise().squaredNorm();
+  return r;
+}
+
+Vector squared_col_norms(std::initializer_list<const Matrix*> blocks, Eigen::Index n) {
+  Vector c = Vector::Zero(n);
+  for (const Matrix* m : blocks)
+    if (m->size()) c += m->colwise().squaredNorm().transpose();
+  return c;
+}
+
+// The joint minimiser (state scales t, output scales y, relative to s's units) of the balancing
+// in balanced_units' doc comment, by block coordinate descent: y in closed form, then one
+// Osborne sweep over t. The output terms are sum_k y_k^2 ||row_k [Cbar T, Dbar1, H]||^2 -
+// log y_k^2, whose minimiser gives each scaled row norm 1; the whole function is strictly convex
+// in (log t, log y), so the limit does not depend on the start.
+void joint_balance(const AugmentedSystem& s, Vector* t, Vector* y) {
+  const Eigen::Index N = s.Abar.rows(), p = s.Cbar.rows();
+  const Matrix X0 = s.X0 ? Matrix(*s.X0) : Matrix();
+  const Vector in = squared_row_norms({&s.Bbar1, &s.Gbar, &s.Ebar, &X0}, N);
+  const Vector out = squared_col_norms({&s.Cd, &s.C2, &s.U1, &s.U2}, N);
+  const Vector fixed_rows = squared_row_norms({&s.Dbar1, &s.H}, p);
+  const Matrix C2abs = s.Cbar.cwiseAbs2();
+  Matrix A2 = s.Abar.cwiseAbs2();
+  A2.diagonal().setZero();  // the diagonal does not change under a diagonal similarity
+  *t = Vector::Ones(N), *y = Vector::Ones(p);
+  for (int sweep = 0; sweep < kBalanceSweeps; ++sweep) {
+    double moved = 0.0;
+    const Vector rows_y = C2abs * t->cwiseAbs2() + fixed_rows;
+    for (Eigen::Index k = 0; k < p; ++k) {
+      if (!(rows_y[k] > 0.0)) continue;
+      const double yk = 1.0 / std::sqrt(rows_y[k]);
+      moved = std::max(moved, std::abs(std::log(yk / (*y)[k])));
+      (*y)[k] = yk;
+    }
+    const Vector out_y = out + C2abs.transpose() * y->cwiseAbs2();
+    for (Eigen::Index i = 0; i < N; ++i) {
+      // With u = t_i^2 the terms of t_i are rows / u + cols * u: least at u = sqrt(rows / cols).
+      const double rows = A2.row(i).dot(t->cwiseAbs2()) + in[i];
+      const double cols = A2.col(i).dot(t->cwiseAbs2().cwiseInverse()) + out_y[i];
+      if (!(rows > 0.0 && cols > 0.0)) continue;
+      const double ti = std::pow(rows / cols, 0.25);
+      moved = std::max(moved, std::abs(std::log(ti / (*t)[i])));
+      (*t)[i] = ti;
+    }
+    if (moved < kBalanceLogTol) break;
+  }
+}
+
+}  // namespace
+
+Units balanced_units(const AugmentedSystem& sys, const Units& start) {
+  Vector t, y;
+  joint_balance(to_scaled(sys, start), &t, &y);
+  // ys = Sy y: a larger y_k is a smaller unit of output k.
+  return Units{start.state.cwiseProduct(t), start.output.cwiseQuotient(y)};
 }
 
 }  // namespace filtersynth::synthesis

@@ -74,6 +74,8 @@ struct Path {
   bool at_ball = false;                  // ... and the ball has its largest allowed radius
   std::vector<Eigen::VectorXd> centres;  // every centre reached, in order
   std::vector<Eigen::MatrixXd> dual;     // the dual point Y_j of the last certified centre
+  // Phase I: a passing Farkas certificate's empty ball, in solver units (0: none found).
+  double farkas_radius = 0.0;
   std::vector<internal::DualCertificate> certificates;  // per iterate, runs without a ball
   std::string detail;
 };
@@ -495,8 +497,10 @@ class LogDetRun {
     return {bar, cen, o_, start_, res_, details_->history, phase, &steps_, phase == 2};
   }
   double gap_target(double obj_scaled) const {
-    return o_.abs_gap_tol / sc_.sigma +
-           o_.rel_gap_tol * std::abs(obj_scaled / sc_.sigma + user_.c0);
+    return o_.abs_gap_tol / sc_.sigma + relative_target(obj_scaled);
+  }
+  double relative_target(double obj_scaled) const {
+    return o_.rel_gap_tol * std::abs(obj_scaled / sc_.sigma + user_.c0);
   }
 
   bool validate();
@@ -509,6 +513,7 @@ class LogDetRun {
   bool phase1_verdict(const Path& ph1, int zero_growths);
   Path keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best, double radius) const;
   std::vector<LmiMargin> least_violated_margins(const Path& ph1) const;
+  void infeasible_in_ball(const Path& ph1);
   std::string farkas_certificate(const std::vector<Eigen::MatrixXd>& dual);
   FarkasCheck check_dual_as_farkas(const std::vector<Eigen::MatrixXd>& dual,
                                    std::vector<Eigen::MatrixXd>* Y) const;
@@ -616,6 +621,7 @@ bool LogDetRun::primal_dual_main(Path* out) {
   std::vector<Eigen::MatrixXd> Y;
   cold_start(*bar2_, ps_.c, &eo.initial_slack, &Y);
   eo.gap_target = [&](double obj_scaled) { return sc_.sigma * gap_target(obj_scaled); };
+  eo.sharper_target = [&](double obj_scaled) { return sc_.sigma * relative_target(obj_scaled); };
   eo.min_radius = o_.variable_bound;
   eo.max_iterations = o_.max_endgame_iterations;
   eo.time_limit = o_.time_limit - seconds_since(start_);
@@ -699,10 +705,12 @@ Path LogDetRun::follow_phase1(LogDetBarrier& bar1, PathContext& ctx, const SdpPr
     // already proves that there is none (each growth costs a full centering).
     if (zero && !positive && (*zero_growths)++ >= kPhase1ZeroGrowths) return true;
     std::vector<Eigen::MatrixXd> Y;
-    const FarkasCheck fc = zero ? check_dual_as_farkas(p.dual, &Y) : FarkasCheck();
+    const FarkasCheck fc = check_dual_as_farkas(p.dual, &Y);
     if (fc.everywhere) return true;
     if (fc.passed && fc.proven_radius > best_radius)
       best_radius = fc.proven_radius, best_farkas = p.dual;
+    // The certificate's ball, in solver units: ||x_user|| <= max_i s_i ||x_scaled||.
+    if (fc.passed && fc.proven_radius / sc_.s.maxCoeff() >= o_.phase1_bound) return true;
     bar1.set_radius(std::min(o_.max_variable_bound, kBallGrowth * bar1.radius()));
     // A centre whose dual already proves a ball empty needs no larger t: the bigger ball alone
     // is what the next centering tests.
@@ -742,6 +750,7 @@ Path LogDetRun::keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best,
   std::vector<Eigen::MatrixXd> Y;
   const FarkasCheck last = check_dual_as_farkas(ph1.dual, &Y);
   if (!last.passed || last.proven_radius < radius) ph1.dual = std::move(best);
+  ph1.farkas_radius = std::max(radius, last.passed ? last.proven_radius : 0.0) / sc_.s.maxCoeff();
   return ph1;
 }
 
@@ -762,6 +771,25 @@ std::vector<LmiMargin> LogDetRun::least_violated_margins(const Path& ph1) const 
   return best;
 }
 
+// The verdict of a phase I that stopped pressed against a ball its Farkas certificate proves
+// empty, and more (radius >= phase1_bound, solver units): a conic LMI's margin improves along
+// rays, so every ball presses, and growing it only re-proves the same at a larger radius
+// (measured on the all-five-channel INS LMI: proven radius about 9 R at R = 1e6 .. 1e10, each
+// growth a 100-iteration centering). The radius is in the message: infeasible on that ball.
+void LogDetRun::infeasible_in_ball(const Path& ph1) {
+  res_.margins = least_violated_margins(ph1);
+  const auto worst = worst_margin(res_.margins);
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "infeasible: no strictly feasible point with ||x_scaled|| < %.3e (Farkas "
+                "certificate; phase I's margin is >= %.3e, scaled, on its ball); best point has "
+                "lambda_max %.3e in block '%s'",
+                ph1.farkas_radius, ph1.bound,
+                worst == res_.margins.end() ? 0.0 : worst->max_eigenvalue,
+                worst == res_.margins.end() ? "" : worst->name.c_str());
+  finish(SolutionStatus::kInfeasible, buf + farkas_certificate(ph1.dual));
+}
+
 // Ends the solve unless phase I found a strictly feasible point.
 bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
   const int mr = ps_.num_variables();
@@ -776,6 +804,8 @@ bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
   }
   if (ph1.kind == Path::kFailed)
     return finish(SolutionStatus::kNumericalError, "phase I: " + ph1.detail), false;
+  if (!(s_best < 0.0) && ph1.pressed && !ph1.at_ball && ph1.farkas_radius >= o_.phase1_bound)
+    return infeasible_in_ball(ph1), false;
   if (ph1.at_ball && !(s_best < 0.0) && zero_growths <= kPhase1ZeroGrowths) {
     // Not a proof of infeasibility: the margin might need a point beyond the largest ball.
     finish(SolutionStatus::kNumericalError,
@@ -912,6 +942,7 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
   const double sigma = sc_.sigma;
   internal::EndgameOptions eo;
   eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
+  eo.sharper_target = [&](double obj_scaled) { return sigma * relative_target(obj_scaled); };
   eo.min_radius = o_.variable_bound;
   const internal::EndgameResult eg = run_endgame(ctx, eo, ps_.c, ph2, t_stop);
   const bool pressed = eg.iterates.empty() || eg.x.norm() > kBallActive * bar2_->radius();

@@ -398,6 +398,7 @@ class Endgame {
   Eigen::VectorXd scaled_corrector() const;
   void set_dY_from_scaled(const Eigen::VectorXd& dYh);
   int collapsed_steps_ = 0;  // consecutive iterations whose dual step fell below kCollapsedDualStep
+  int sharpened_ = 0;        // iterations run past gap_target towards sharper_target
   SchurSolver schur_, gram_;
   Eigen::MatrixXd M_;
   BallCone ball_;
@@ -502,6 +503,10 @@ bool Endgame::finished() {
   if (best_gap <= o_.gap_target(res_.objective)) {
     res_.converged = true;
     res_.detail = "gap target reached";
+    if (o_.sharper_target && best_gap > o_.sharper_target(res_.objective) &&
+        best_gap > res_.floor && res_.iterations < o_.max_iterations &&
+        sharpened_++ < kSharpenIterations)
+      return false;
   } else if (best_gap <= res_.floor) {
     res_.detail = "gap at rounding level";
   } else if (res_.iterations >= o_.max_iterations) {

@@ -35,9 +35,17 @@
 namespace filtersynth::synthesis::internal {
 
 /// Stopping rule and limits of the endgame (all in the solver's scaled units).
+/// Iterations past EndgameOptions::gap_target towards its sharper_target, at most.
+inline constexpr int kSharpenIterations = 5;
+
 struct EndgameOptions {
   /// Stop once a certified gap is at most gap_target(c'x) (a relative tolerance depends on c'x).
   std::function<double(double)> gap_target = [](double) { return 0.0; };
+  /// Optional: once gap_target is met, up to kSharpenIterations more iterations while the gap
+  /// is above sharper_target(c'x) and above the rounding floor. The absolute part of a target can
+  /// be met long before its relative part when the objective is small in solver units (the INS
+  /// H2 design: 2e-8, stopped at 2.4e-5 relative where two more iterations give 1.7e-6).
+  std::function<double(double)> sharper_target;
   /// The bound is on min c'x over ||x|| <= R, R = max(min_radius, 10 ||x||): the rule of the
   /// barrier's ball, which follows the iterates (docs/solver.md, "Bounded iterates").
   double min_radius = 0.0;

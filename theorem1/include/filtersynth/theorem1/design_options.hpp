@@ -48,6 +48,9 @@ struct DesignOptions {
   double decay_rate = 0.0;
   Theorem1Options theorem;  ///< lambdas free, gain bound (in scaled units).
   Units units;              ///< Empty vectors: identity.
+  /// Solve in balanced_units(sys, units) (docs/theorem1.md, "Balanced units"): the solver's data
+  /// then do not depend on the units the problem is written in; `units` is only the start.
+  bool balance_units = true;
   /// kappa > 0: LMI (29) is solved in the exactly equivalent form with Cd, C2, S scaled by
   /// 1/sqrt(kappa), R0, lambda1, lambda2 by 1/kappa, whose solution is (P1, P2, R1, gamma)/kappa
   /// (the LMI is homogeneous of degree 1 in all of them together). It brings the variables to

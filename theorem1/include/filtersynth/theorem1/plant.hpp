@@ -75,6 +75,17 @@ struct Units {
 /// The augmented system in scaled units (see Units). X0 is mapped to T^{-1} X0.
 AugmentedSystem to_scaled(const AugmentedSystem& sys, const Units& units);
 
+/// Units that balance sys (docs/theorem1.md, "Balanced units"): starting from `start`, each
+/// output row of [Cbar Dbar1 H] gets 2-norm 1, and the state scales t minimise
+///   sum_{i != j} Abar_ij^2 t_j^2 / t_i^2 + sum_i ||row_i [Bbar1 Gbar Ebar X0]||^2 / t_i^2
+///     + sum_i ||col_i [Cbar; Cd; C2; U1; U2]||^2 t_i^2,
+/// Osborne's balancing of Abar extended by the input and output matrices (a function strictly
+/// convex in log t wherever every state has an input and an output term). Its minimiser does
+/// not depend on `start`, so the solver sees the same data whatever units the user wrote:
+/// balanced_units(to_scaled(sys, D), I) = D^{-1} balanced_units(sys, I), to the iteration's
+/// tolerance. A state without an input or without an output term keeps its start unit.
+Units balanced_units(const AugmentedSystem& sys, const Units& start);
+
 /// Names for the filter state blocks [x^; w^; wf^], used by the code generator's accessors.
 /// Empty entry lists mean "no per-entry accessors".
 struct StateLabels {
