@@ -354,9 +354,10 @@ json design_to_json(const synthesis::Design& d, const synthesis::AugmentedSystem
   j["iterations"] = d.iterations;
   j["seconds"] = d.seconds;
   j["dimensions"] = {{"nx", s.nx}, {"nw", s.nw}, {"nf", s.nf}};
-  if (o.units.state.size() || o.units.output.size())
-    j["units"] = {{"state", vector_to_json(o.units.state)},
-                  {"output", vector_to_json(o.units.output)}};
+  // The solver's units (balanced, docs/theorem1.md), which certify then uses as they are.
+  const synthesis::Units& u = d.units.state.size() ? d.units : o.units;
+  if (u.state.size() || u.output.size())
+    j["units"] = {{"state", vector_to_json(u.state)}, {"output", vector_to_json(u.output)}};
   json m = {{"Abar", to_json(s.Abar)},   {"Cbar", to_json(s.Cbar)}, {"Bbar1", to_json(s.Bbar1)},
             {"Dbar1", to_json(s.Dbar1)}, {"Gbar", to_json(s.Gbar)}, {"H", to_json(s.H)},
             {"U1", to_json(s.U1)},       {"U2", to_json(s.U2)},     {"Cd", to_json(s.Cd)},

@@ -95,7 +95,9 @@ DesignProgram build_design_program(const AugmentedSystem& sys, const DesignOptio
   if (opt.supply.Q.size() == 0 && nz > 0 && opt.supply.S.size() == 0)
     opt.supply = make_supply_rate("hinf", 1.0, nz, nd);
   if (opt.units.state.size() == 0) opt.units = Units::identity(N, p);
-  if (opt.balance_units) opt.units = balanced_units(sys, opt.units);
+  // Balanced once: the stored options hold the final units, so that every program rebuilt from
+  // them (conditioning, warm starts) has exactly these.
+  if (opt.balance_units) opt.units = balanced_units(sys, opt.units), opt.balance_units = false;
   if ((opt.objective == Objective::kCost ||
        (opt.objective == Objective::kWeighted && opt.weight_cost > 0)) &&
       !sys.X0)
@@ -170,6 +172,7 @@ Design design_from_result(const AugmentedSystem& sys, const DesignProgram& dp,
   d.status = r.sdp.status, d.message = r.sdp.message, d.iterations = r.sdp.iterations,
   d.seconds = r.sdp.seconds, d.presolve = r.sdp.presolve;
   d.supply = opt.supply;
+  d.units = opt.units;
   d.observability = dp.observability;
   d.feasible = r.is_feasible_point();
   if (!r.is_success() && !d.feasible) {

@@ -187,7 +187,7 @@ Vector squared_col_norms(std::initializer_list<const Matrix*> blocks, Eigen::Ind
 // Osborne sweep over t. The output terms are sum_k y_k^2 ||row_k [Cbar T, Dbar1, H]||^2 -
 // log y_k^2, whose minimiser gives each scaled row norm 1; the whole function is strictly convex
 // in (log t, log y), so the limit does not depend on the start.
-void joint_balance(const AugmentedSystem& s, Vector* t, Vector* y) {
+bool joint_balance(const AugmentedSystem& s, Vector* t, Vector* y) {
   const Eigen::Index N = s.Abar.rows(), p = s.Cbar.rows();
   const Matrix X0 = s.X0 ? Matrix(*s.X0) : Matrix();
   const Vector in = squared_row_norms({&s.Bbar1, &s.Gbar, &s.Ebar, &X0}, N);
@@ -216,15 +216,18 @@ void joint_balance(const AugmentedSystem& s, Vector* t, Vector* y) {
       moved = std::max(moved, std::abs(std::log(ti / (*t)[i])));
       (*t)[i] = ti;
     }
-    if (moved < kBalanceLogTol) break;
+    if (moved < kBalanceLogTol) return t->allFinite() && y->allFinite();
   }
+  return false;
 }
 
 }  // namespace
 
 Units balanced_units(const AugmentedSystem& sys, const Units& start) {
   Vector t, y;
-  joint_balance(to_scaled(sys, start), &t, &y);
+  // No minimiser (a cycle of Abar without an input or output term lets the scales drift for
+  // ever): the start units stay.
+  if (!joint_balance(to_scaled(sys, start), &t, &y)) return start;
   // ys = Sy y: a larger y_k is a smaller unit of output k.
   return Units{start.state.cwiseProduct(t), start.output.cwiseQuotient(y)};
 }

@@ -749,7 +749,7 @@ Path LogDetRun::keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best,
   if (best.empty() || !(ph1.objective >= 0.0)) return ph1;
   std::vector<Eigen::MatrixXd> Y;
   const FarkasCheck last = check_dual_as_farkas(ph1.dual, &Y);
-  if (!last.passed || last.proven_radius < radius) ph1.dual = std::move(best);
+  if (!last.everywhere && (!last.passed || last.proven_radius < radius)) ph1.dual = std::move(best);
   ph1.farkas_radius = std::max(radius, last.passed ? last.proven_radius : 0.0) / sc_.s.maxCoeff();
   return ph1;
 }

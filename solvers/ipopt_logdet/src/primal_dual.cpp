@@ -500,11 +500,16 @@ double Endgame::certify_current() {
 // The stopping rule: gap target, rounding floor, limits, stall.
 bool Endgame::finished() {
   const double best_gap = gaps_.back();
+  res_.converged = false;  // of the current iterate: a finishing iteration may have left it
   if (best_gap <= o_.gap_target(res_.objective)) {
     res_.converged = true;
     res_.detail = "gap target reached";
+    // Only while the gap still falls: an iteration that raised it ends the run here, inside the
+    // target, rather than later outside it.
+    const bool falling = gaps_.size() < 2 || best_gap < gaps_[gaps_.size() - 2];
     if (o_.sharper_target && best_gap > o_.sharper_target(res_.objective) &&
-        best_gap > res_.floor && res_.iterations < o_.max_iterations &&
+        best_gap > res_.floor && falling && res_.iterations < o_.max_iterations &&
+        std::chrono::duration<double>(Clock::now() - start_).count() <= o_.time_limit &&
         sharpened_++ < kSharpenIterations)
       return false;
   } else if (best_gap <= res_.floor) {

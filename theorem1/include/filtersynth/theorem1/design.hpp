@@ -32,6 +32,9 @@ struct Design {
   /// What presolve removed before the back-end saw LMI (29) (SdpResult::presolve; empty: nothing).
   std::string presolve;
   double supply_scale = 1.0;  ///< The kappa used (DesignOptions::supply_scale).
+  /// The units the solve ran in (the problem's, balanced unless DesignOptions::balance_units is
+  /// false): the "solver units" of the observability report and of the result JSON.
+  Units units;
   /// A strictly feasible point well inside LMI (29) in the program's scalar layout (SdpResult::
   /// interior; empty when none was found): the warm start for a nearby design (synthesize's last
   /// argument).
