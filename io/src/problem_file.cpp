@@ -72,14 +72,6 @@ struct Ctx {
   }
 };
 
-// A YAML boolean (true/false, yes/no, on/off), named in the message otherwise.
-bool bool_of(const YAML::Node& n, const std::string& key, const Ctx& c) {
-  bool v = false;
-  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
-    c.fail_at(n, key, "true or false expected, " + kind_of(n) + " found");
-  return v;
-}
-
 // The text of a scalar node. @throws naming the key when the node is a list, a mapping or empty.
 std::string text_of(const YAML::Node& n, const std::string& key, const Ctx& c,
                     const char* expected = "a name") {
@@ -731,7 +723,7 @@ void read_observability(const YAML::Node& root, const Ctx& c, DesignOptions* o) 
     else if (k == "weak")
       o->observability.weak = scalar(kv.second, "observability.weak", c);
     else if (k == "observable_part_only")
-      o->observable_part_only = bool_of(kv.second, "observability.observable_part_only", c);
+      o->observable_part_only = boolean(kv.second, "observability.observable_part_only", c);
     else
       c.fail("observability." + k, "unknown key (unobservable, weak, observable_part_only)");
   }
@@ -744,7 +736,7 @@ void read_units(const YAML::Node& root, const Ctx& c, const Plant& p, DesignOpti
   if (!u) return;
   const int N = p.n_aug();
   allowed_keys(u, "units", c, {"state", "output", "settle_states", "balance"});
-  if (const YAML::Node bal = u["balance"]) o->balance_units = bool_of(bal, "units.balance", c);
+  if (const YAML::Node bal = u["balance"]) o->balance_units = boolean(bal, "units.balance", c);
   o->units.state = u["state"] ? vector_of(u["state"], "units.state", c) : Vector::Ones(N);
   o->units.output = u["output"] ? vector_of(u["output"], "units.output", c) : Vector::Ones(p.p());
   try {
