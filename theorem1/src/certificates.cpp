@@ -76,13 +76,14 @@ Certificates certify(const AugmentedSystem& sys, const DesignOptions& opt, const
       c.j2 = slicot::guaranteed_cost(Acl, s.C2, *s.X0);
       c.cost_bound = sys.X0->dot(P1 * *sys.X0);
       c.j2_within_bound = c.j2 <= c.cost_bound * (1.0 + 1e-6);
-      // In the user's units: the norm over settle_states weighs those states as the user wrote
-      // them, not as the solver's balanced units do.
-      const Matrix Acl_user =
-          units.state.asDiagonal() * Acl * units.state.cwiseInverse().asDiagonal();
-      if (!opt.settle_states.empty())
+      if (!opt.settle_states.empty()) {
+        // In the user's units: the norm over settle_states weighs those states as the user
+        // wrote them, not as the solver's balanced units do.
+        const Matrix Acl_user =
+            units.state.asDiagonal() * Acl * units.state.cwiseInverse().asDiagonal();
         c.settling_time = settling_time(Acl_user, *sys.X0, opt.settle_states, opt.settle_fraction,
                                         opt.settle_horizon);
+      }
     } else {
       c.j2_within_bound = true;
     }

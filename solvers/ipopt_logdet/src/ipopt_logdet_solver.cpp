@@ -513,7 +513,8 @@ class LogDetRun {
   bool phase1_verdict(const Path& ph1, int zero_growths);
   Path keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best, double radius) const;
   std::vector<LmiMargin> least_violated_margins(const Path& ph1) const;
-  void infeasible_in_ball(const Path& ph1);
+  // A Farkas certificate's empty ball in solver units: ||x_user|| <= max_i s_i ||x_scaled||.
+  double scaled_radius(double user_radius) const { return user_radius / sc_.s.maxCoeff(); }
   std::string farkas_certificate(const std::vector<Eigen::MatrixXd>& dual);
   FarkasCheck check_dual_as_farkas(const std::vector<Eigen::MatrixXd>& dual,
                                    std::vector<Eigen::MatrixXd>* Y) const;
@@ -709,8 +710,7 @@ Path LogDetRun::follow_phase1(LogDetBarrier& bar1, PathContext& ctx, const SdpPr
     if (fc.everywhere) return true;
     if (fc.passed && fc.proven_radius > best_radius)
       best_radius = fc.proven_radius, best_farkas = p.dual;
-    // The certificate's ball, in solver units: ||x_user|| <= max_i s_i ||x_scaled||.
-    if (fc.passed && fc.proven_radius / sc_.s.maxCoeff() >= o_.phase1_bound) return true;
+    if (fc.passed && scaled_radius(fc.proven_radius) >= o_.phase1_bound) return true;
     bar1.set_radius(std::min(o_.max_variable_bound, kBallGrowth * bar1.radius()));
     // A centre whose dual already proves a ball empty needs no larger t: the bigger ball alone
     // is what the next centering tests.
@@ -750,7 +750,7 @@ Path LogDetRun::keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best,
   std::vector<Eigen::MatrixXd> Y;
   const FarkasCheck last = check_dual_as_farkas(ph1.dual, &Y);
   if (!last.everywhere && (!last.passed || last.proven_radius < radius)) ph1.dual = std::move(best);
-  ph1.farkas_radius = std::max(radius, last.passed ? last.proven_radius : 0.0) / sc_.s.maxCoeff();
+  ph1.farkas_radius = scaled_radius(std::max(radius, last.passed ? last.proven_radius : 0.0));
   return ph1;
 }
 
@@ -760,34 +760,18 @@ Path LogDetRun::keep_best_farkas(Path ph1, std::vector<Eigen::MatrixXd>& best,
 // all-five-channel INS LMI's reduced problem): a report of the "best point" names the best one.
 std::vector<LmiMargin> LogDetRun::least_violated_margins(const Path& ph1) const {
   const int mr = ps_.num_variables();
+  auto worst = [](const std::vector<LmiMargin>& m) {
+    const auto w = worst_margin(m);
+    return w == m.end() ? std::numeric_limits<double>::infinity() : w->max_eigenvalue;
+  };
   std::vector<LmiMargin> best = compute_margins(user_, to_user(ph1.x.head(mr)));
+  double best_worst = worst(best);
   for (const Eigen::VectorXd& xc : ph1.centres) {
     std::vector<LmiMargin> m = compute_margins(user_, to_user(xc.head(mr)));
-    if (worst_margin(m) != m.end() &&
-        (worst_margin(best) == best.end() ||
-         worst_margin(m)->max_eigenvalue < worst_margin(best)->max_eigenvalue))
-      best = std::move(m);
+    const double w = worst(m);
+    if (w < best_worst) best = std::move(m), best_worst = w;
   }
   return best;
-}
-
-// The verdict of a phase I that stopped pressed against a ball its Farkas certificate proves
-// empty, and more (radius >= phase1_bound, solver units): a conic LMI's margin improves along
-// rays, so every ball presses, and growing it only re-proves the same at a larger radius
-// (measured on the all-five-channel INS LMI: proven radius about 9 R at R = 1e6 .. 1e10, each
-// growth a 100-iteration centering). The radius is in the message: infeasible on that ball.
-void LogDetRun::infeasible_in_ball(const Path& ph1) {
-  res_.margins = least_violated_margins(ph1);
-  const auto worst = worst_margin(res_.margins);
-  char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "infeasible: no strictly feasible point with ||x_scaled|| < %.3e (Farkas "
-                "certificate; phase I's margin is >= %.3e, scaled, on its ball); best point has "
-                "lambda_max %.3e in block '%s'",
-                ph1.farkas_radius, ph1.bound,
-                worst == res_.margins.end() ? 0.0 : worst->max_eigenvalue,
-                worst == res_.margins.end() ? "" : worst->name.c_str());
-  finish(SolutionStatus::kInfeasible, buf + farkas_certificate(ph1.dual));
 }
 
 // Ends the solve unless phase I found a strictly feasible point.
@@ -804,8 +788,6 @@ bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
   }
   if (ph1.kind == Path::kFailed)
     return finish(SolutionStatus::kNumericalError, "phase I: " + ph1.detail), false;
-  if (!(s_best < 0.0) && ph1.pressed && !ph1.at_ball && ph1.farkas_radius >= o_.phase1_bound)
-    return infeasible_in_ball(ph1), false;
   if (ph1.at_ball && !(s_best < 0.0) && zero_growths <= kPhase1ZeroGrowths) {
     // Not a proof of infeasibility: the margin might need a point beyond the largest ball.
     finish(SolutionStatus::kNumericalError,
@@ -821,7 +803,18 @@ bool LogDetRun::phase1_verdict(const Path& ph1, int zero_growths) {
   const double lmax = worst == res_.margins.end() ? 0.0 : worst->max_eigenvalue;
   const char* where = worst == res_.margins.end() ? "" : worst->name.c_str();
   char buf[320];
-  if (ph1.at_ball) {
+  if (ph1.pressed && !ph1.at_ball && ph1.farkas_radius >= o_.phase1_bound) {
+    // Stopped pressed against a ball its Farkas certificate proves empty, and more (radius >=
+    // phase1_bound, solver units): a conic LMI's margin improves along rays, so every ball
+    // presses, and growing it only re-proves the same at a larger radius (measured on the
+    // all-five-channel INS LMI: proven radius about 9 R at R = 1e6 .. 1e10, each growth a
+    // 100-iteration centering). The radius is in the message: infeasible on that ball.
+    std::snprintf(buf, sizeof buf,
+                  "infeasible: no strictly feasible point with ||x_scaled|| < %.3e (Farkas "
+                  "certificate; phase I's margin is >= %.3e, scaled, on its ball); best point has "
+                  "lambda_max %.3e in block '%s'",
+                  ph1.farkas_radius, ph1.bound, lmax, where);
+  } else if (ph1.at_ball) {
     std::snprintf(buf, sizeof buf,
                   "infeasible: no strictly feasible point with ||x_scaled|| <= %.1e "
                   "(max_variable_bound); best point has lambda_max %.3e in block '%s'",

@@ -500,6 +500,9 @@ double Endgame::certify_current() {
 // The stopping rule: gap target, rounding floor, limits, stall.
 bool Endgame::finished() {
   const double best_gap = gaps_.back();
+  const bool out_of_iterations = res_.iterations >= o_.max_iterations;
+  const bool out_of_time =
+      std::chrono::duration<double>(Clock::now() - start_).count() > o_.time_limit;
   res_.converged = false;  // of the current iterate: a finishing iteration may have left it
   if (best_gap <= o_.gap_target(res_.objective)) {
     res_.converged = true;
@@ -508,15 +511,14 @@ bool Endgame::finished() {
     // target, rather than later outside it.
     const bool falling = gaps_.size() < 2 || best_gap < gaps_[gaps_.size() - 2];
     if (o_.sharper_target && best_gap > o_.sharper_target(res_.objective) &&
-        best_gap > res_.floor && falling && res_.iterations < o_.max_iterations &&
-        std::chrono::duration<double>(Clock::now() - start_).count() <= o_.time_limit &&
+        best_gap > res_.floor && falling && !out_of_iterations && !out_of_time &&
         sharpened_++ < kSharpenIterations)
       return false;
   } else if (best_gap <= res_.floor) {
     res_.detail = "gap at rounding level";
-  } else if (res_.iterations >= o_.max_iterations) {
+  } else if (out_of_iterations) {
     res_.detail = "iteration limit";
-  } else if (std::chrono::duration<double>(Clock::now() - start_).count() > o_.time_limit) {
+  } else if (out_of_time) {
     res_.detail = "time limit";
   } else if (int(gaps_.size()) > kStallWindow &&
              best_gap > kStallFactor * gaps_[gaps_.size() - 1 - kStallWindow]) {

@@ -34,10 +34,10 @@
 
 namespace filtersynth::synthesis::internal {
 
-/// Stopping rule and limits of the endgame (all in the solver's scaled units).
 /// Iterations past EndgameOptions::gap_target towards its sharper_target, at most.
 inline constexpr int kSharpenIterations = 5;
 
+/// Stopping rule and limits of the endgame (all in the solver's scaled units).
 struct EndgameOptions {
   /// Stop once a certified gap is at most gap_target(c'x) (a relative tolerance depends on c'x).
   std::function<double(double)> gap_target = [](double) { return 0.0; };
