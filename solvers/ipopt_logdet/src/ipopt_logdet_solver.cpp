@@ -42,6 +42,12 @@ constexpr double kLooseGap = 1e-4;
 constexpr double kStallKeep = 1e-1;
 // Relative slack on the gap target when classifying (the target is met up to rounding).
 constexpr double kGapSlack = 1e-7;
+// The primal-dual iteration's sharper target (EndgameOptions::sharper_target), as a share of the
+// relative target: the returned point is pulled into the interior (returned_point) at an objective
+// cost that on the Theorem-1 family reaches 70 % of the relative target (thm1_n8: 1.5e-9 of
+// 2.1e-9), so an iterate that just meets the target can leave a returned point that does not.
+// While the gap still falls the iteration goes on to this share (kSharpenIterations at most).
+constexpr double kSharpenShare = 0.25;
 // The interior pull-back of the returned point (returned_point, pulled_inside): rooms, in the
 // solver's rounding levels, from kMinPullRoom doubling up to kMaxPullRoom, and the bisections that
 // refine the winner's (to within 2^(1/32) of the least room that passes). The objective cost of a
@@ -622,7 +628,9 @@ bool LogDetRun::primal_dual_main(Path* out) {
   std::vector<Eigen::MatrixXd> Y;
   cold_start(*bar2_, ps_.c, &eo.initial_slack, &Y);
   eo.gap_target = [&](double obj_scaled) { return sc_.sigma * gap_target(obj_scaled); };
-  eo.sharper_target = [&](double obj_scaled) { return sc_.sigma * relative_target(obj_scaled); };
+  eo.sharper_target = [&](double obj_scaled) {
+    return kSharpenShare * sc_.sigma * relative_target(obj_scaled);
+  };
   eo.min_radius = o_.variable_bound;
   eo.max_iterations = o_.max_endgame_iterations;
   eo.time_limit = o_.time_limit - seconds_since(start_);
@@ -935,7 +943,9 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
   const double sigma = sc_.sigma;
   internal::EndgameOptions eo;
   eo.gap_target = [&](double obj_scaled) { return sigma * gap_target(obj_scaled); };
-  eo.sharper_target = [&](double obj_scaled) { return sigma * relative_target(obj_scaled); };
+  eo.sharper_target = [&](double obj_scaled) {
+    return kSharpenShare * sigma * relative_target(obj_scaled);
+  };
   eo.min_radius = o_.variable_bound;
   const internal::EndgameResult eg = run_endgame(ctx, eo, ps_.c, ph2, t_stop);
   const bool pressed = eg.iterates.empty() || eg.x.norm() > kBallActive * bar2_->radius();

@@ -19,7 +19,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const double kSqrtHalf = std::sqrt(0.5);
 // Fraction of the distance to the boundary a step may cover. Measured on thm1_n4..n16 (gap at the
 // stall) and the shared set: 0.98 stalls earliest on Theorem-1 LMIs; 0.7-0.8 stall later but end
-// the region/H2 tests within rounding of their boundary optima (independent check fails).
+// the region/H2 tests within rounding of their boundary optima (independent check fails). SDPT3's
+// adaptive rule 0.9 + 0.09 min(alpha_P, alpha_D) was measured at stop 22 (docs/solver.md,
+// "Limits"): 1-3 iterations fewer on the Theorem-1 family, but 14 of the 300 INS sweep points (3 at
+// 0.9) then stall after a step to 0.98 of the boundary leaves the iterate badly centred.
 constexpr double kStepFraction = 0.9;
 // Gap reductions smaller than this factor over kStallWindow iterations count as a stall.
 constexpr double kStallFactor = 0.5;
@@ -45,6 +48,10 @@ constexpr double kQrSwitchDefect = 0.05;
 // Theorem-1 family (docs/solver.md, "Limits", stop 19): with 1e-3 the switch came at mu of about
 // 1e-6 and the runs ended with larger certified gaps (7 of 15 solved, against 8 for the Gram form
 // throughout); with 1e-9 it comes after 7-8 iterations, with 9 of 15 solved, 10-15 % faster.
+// At stop 22 the 1e-9 switch was seen to be set off by the defect's own rounding floor (the Gram
+// form's refined defect at the same iterate is the same: thm1_n32, iterations 5-9, 1.4e-11 against
+// 1.8e-11 of ||r_D|| = 6.5e-3); switching only at 1e-6 (at the first regularised Cholesky factor,
+// thm1_n32: iteration 10 instead of 7) saved 5-10 % at n = 24, 32 but solved 7 of 15, not 9.
 // Endgames that start from a barrier centre (small mu) use the Gram form throughout.
 constexpr double kEntrywiseDefect = 1e-9;
 // A defect that asks for the QR finish has ended the entry-wise M too (scale() tries it first).
@@ -230,9 +237,13 @@ struct SchurSolver {
   Eigen::MatrixXd L;  // lower Cholesky factor of D M D + delta I (LAPACK dpotrf)
   double delta = 0.0;
 
+  Eigen::MatrixXd Ms;  // D M D, kept between calls (m^2 doubles: see LogDetBarrier::scaled_gram)
+
   bool factor(const Eigen::MatrixXd& M) {
     D = jacobi_scaling(M.diagonal());
-    const Eigen::MatrixXd Ms = D.asDiagonal() * M * D.asDiagonal();
+    Ms = M;
+    Ms.array().colwise() *= D.array();
+    Ms.array().rowwise() *= D.transpose().array();
     for (delta = kStaticDelta; delta < 1e-2; delta *= 100.0) {
       L = Ms;
       L.diagonal().array() += delta;
