@@ -2,6 +2,7 @@
 // diagonal (LP) and CHOLMOD-factorised blocks, and CHOLMOD against the dense path.
 #include "barrier.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
+#include "primal_dual.hpp"
 
 #include <gtest/gtest.h>
 
@@ -207,6 +208,68 @@ TEST(Barrier, DualGapFloorIsInvariantUnderDiagonalCongruence) {
   EXPECT_NEAR(gaps[1], gaps[0], 1e-9 * std::abs(gaps[0]));
   EXPECT_GT(floors[0], 0.0);
   EXPECT_NEAR(floors[1], floors[0], 1e-9 * floors[0]);
+}
+
+// min tr(C X) / 3 over X = X' with X / 3 >= B, C = G G' >= 0 of rank N - 2: the optimum is
+// tr(C B) (X = 3 B + any X0 >= 0 with C X0 = 0: zero-cost recession directions, no dual interior,
+// as in Theorem 1), closed form. X's entries are y = T x for a random invertible T. Inside a ball
+// of radius 1e12 the ball's own bound pays R ||r||: on this instance it is 3.7e-2 below the optimum
+// at iteration 14 and meets the 1e-8 target only at iteration 15, once a projected dual point is
+// PSD; the dual points taken without the ball's dual (bounding the problem over 10 ||x||,
+// primal_dual.hpp, EndgameResult::certificates) meet it at iteration 13. No bound may exceed the
+// optimum.
+TEST(Endgame, FarBallDoesNotLimitTheCertificate) {
+  const int N = 5, m = N * (N + 1) / 2;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> nd;
+  Eigen::MatrixXd B(N, N), G(N, N - 2);
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < N - 2; ++c) G(r, c) = nd(rng);
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c <= r; ++c) B(r, c) = B(c, r) = nd(rng);
+  const Eigen::MatrixXd C = G * G.transpose();
+  const double optimum = (C * B).trace();
+  SdpProblem p;
+  p.c.resize(m);
+  SdpBlock b;
+  b.name = "B - X / 3";
+  b.size = N;
+  std::vector<Eigen::Triplet<double>> t;
+  Eigen::MatrixXd T = Eigen::MatrixXd::Identity(m, m);
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < m; ++c) T(r, c) += 0.3 * nd(rng) / std::sqrt(double(m));
+  Eigen::VectorXd cy(m), y0(m);
+  for (int c = 0; c < N; ++c)
+    for (int r = 0; r <= c; ++r) {
+      const int i = int(SdpBlock::packed_index(r, c));
+      for (int k = 0; k < m; ++k) t.emplace_back(i, k, -T(i, k) / 3.0);
+      t.emplace_back(i, m, B(r, c));
+      cy[i] = (r == c ? C(r, c) : 2.0 * C(r, c)) / 3.0;
+      y0[i] = 3.0 * (B(r, c) + (r == c ? 1.0 : 0.0));
+    }
+  p.c = T.transpose() * cy;
+  const Eigen::VectorXd x0 = T.lu().solve(y0);
+  b.data.resize(m, m + 1);
+  b.data.setFromTriplets(t.begin(), t.end());
+  p.blocks.push_back(b);
+  const LogDetBarrier op(p, BarrierOptions{});
+  EndgameOptions o;
+  o.gap_target = [](double) { return 1e-8; };
+  o.max_iterations = 14;
+  o.min_radius = 10.0;
+  o.ball_radius = 1e12;
+  o.ball_dual = Eigen::VectorXd::Zero(m + 1);
+  o.ball_dual[0] = 1e-16;
+  const std::vector<Eigen::MatrixXd> Y0{Eigen::MatrixXd::Identity(N, N)};
+  const EndgameResult eg = primal_dual_endgame(op, p.c, x0, Y0, o);
+  const double slack = 1e-12 * std::max(1.0, std::abs(optimum));
+  ASSERT_TRUE(eg.certified) << eg.detail;
+  EXPECT_TRUE(eg.converged) << eg.detail << ", gap " << eg.objective - eg.bound;
+  EXPECT_LE(eg.bound, optimum + slack);
+  EXPECT_NEAR(eg.objective, optimum, 1e-9 * std::max(1.0, std::abs(optimum)));
+  ASSERT_FALSE(eg.certificates.empty());
+  for (const DualCertificate& cert : eg.certificates)
+    EXPECT_LE(cert.bound(10.0 * eg.x.norm()), optimum + slack);
 }
 
 TEST(Barrier, OutsideTheDomainIsReportedNotThrown) {

@@ -59,6 +59,14 @@ static_assert(kEntrywiseDefect < kQrSwitchDefect);
 // Below this smallest eig(Y S) / mu the corrector aims at a point nearer the central path.
 constexpr double kPoorCentrality = 1e-2;
 constexpr double kRecentre = 0.5;
+// A ball whose radius is above kBallDropRatio times the iterate's norm is dropped once the
+// normal equations lose the dual equation, so that the QR finish can run: the ball keeps the
+// barrier's iterates bounded, but the phase-I point it is sized by can lie 1e5 times further out
+// than the solution (the INS sweep: ||x|| 9.6e5 against 3e2), and with it the endgame stalled at a
+// collapsed dual step (passive, alpha 1.83, lambda 0.18: gap 5e-7 against a target of 2.7e-7).
+// Without the ball the endgame's bounds hold over max(min_radius, kCertificateRadius ||x||), the
+// main iteration's rule.
+constexpr double kBallDropRatio = 100.0;
 // Static regularisation of the Jacobi-scaled Schur complement (unit diagonal).
 constexpr double kStaticDelta = 1e-14;
 // Iterative refinement rounds on the Newton system, at most.
@@ -292,6 +300,7 @@ class Endgame {
 
   EndgameResult run() {
     for (;; ++res_.iterations) {
+      if (drop_ball_) drop_ball();
       const double ys = certify_current();
       if (finished()) break;
       const double mu = ys / (n_ + (has_ball_ ? 1 : 0));
@@ -371,6 +380,15 @@ class Endgame {
 
   void factor_gram();
   void certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c);
+  // The endgame goes on as if it had started without the ball (kBallDropRatio).
+  void drop_ball() {
+    has_ball_ = false;
+    drop_ball_ = false;
+    if (o_.verbosity >= 1)
+      std::fprintf(stderr, "   ball dropped (radius %.3e, ||x|| %.3e): QR finish\n", ball_.R,
+                   x_.norm());
+  }
+  void keep_bound(double bound, double radius, double floor);  // if it beats res_.bound
   double certify_current();
   bool finished();
   bool scale(double mu, double* lo);
@@ -413,7 +431,7 @@ class Endgame {
   SchurSolver schur_, gram_;
   Eigen::MatrixXd M_;
   BallCone ball_;
-  bool has_ball_ = false;
+  bool has_ball_ = false, drop_ball_ = false;
   Eigen::VectorXd rc_ball_, dz_;  // the ball's right-hand side and dual step
   Eigen::VectorXd dS_x_;          // the last primal direction dx (the ball's du = (0, dx))
 };
@@ -455,14 +473,32 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   const double intercept = c_.dot(x_) - (ys_c + x_.dot(rr));
   const double bound = intercept - ball_radius * rr.norm() - beyond_ball;
   const double floor = eps_n * fl + eps_r * radius * w.norm();  // radius: the ball paid for
-  if (!has_ball_ && std::isfinite(bound))
-    res_.certificates.push_back({intercept, rr.norm(), eps_n * fl, eps_r * w.norm()});
-  if (std::isfinite(bound) && bound > res_.bound) {
-    res_.bound = bound;
-    bound_radius_ = radius;
-    res_.floor = floor;
-    res_.certified = true;
+  keep_bound(bound, radius, floor);
+  if (!has_ball_) {
+    if (std::isfinite(bound))
+      res_.certificates.push_back({intercept, rr.norm(), eps_n * fl, eps_r * w.norm()});
+    return;
   }
+  // The same Y without the ball's dual z: r' = r + z_bar, tr(Y S) without z'u. It bounds the
+  // problem without the ball over any radius; the ball's own R (the phase-I point's scale, up to
+  // 1e6 times the solution's on the INS sweep) is paid only by the bound above. Sized like the
+  // main iteration's, max(min_radius, kCertificateRadius ||x||), it reaches the gap target where
+  // the ball's bound stops at its rounding floor.
+  const Eigen::VectorXd r_free = rr + tail(ball_.z);
+  const double intercept_free = c_.dot(x_) - (ys_c - ball_.z.dot(ball_.u(x_)) + x_.dot(r_free));
+  const DualCertificate free{intercept_free, r_free.norm(), eps_n * fl, eps_r * w.norm()};
+  if (!std::isfinite(free.bound(radius))) return;
+  res_.certificates.push_back(free);
+  const double radius_free = std::max(o_.min_radius, kCertificateRadius * x_.norm());
+  keep_bound(free.bound(radius_free), radius_free, free.floor_at(radius_free));
+}
+
+void Endgame::keep_bound(double bound, double radius, double floor) {
+  if (!std::isfinite(bound) || !(bound > res_.bound)) return;
+  res_.bound = bound;
+  bound_radius_ = radius;
+  res_.floor = floor;
+  res_.certified = true;
 }
 
 // Certificates of the current pair: Y itself, and Y + A(z) with (A*A) z = -r, the nearest
@@ -659,7 +695,12 @@ Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
       std::fprintf(stderr, "   Schur complement: the Gram form from here (defect %.1e of %.1e)\n",
                    defect.norm(), rD.norm());
   }
-  if (feasible_ && !has_ball_ && defect.norm() > kQrSwitchDefect * rD.norm()) qr_wanted_ = true;
+  // The QR form has no rows for the ball's cone: a ball the iterate is far inside is dropped from
+  // the next iteration on (drop_ball()); one it is near keeps the normal equations.
+  if (feasible_ && defect.norm() > kQrSwitchDefect * rD.norm()) {
+    drop_ball_ = has_ball_ && kBallDropRatio * x_.norm() < ball_.R;
+    qr_wanted_ = !has_ball_ || drop_ball_;
+  }
   // What refinement could not remove (the regularisation acts on directions along which M is
   // singular) is projected out in the Frobenius metric, with the constant Gram matrix.
   const Eigen::VectorXd z = gram_.solve(defect);

@@ -51,7 +51,9 @@ struct EndgameOptions {
   double min_radius = 0.0;
   /// The ball ||x|| <= ball_radius as a constraint of the endgame (a second-order cone), with the
   /// initial dual ball_dual in R^{m+1}; 0 / empty: no ball (then the min_radius rule above).
-  /// With the ball the bound is over the ball itself, R = ball_radius.
+  /// With the ball the bound is the better of the one over the ball itself (R = ball_radius) and
+  /// the one of the same dual point without the ball's dual, over the min_radius rule. A ball
+  /// above kBallDropRatio ||x|| is dropped once the QR finish is wanted (primal_dual.cpp).
   double ball_radius = 0.0;
   Eigen::VectorXd ball_dual;
   int max_iterations = 80;    ///< Predictor-corrector iterations.
@@ -104,9 +106,9 @@ struct EndgameResult {
   int iterations = 0;      ///< Predictor-corrector iterations taken.
   std::vector<Eigen::VectorXd> iterates;  ///< Every strictly feasible primal iterate, in order.
   /// The certificate of every dual point the run certifies with (the iterate's Y, kept positive
-  /// definite by the step length, and its projection when a Cholesky factorisation shows it PSD),
-  /// when the run has no ball (empty otherwise): the point returned can then be certified over a
-  /// ball sized by its own norm.
+  /// definite by the step length, and its projection when a Cholesky factorisation shows it PSD);
+  /// with a ball, each is taken without the ball's dual (it bounds the problem without the ball).
+  /// The point returned can then be certified over a ball sized by its own norm.
   std::vector<DualCertificate> certificates;
   std::string detail;  ///< Why it stopped.
 };
