@@ -110,8 +110,12 @@ void check_operator(const SdpProblem& p, unsigned seed, Formula formula) {
   const int wfw = bar.dense_formula_count(0), vars = bar.block_variable_count(0);
   // Sparse data: the cost model picks the entry-pair formula for most variables (the densest
   // few still take W F W).
-  if (formula == Formula::kEntryPair) EXPECT_LT(2 * wfw, vars) << wfw << " of " << vars;
-  if (formula == Formula::kWFW) EXPECT_EQ(wfw, vars);
+  if (formula == Formula::kEntryPair) {
+    EXPECT_LT(2 * wfw, vars) << wfw << " of " << vars;
+  }
+  if (formula == Formula::kWFW) {
+    EXPECT_EQ(wfw, vars);
+  }
   std::mt19937 rng(seed);
   std::normal_distribution<double> nd;
   Eigen::VectorXd x(m), d(m);
