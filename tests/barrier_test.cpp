@@ -270,7 +270,7 @@ TEST(Endgame, FarBallDoesNotLimitTheCertificate) {
   ASSERT_TRUE(eg.certified) << eg.detail;
   EXPECT_TRUE(eg.converged) << eg.detail << ", gap " << eg.objective - eg.bound;
   EXPECT_LE(eg.bound, optimum + slack);
-  EXPECT_NEAR(eg.objective, optimum, 1e-9 * std::max(1.0, std::abs(optimum)));
+  EXPECT_NEAR(eg.objective, optimum, 1e-8 * std::max(1.0, std::abs(optimum)));  // the gap target
   ASSERT_FALSE(eg.certificates.empty());
   for (const DualCertificate& cert : eg.certificates)
     EXPECT_LE(cert.bound(10.0 * eg.x.norm()), optimum + slack);

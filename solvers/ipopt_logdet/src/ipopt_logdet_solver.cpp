@@ -391,8 +391,10 @@ Path follow(PathContext& ctx, const Eigen::VectorXd& c, Eigen::VectorXd x, doubl
 
 // Runs the primal-dual endgame of one phase from the certified centre `centre` reached at weight
 // t, with the solver's limits; `eo` brings the phase's stopping rule (gap_target, stop,
-// min_radius). The barrier's ball stays a constraint, with its multiplier at the centre: the dual
-// of -log(R^2 - ||x||^2), z = 2 (R, -x) / (t (R^2 - ||x||^2)).
+// min_radius, allow_ball_drop). The barrier's ball stays a constraint, with its multiplier at the
+// centre: the dual of -log(R^2 - ||x||^2), z = 2 (R, -x) / (t (R^2 - ||x||^2)); phase II's endgame
+// may drop the cone from its Newton system when it is far (kBallDropRatio), the iterates staying
+// inside it.
 internal::EndgameResult run_endgame(const PathContext& ctx, internal::EndgameOptions eo,
                                     const Eigen::VectorXd& c, const Path& centre, double t) {
   const Eigen::VectorXd& x = centre.x;
@@ -537,6 +539,7 @@ class LogDetRun {
   std::optional<Eigen::VectorXd> pulled_inside(const Eigen::VectorXd& xs, const Path& ph2,
                                                std::vector<BlockMaxima>* maxima, bool refine) const;
   std::pair<double, double> bound_for(const Eigen::VectorXd& xs, const Path& ph2) const;
+  std::pair<double, double> bound_over_ball(const internal::EndgameResult& eg) const;
   const Eigen::VectorXd* last_centre_clear_by(const std::vector<Eigen::VectorXd>& centres,
                                               double room) const;
   bool verified_recession_ray(const Path& ph2) const;
@@ -935,10 +938,25 @@ bool LogDetRun::phase2_at_centre(const Path& p, bool certified, double t) {
   return false;
 }
 
+// The endgame's best bound over the barrier's ball, which holds every centre the path can return:
+// its own bound when that holds so far (its radius, EndgameResult::bound_radius, may be ten times
+// its iterate's norm only), and every certificate taken at the ball's radius.
+std::pair<double, double> LogDetRun::bound_over_ball(const internal::EndgameResult& eg) const {
+  const double R = bar2_->radius();
+  if (!(R > 0.0)) return {eg.bound, eg.floor};  // no ball: the endgame's own radius rule
+  std::pair<double, double> best{-std::numeric_limits<double>::infinity(), 0.0};
+  if (eg.bound_radius >= R) best = {eg.bound, eg.floor};
+  for (const auto& cert : eg.certificates)
+    if (cert.bound(R) > best.first) best = {cert.bound(R), cert.floor_at(R)};
+  return best;
+}
+
 // The endgame from the hand-over centre; if it stops short of the tolerance, or its last point
 // presses against the ball (beyond kBallActive R: it then answers the ball-restricted problem
 // only, and its bound is not taken), the barrier path resumes from its last point (or from the
-// hand-over centre) at the weight its gap corresponds to. Every certificate found is kept.
+// hand-over centre) at the weight its gap corresponds to. Every certificate found is kept: its
+// bound over the ball (bound_over_ball) for any later centre, and, when the endgame ends the
+// phase, its per-iterate certificates for the point returned (bound_for).
 void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) {
   const double sigma = sc_.sigma;
   internal::EndgameOptions eo;
@@ -947,11 +965,12 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
     return kSharpenShare * sigma * relative_target(obj_scaled);
   };
   eo.min_radius = o_.variable_bound;
+  eo.allow_ball_drop = true;
   const internal::EndgameResult eg = run_endgame(ctx, eo, ps_.c, ph2, t_stop);
   const bool pressed = eg.iterates.empty() || eg.x.norm() > kBallActive * bar2_->radius();
-  if (eg.certified && eg.bound > ph2.bound && !pressed) {
-    ph2.bound = eg.bound;
-    ph2.floor = eg.floor;
+  if (eg.certified && !pressed) {
+    const auto [bound, floor] = bound_over_ball(eg);
+    if (bound > ph2.bound) ph2.bound = bound, ph2.floor = floor;
   }
   record_endgame(details_->history, 2, eg, ph2.bound);
   if (!pressed && eg.objective <= ph2.objective) {
@@ -959,7 +978,12 @@ void LogDetRun::endgame_then_resume(PathContext& ctx, Path& ph2, double t_stop) 
     ph2.x = eg.x;
     ph2.objective = eg.objective;
   }
-  if (eg.converged && !pressed) return;
+  if (eg.converged && !pressed) {
+    // The point returned is certified over a ball sized by its own norm (bound_for), which the
+    // endgame's certificates allow and ph2.bound, over the whole ball, does not need.
+    ph2.certificates = eg.certificates;
+    return;
+  }
   handover_ = false;
   // A pressed endgame's bound holds for the ball only, and so do the resumed path's, which keeps
   // the ball: its last point and gap still say where on the path to resume.

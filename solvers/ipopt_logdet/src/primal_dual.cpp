@@ -245,7 +245,9 @@ struct SchurSolver {
   Eigen::MatrixXd L;  // lower Cholesky factor of D M D + delta I (LAPACK dpotrf)
   double delta = 0.0;
 
-  Eigen::MatrixXd Ms;  // D M D, kept between calls (m^2 doubles: see LogDetBarrier::scaled_gram)
+  // D M D: scratch reused by every factorisation of the run (a fresh m x m matrix per iteration
+  // costs page faults once it passes glibc's mmap threshold, as in LogDetBarrier::scaled_gram).
+  Eigen::MatrixXd Ms;
 
   bool factor(const Eigen::MatrixXd& M) {
     D = jacobi_scaling(M.diagonal());
@@ -447,11 +449,11 @@ void Endgame::factor_gram() {
   Eigen::MatrixXd Gm;
   op_.scaled_hessian(I, &Gm);
   gram_.factor(Gm);
+  gram_.Ms.resize(0, 0);  // factored once: no scratch to keep
 }
 
 // The bound c'x - (tr(Y S) + z'u + x'r + R ||r||) of a dual point, kept if it is the best.
 void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) {
-  if (has_ball_ && ball_.z[0] < ball_.z.tail(m_).norm()) return;  // z outside the dual cone
   // The ball's radius follows a feasible iterate; an infeasible one says nothing of where the
   // minimisers lie, so it certifies nothing.
   if (!feasible_) return;
@@ -473,30 +475,31 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   const double intercept = c_.dot(x_) - (ys_c + x_.dot(rr));
   const double bound = intercept - ball_radius * rr.norm() - beyond_ball;
   const double floor = eps_n * fl + eps_r * radius * w.norm();  // radius: the ball paid for
-  keep_bound(bound, radius, floor);
+  const bool z_in_cone = !has_ball_ || ball_.z[0] >= ball_.z.tail(m_).norm();
+  if (z_in_cone) keep_bound(bound, radius, floor);
   if (!has_ball_) {
     if (std::isfinite(bound))
       res_.certificates.push_back({intercept, rr.norm(), eps_n * fl, eps_r * w.norm()});
     return;
   }
   // The same Y without the ball's dual z: r' = r + z_bar, tr(Y S) without z'u. It bounds the
-  // problem without the ball over any radius; the ball's own R (the phase-I point's scale, up to
-  // 1e6 times the solution's on the INS sweep) is paid only by the bound above. Sized like the
-  // main iteration's, max(min_radius, kCertificateRadius ||x||), it reaches the gap target where
-  // the ball's bound stops at its rounding floor.
+  // problem without the ball over any radius (z need not lie in its cone); the ball's own R (the
+  // phase-I point's scale, up to 1e6 times the solution's on the INS sweep) is paid only by the
+  // bound above. Sized like the main iteration's, max(min_radius, kCertificateRadius ||x||), it
+  // reaches the gap target where the ball's bound stops at its rounding floor.
   const Eigen::VectorXd r_free = rr + tail(ball_.z);
   const double intercept_free = c_.dot(x_) - (ys_c - ball_.z.dot(ball_.u(x_)) + x_.dot(r_free));
-  const DualCertificate free{intercept_free, r_free.norm(), eps_n * fl, eps_r * w.norm()};
-  if (!std::isfinite(free.bound(radius))) return;
-  res_.certificates.push_back(free);
+  const DualCertificate no_ball{intercept_free, r_free.norm(), eps_n * fl, eps_r * w.norm()};
   const double radius_free = std::max(o_.min_radius, kCertificateRadius * x_.norm());
-  keep_bound(free.bound(radius_free), radius_free, free.floor_at(radius_free));
+  if (!std::isfinite(no_ball.bound(radius_free))) return;
+  res_.certificates.push_back(no_ball);
+  keep_bound(no_ball.bound(radius_free), radius_free, no_ball.floor_at(radius_free));
 }
 
 void Endgame::keep_bound(double bound, double radius, double floor) {
   if (!std::isfinite(bound) || !(bound > res_.bound)) return;
   res_.bound = bound;
-  bound_radius_ = radius;
+  res_.bound_radius = bound_radius_ = radius;
   res_.floor = floor;
   res_.certified = true;
 }
@@ -698,7 +701,7 @@ Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
   // The QR form has no rows for the ball's cone: a ball the iterate is far inside is dropped from
   // the next iteration on (drop_ball()); one it is near keeps the normal equations.
   if (feasible_ && defect.norm() > kQrSwitchDefect * rD.norm()) {
-    drop_ball_ = has_ball_ && kBallDropRatio * x_.norm() < ball_.R;
+    drop_ball_ = has_ball_ && o_.allow_ball_drop && kBallDropRatio * x_.norm() < ball_.R;
     qr_wanted_ = !has_ball_ || drop_ball_;
   }
   // What refinement could not remove (the regularisation acts on directions along which M is
@@ -878,7 +881,7 @@ bool Endgame::take_step(const Eigen::VectorXd& dx) {
 bool Endgame::take_feasible_step(const Eigen::VectorXd& dx, double ap) {
   for (int tries = 0; tries < kStepHalvings; ++tries, ap *= 0.5) {
     const Eigen::VectorXd xn = x_ + ap * dx;
-    if (has_ball_ && !(xn.norm() < ball_.R)) continue;
+    if (ball_.R > 0.0 && !(xn.norm() < ball_.R)) continue;  // a dropped ball still bounds x
     Blocks Sn(static_cast<size_t>(nb_));
     for (int j = 0; j < nb_; ++j) Sn[size_t(j)] = op_.slack(j, xn);
     if (!slack_is_positive_definite(Sn)) continue;

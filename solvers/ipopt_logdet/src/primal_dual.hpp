@@ -56,6 +56,9 @@ struct EndgameOptions {
   /// above kBallDropRatio ||x|| is dropped once the QR finish is wanted (primal_dual.cpp).
   double ball_radius = 0.0;
   Eigen::VectorXd ball_dual;
+  /// Whether the ball may be dropped (kBallDropRatio). The iterates stay inside it either way.
+  /// Phase II's endgame only: phase I's ball is what keeps its point moderate.
+  bool allow_ball_drop = false;
   int max_iterations = 80;    ///< Predictor-corrector iterations.
   double time_limit = 1e300;  ///< Seconds.
   int verbosity = 0;          ///< 1: one line per iteration on stderr.
@@ -81,7 +84,7 @@ inline constexpr double kStaleBound = 0.5;
 /// One dual point's bound as a function of the ball it holds over: for every x with F(x) <= 0
 /// and ||x|| <= R (any R >= 0), c'x >= intercept - R slope. intercept = tr(F0 Y), written from the
 /// iterate as c'x - tr(Y S) - x'r (no cancellation), slope = ||r||, r = c + A*(Y)
-/// (docs/solver.md, "Dual bound"). Recorded by runs without the barrier's ball.
+/// (docs/solver.md, "Dual bound"). With the barrier's ball, recorded without the ball's dual.
 struct DualCertificate {
   double intercept = 0.0;
   double slope = 0.0;
@@ -95,20 +98,22 @@ struct DualCertificate {
 
 /// Outcome of the endgame; x and bound are usable whenever `certified` is true.
 struct EndgameResult {
-  bool certified = false;  ///< Some iterate had a PSD dual point (finite gap).
-  bool converged = false;  ///< gap <= gap_target reached.
-  bool stopped = false;    ///< The stop predicate fired at `x`.
-  bool feasible = false;   ///< `x` is strictly feasible (always, unless infeasible start).
-  Eigen::VectorXd x;       ///< Last accepted primal iterate (strictly feasible).
-  double objective = 0.0;  ///< c'x at `x`.
-  double bound = -1e300;   ///< Best certified lower bound over all iterates.
-  double floor = 0.0;      ///< Rounding level of the gap at the best bound.
-  int iterations = 0;      ///< Predictor-corrector iterations taken.
+  bool certified = false;     ///< Some iterate had a PSD dual point (finite gap).
+  bool converged = false;     ///< gap <= gap_target reached.
+  bool stopped = false;       ///< The stop predicate fired at `x`.
+  bool feasible = false;      ///< `x` is strictly feasible (always, unless infeasible start).
+  Eigen::VectorXd x;          ///< Last accepted primal iterate (strictly feasible).
+  double objective = 0.0;     ///< c'x at `x`.
+  double bound = -1e300;      ///< Best certified lower bound over all iterates...
+  double bound_radius = 0.0;  ///< ...on min c'x over ||x|| <= bound_radius.
+  double floor = 0.0;         ///< Rounding level of the gap at the best bound.
+  int iterations = 0;         ///< Predictor-corrector iterations taken.
   std::vector<Eigen::VectorXd> iterates;  ///< Every strictly feasible primal iterate, in order.
   /// The certificate of every dual point the run certifies with (the iterate's Y, kept positive
   /// definite by the step length, and its projection when a Cholesky factorisation shows it PSD);
   /// with a ball, each is taken without the ball's dual (it bounds the problem without the ball).
-  /// The point returned can then be certified over a ball sized by its own norm.
+  /// The point returned can then be certified over a ball sized by its own norm (the caller's
+  /// bound_for).
   std::vector<DualCertificate> certificates;
   std::string detail;  ///< Why it stopped.
 };
