@@ -413,9 +413,8 @@ class Endgame {
   EndgameResult res_;
   Eigen::VectorXd x_;
   Blocks Y_, S_, dS_, dY_, Rc_;
-  bool feasible_ = true;       // S = -F(x); false: infeasible start, S tracked with rP = S + F(x)
-  double bound_radius_ = 0.0;  // the ball over which res_.bound holds
-  Blocks rP_, Sx_;             // primal residual and true slack -F(x) (infeasible start only)
+  bool feasible_ = true;  // S = -F(x); false: infeasible start, S tracked with rP = S + F(x)
+  Blocks rP_, Sx_;        // primal residual and true slack -F(x) (infeasible start only)
   std::vector<Scaling> sc_;
   std::vector<double> gaps_;
   // The Newton system through the QR factor of the Gram factor (direction_qr): wanted once the
@@ -475,20 +474,16 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
   const double intercept = c_.dot(x_) - (ys_c + x_.dot(rr));
   const double bound = intercept - ball_radius * rr.norm() - beyond_ball;
   const double floor = eps_n * fl + eps_r * radius * w.norm();  // radius: the ball paid for
-  const bool z_in_cone = !has_ball_ || ball_.z[0] >= ball_.z.tail(m_).norm();
-  if (z_in_cone) keep_bound(bound, radius, floor);
-  if (!has_ball_) {
-    if (std::isfinite(bound))
-      res_.certificates.push_back({intercept, rr.norm(), eps_n * fl, eps_r * w.norm()});
-    return;
-  }
-  // The same Y without the ball's dual z: r' = r + z_bar, tr(Y S) without z'u. It bounds the
-  // problem without the ball over any radius (z need not lie in its cone); the ball's own R (the
-  // phase-I point's scale, up to 1e6 times the solution's on the INS sweep) is paid only by the
-  // bound above. Sized like the main iteration's, max(min_radius, kCertificateRadius ||x||), it
-  // reaches the gap target where the ball's bound stops at its rounding floor.
-  const Eigen::VectorXd r_free = rr + tail(ball_.z);
-  const double intercept_free = c_.dot(x_) - (ys_c - ball_.z.dot(ball_.u(x_)) + x_.dot(r_free));
+  if (has_ball_ && ball_.z[0] >= ball_.z.tail(m_).norm()) keep_bound(bound, radius, floor);
+  // The same Y without the ball's dual z: r' = r + z_bar, tr(Y S) without z'u (without a ball,
+  // the bound above). It bounds the problem without the ball over any radius (z need not lie in
+  // its cone); the ball's own R (the phase-I point's scale, up to 1e6 times the solution's on the
+  // INS sweep) is paid only by the bound above. Sized like the main iteration's,
+  // max(min_radius, kCertificateRadius ||x||), it reaches the gap target where the ball's bound
+  // stops at its rounding floor.
+  const Eigen::VectorXd r_free = has_ball_ ? Eigen::VectorXd(rr + tail(ball_.z)) : rr;
+  const double intercept_free =
+      has_ball_ ? c_.dot(x_) - (ys_c - ball_.z.dot(ball_.u(x_)) + x_.dot(r_free)) : intercept;
   const DualCertificate no_ball{intercept_free, r_free.norm(), eps_n * fl, eps_r * w.norm()};
   const double radius_free = std::max(o_.min_radius, kCertificateRadius * x_.norm());
   if (!std::isfinite(no_ball.bound(radius_free))) return;
@@ -499,7 +494,7 @@ void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) 
 void Endgame::keep_bound(double bound, double radius, double floor) {
   if (!std::isfinite(bound) || !(bound > res_.bound)) return;
   res_.bound = bound;
-  res_.bound_radius = bound_radius_ = radius;
+  res_.bound_radius = radius;
   res_.floor = floor;
   res_.certified = true;
 }
@@ -512,7 +507,7 @@ double Endgame::certify_current() {
   // A bound holds over the ball it was computed for (radius 10 ||x|| at its iterate); an iterate
   // beyond half that radius has moved far along a direction the ball may cut off, which makes the
   // bound stale: only the current pair's certificates count.
-  if (x_.norm() > kStaleBound * bound_radius_) {
+  if (x_.norm() > kStaleBound * res_.bound_radius) {
     res_.bound = -1e300;
     res_.certified = false;
   }
