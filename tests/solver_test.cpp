@@ -10,6 +10,8 @@
 
 #include <gmock/gmock.h>
 
+#include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace filtersynth::synthesis {
@@ -148,6 +150,55 @@ TEST(PullIntoInterior, LeavesThePointAloneWithoutAnInteriorCandidate) {
                                                 Eigen::VectorXd::Constant(1, -1.0)};
   EXPECT_FALSE(pull_into_interior(p, candidates, &x).has_value());
   EXPECT_EQ(x[0], 1e-20);
+}
+
+// Steering at constant objective (steer_into_interior), closed forms. S(x) = Q diag(x1, x2) Q'
+// >= 0 with Q a rotation by 0.3 rad (so the eigenvectors are not the coordinate axes), min
+// x1 + x2. At x0 = (0, 1) the eigenvalue of F = -S on q1 is 0 and the other -1; the least-norm
+// step along c's null space is d = t (1, -1), which moves the first to -t, and the target
+// -1.5 room levels gives t = 1.5 * 4 * 64 eps ||F(x0)||_F = 384 eps (||F(x0)||_F = 1).
+TEST(SteerIntoInterior, MovesTheBoundaryEigenvalueAtConstantObjective) {
+  const double co = std::cos(0.3), si = std::sin(0.3);
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "2\n1\n2\n1.0 1.0\n1 1 1 1 %.17g\n1 1 1 2 %.17g\n1 1 2 2 %.17g\n"
+                "2 1 1 1 %.17g\n2 1 1 2 %.17g\n2 1 2 2 %.17g\n",
+                co * co, co * si, si * si, si * si, -co * si, co * co);
+  const SdpProblem p = read_sdpa_text(text, "rotated orthant");
+  const Eigen::Vector2d x0(0.0, 1.0);
+  const auto x = steer_into_interior(p, x0);
+  ASSERT_TRUE(x.has_value());
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  EXPECT_NEAR((*x)[0], 384.0 * kEps, 1e-3 * 384.0 * kEps);
+  EXPECT_NEAR((*x)[0] + (*x)[1], 1.0, 2.0 * kEps);
+  EXPECT_TRUE(clear_by(p, *x, kReturnedPointRoom));
+}
+
+// An LP block diag(x1, x2, x3) >= 0, min x1 + x2 + x3, from x0 = (0, 1.5 tau, 1) with tau the
+// room (4 * 64 eps ||F(x0)||_F): the least-norm step (1.5, -0.75, -0.75) tau would push the
+// second entry to 0.75 tau, inside the room, so it is held where it is (the active set), and
+// the step is (1.5, 0, -1.5) tau: x = (1.5 tau, 1.5 tau, 1 - 1.5 tau), c'x = c'x0.
+TEST(SteerIntoInterior, HoldsAnEigenvalueTheStepWouldPushInside) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const SdpProblem p =
+      read_sdpa_text("3\n1\n-3\n1.0 1.0 1.0\n1 1 1 1 1.0\n2 1 2 2 1.0\n3 1 3 3 1.0\n", "orthant");
+  const double tau0 = kReturnedPointRoom * 64.0 * kEps;  // ||F(x0)||_F = 1 to 1e-25
+  const Eigen::Vector3d x0(0.0, 1.5 * tau0, 1.0);
+  const auto x = steer_into_interior(p, x0);
+  ASSERT_TRUE(x.has_value());
+  EXPECT_NEAR((*x)[0], 1.5 * tau0, 1e-3 * tau0);
+  EXPECT_NEAR((*x)[1], 1.5 * tau0, 1e-3 * tau0);
+  EXPECT_NEAR((*x)[2], 1.0 - 1.5 * tau0, 2.0 * kEps);
+  EXPECT_NEAR(x->sum(), x0.sum(), 2.0 * kEps);
+  EXPECT_TRUE(clear_by(p, *x, kReturnedPointRoom));
+}
+
+// min x s.t. x >= 0 at x = 0: the one condition is c itself, so no step at constant objective
+// moves the eigenvalue (a vertex of the optimal face), and steering declines.
+TEST(SteerIntoInterior, DeclinesAtAVertex) {
+  const SdpProblem p = read_sdpa_text("1\n1\n1\n1.0\n1 1 1 1 1.0\n", "x >= 0");
+  EXPECT_FALSE(steer_into_interior(p, Eigen::VectorXd::Zero(1)).has_value());
+  EXPECT_FALSE(steer_into_interior(p, Eigen::VectorXd::Zero(2)).has_value());  // wrong size
 }
 
 TEST(Registry, UnknownNameIsAnErrorNamingIt) {

@@ -9,6 +9,7 @@
 #include "scaling.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -57,6 +58,9 @@ constexpr double kSharpenShare = 0.25;
 constexpr double kMinPullRoom = 1.0;
 constexpr double kMaxPullRoom = 64.0 * kReturnedPointRoom;
 constexpr int kRoomBisections = 5;
+// Rooms (solver's rounding levels) of the constant-objective steering tried before any pull
+// (steered_inside): the user's units can need more than the solver's, as for the pull.
+constexpr std::array<double, 1> kSteerRooms = {kReturnedPointRoom};
 // Centres, from the last, that compete to be the point returned (returned_point).
 constexpr size_t kReturnCandidates = 8;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
@@ -536,7 +540,10 @@ class LogDetRun {
   };
   Returned returned_point(const Path& ph2) const;
   bool clear_for_return(const Eigen::VectorXd& xs) const;
-  std::optional<Eigen::VectorXd> pulled_inside(const Eigen::VectorXd& xs, const Path& ph2,
+  std::optional<Eigen::VectorXd> steered_inside(const Eigen::VectorXd& xs) const;
+  double returned_gap(const Eigen::VectorXd& x, const internal::EndgameResult& so_far) const;
+  std::optional<Eigen::VectorXd> pulled_inside(const Eigen::VectorXd& xs,
+                                               const std::vector<Eigen::VectorXd>& centres,
                                                std::vector<BlockMaxima>* maxima, bool refine) const;
   std::pair<double, double> bound_for(const Eigen::VectorXd& xs, const Path& ph2) const;
   std::pair<double, double> bound_over_ball(const internal::EndgameResult& eg) const;
@@ -633,6 +640,9 @@ bool LogDetRun::primal_dual_main(Path* out) {
   eo.gap_target = [&](double obj_scaled) { return sc_.sigma * gap_target(obj_scaled); };
   eo.sharper_target = [&](double obj_scaled) {
     return kSharpenShare * sc_.sigma * relative_target(obj_scaled);
+  };
+  eo.returned_gap = [this](const Eigen::VectorXd& x, const internal::EndgameResult& so_far) {
+    return returned_gap(x, so_far);
   };
   eo.min_radius = o_.variable_bound;
   eo.max_iterations = o_.max_endgame_iterations;
@@ -1025,6 +1035,33 @@ bool LogDetRun::clear_for_return(const Eigen::VectorXd& xs) const {
   return clear_by(user_, to_user(xs), kReturnedPointRoom);
 }
 
+// The certified gap of the point returned_point would choose if the main iteration stopped at x
+// with the iterates and certificates so far (EndgameOptions::returned_gap).
+double LogDetRun::returned_gap(const Eigen::VectorXd& x,
+                               const internal::EndgameResult& so_far) const {
+  Path p;
+  p.x = x;
+  p.bound = so_far.bound;
+  p.certified = so_far.certified;
+  p.floor = so_far.floor;
+  p.centres = so_far.iterates;
+  p.certificates = so_far.certificates;
+  const Returned r = returned_point(p);
+  return ps_.c.dot(r.x) - r.bound;
+}
+
+// xs steered off the boundary at constant objective (steer_into_interior, lmi/solver.hpp), at the
+// least of kSteerRooms (solver's rounding levels) whose point passes the user's check; nullopt if
+// none does. It costs no objective, so it comes before any pull: on the Theorem-1 family the pull
+// towards a centre cost up to 80 % of the relative gap target (docs/solver.md, "Limits", stop 23).
+std::optional<Eigen::VectorXd> LogDetRun::steered_inside(const Eigen::VectorXd& xs) const {
+  for (const double room : kSteerRooms) {
+    std::optional<Eigen::VectorXd> x = steer_into_interior(ps_, xs, room);
+    if (x && clear_for_return(*x)) return x;
+  }
+  return std::nullopt;
+}
+
 // xs pulled into the interior towards the path's centres (pull_into_interior(), lmi/solver.hpp,
 // in the solver's variables: the bound holds in any affine image of x), at the least room (in
 // the solver's rounding levels) whose point passes the user's check: doubled from kMinPullRoom
@@ -1032,17 +1069,19 @@ bool LogDetRun::clear_for_return(const Eigen::VectorXd& xs) const {
 // last room that failed and the first that passed. The objective cost of a pull is proportional to
 // its room, and the two problems' rounding levels differ by the scaling. nullopt if no pull passes.
 // `maxima`: the centres' block_maxima() in the solver's problem, filled at the first pull.
-std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(const Eigen::VectorXd& xs, const Path& ph2,
+std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(const Eigen::VectorXd& xs,
+                                                        const std::vector<Eigen::VectorXd>& centres,
                                                         std::vector<BlockMaxima>* maxima,
                                                         bool refine) const {
   if (clear_for_return(xs)) return xs;
+  if (std::optional<Eigen::VectorXd> s = steered_inside(xs)) return s;
   if (maxima->empty())
-    for (const auto& c : ph2.centres) maxima->push_back(block_maxima(ps_, c));
+    for (const auto& c : centres) maxima->push_back(block_maxima(ps_, c));
   std::optional<Eigen::VectorXd> best;
   double failed = 0.0, passed = 0.0;
   const auto try_room = [&](double room) {
     Eigen::VectorXd x = xs;
-    if (!pull_into_interior(ps_, ph2.centres, *maxima, &x, room)) return false;
+    if (!pull_into_interior(ps_, centres, *maxima, &x, room)) return false;
     if (clear_for_return(x)) {
       best = std::move(x);
       passed = room;
@@ -1103,7 +1142,7 @@ LogDetRun::Returned LogDetRun::returned_point(const Path& ph2) const {
   // pulled_inside returns only points that clear kReturnedPointRoom-fold: they beat a fallback
   // that does not, whatever its gap (the status needs the room), and each other by gap.
   const auto consider = [&](const Eigen::VectorXd& xc, bool refine) {
-    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2, &maxima, refine);
+    const std::optional<Eigen::VectorXd> x = pulled_inside(xc, ph2.centres, &maxima, refine);
     if (!x) return;
     const auto [bound, floor] = bound_for(*x, ph2);
     if (best_clear && ps_.c.dot(*x) - bound >= ps_.c.dot(best.x) - best.bound) return;

@@ -177,6 +177,21 @@ std::optional<PullBack> pull_into_interior(const SdpProblem& p,
                                            const std::vector<Eigen::VectorXd>& candidates,
                                            const std::vector<BlockMaxima>& candidate_maxima,
                                            Eigen::VectorXd* x, double room = kReturnedPointRoom);
+/// x0 steered off the boundary at constant objective: the least-norm d with c'd = 0 that moves
+/// every eigenvalue of every block above -room times its rounding level (64 eps ||F_j||_F) to
+/// -1.5 room levels and holds the others within 3 room levels of 0, to first order:
+///     V' F_j(x + d) V = V' F_j(x) V + V' A_j(d) V,   V: those eigenvectors of F_j(x),
+/// one linear condition per entry of V' A_j(d) V; then re-linearised at x + d, a few rounds.
+/// Why it is cheap where pull_into_interior is not: on a degenerate LMI the last iterate of an
+/// interior-point method has the eigenvalues on the dual's range spread over decades (thm1_n24_1:
+/// 1e-13, 1e-9, 3e-9, ...), and only the few at rounding level must move. A step along c's null
+/// space trades them against the others at no cost in objective, while the pull towards a centre
+/// raises them all and pays about 2N room levels. nullopt when the conditions depend on c (no
+/// step at constant objective moves them: the point is a vertex of the optimal face), when more
+/// than 12 eigenvalues lie that near, or when the rounds do not end clear. Callers verify the
+/// point with compute_margins(), as after a pull.
+std::optional<Eigen::VectorXd> steer_into_interior(const SdpProblem& p, const Eigen::VectorXd& x0,
+                                                   double room = kReturnedPointRoom);
 /// Whether every block of p clears room times its rounding level at x (LmiMargin::clear_by):
 /// compute_margins()'s verdict without its eigenvectors, the Jacobi-scaled test computed only for
 /// blocks that fail the plain one.
