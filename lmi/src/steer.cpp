@@ -2,6 +2,7 @@
 #include "filtersynth/lmi/jacobi.hpp"
 #include "filtersynth/lmi/solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -24,6 +25,8 @@ constexpr double kWatchWindow = 1e6;
 constexpr int kActiveRounds = 8;
 // More eigenvalues than this at rounding level: a face too thick for a few linear conditions.
 constexpr int kMaxSteered = 12;
+// Watched eigenvalues per block, at most (the nearest to 0): each costs a vector of m pairings.
+constexpr size_t kMaxWatched = 64;
 // Conditions whose Gram matrix has a relative eigenvalue below this are dependent on c (or on
 // each other): the objective cannot stay constant while they move, and steering gives up.
 constexpr double kDependentConditions = 1e-10;
@@ -63,29 +66,41 @@ bool block_conditions(const SdpBlock& b, const Eigen::VectorXd& x, double room, 
   const Eigen::MatrixXd F = b.value(x);
   const double tau = room * kRoundingFactor * std::numeric_limits<double>::epsilon() * F.norm();
   Eigen::VectorXd lambda;
-  Eigen::MatrixXd V;
+  Eigen::MatrixXd V;  // eigenvectors (dense blocks; a diagonal block's are the unit vectors)
   if (b.diagonal) {
     lambda = F.diagonal();
-    V = Eigen::MatrixXd::Identity(b.size, b.size);
   } else {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(F);
     lambda = es.eigenvalues();
     V = es.eigenvectors();
   }
-  std::vector<Eigen::Index> hot;
+  const auto vec = [&](Eigen::Index k) {
+    return b.diagonal ? Eigen::VectorXd(Eigen::VectorXd::Unit(b.size, k))
+                      : Eigen::VectorXd(V.col(k));
+  };
+  std::vector<Eigen::Index> hot, near;
   for (Eigen::Index k = 0; k < lambda.size(); ++k) {
     if (!(lambda[k] < -tau)) {  // not clear (0 is not clear of a zero level; NaN is not clear)
       hot.push_back(k);
     } else if (lambda[k] > -kWatchWindow * tau) {
-      watched->push_back({pairing(b, V.col(k), V.col(k), m), lambda[k], tau, false});
+      near.push_back(k);
     }
   }
   if (int(hot.size()) > kMaxSteered) return false;
   *clear = *clear && hot.empty();
+  if (near.size() > kMaxWatched) {
+    std::partial_sort(near.begin(), near.begin() + long(kMaxWatched), near.end(),
+                      [&](Eigen::Index a, Eigen::Index c) { return lambda[a] > lambda[c]; });
+    near.resize(kMaxWatched);
+  }
+  for (const Eigen::Index k : near) {
+    const Eigen::VectorXd v = vec(k);
+    watched->push_back({pairing(b, v, v, m), lambda[k], tau, false});
+  }
   for (size_t a = 0; a < hot.size(); ++a)
     for (size_t q = a; q < hot.size() && (q == a || !b.diagonal); ++q) {
       const double target = q == a ? -kSteerAim * tau - lambda[hot[a]] : 0.0;
-      conds->push_back({pairing(b, V.col(hot[a]), V.col(hot[q]), m), target});
+      conds->push_back({pairing(b, vec(hot[a]), vec(hot[q]), m), target});
     }
   return true;
 }
@@ -106,9 +121,8 @@ Eigen::VectorXd least_step(const Eigen::VectorXd& c, const std::vector<Condition
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(N);
   const double top = es.eigenvalues().maxCoeff();
   if (!(top > 0.0) || es.eigenvalues().minCoeff() < kDependentConditions * top) return {};
-  const Eigen::VectorXd mu = es.eigenvectors() *
-                             (es.eigenvalues().cwiseInverse().asDiagonal() *
-                              (es.eigenvectors().transpose() * t));
+  const Eigen::VectorXd mu = es.eigenvectors() * (es.eigenvalues().cwiseInverse().asDiagonal() *
+                                                  (es.eigenvectors().transpose() * t));
   return PG * mu;
 }
 

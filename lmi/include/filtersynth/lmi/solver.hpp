@@ -179,9 +179,11 @@ std::optional<PullBack> pull_into_interior(const SdpProblem& p,
                                            Eigen::VectorXd* x, double room = kReturnedPointRoom);
 /// x0 steered off the boundary at constant objective: the least-norm d with c'd = 0 that moves
 /// every eigenvalue of every block above -room times its rounding level (64 eps ||F_j||_F) to
-/// -1.5 room levels and holds the others within 3 room levels of 0, to first order:
+/// -1.5 room levels, to first order:
 ///     V' F_j(x + d) V = V' F_j(x) V + V' A_j(d) V,   V: those eigenvectors of F_j(x),
-/// one linear condition per entry of V' A_j(d) V; then re-linearised at x + d, a few rounds.
+/// one linear condition per entry of V' A_j(d) V. The nearest eigenvalues below (down to -1e6
+/// room levels, 64 per block) are watched: one the step would raise above -room is held at -1.5
+/// room levels by one more condition (an active set). Then re-linearised at x + d, 4 rounds.
 /// Why it is cheap where pull_into_interior is not: on a degenerate LMI the last iterate of an
 /// interior-point method has the eigenvalues on the dual's range spread over decades (thm1_n24_1:
 /// 1e-13, 1e-9, 3e-9, ...), and only the few at rounding level must move. A step along c's null
