@@ -25,7 +25,7 @@ constexpr double kWatchWindow = 1e6;
 constexpr int kActiveRounds = 8;
 // More eigenvalues than this at rounding level: a face too thick for a few linear conditions.
 constexpr int kMaxSteered = 12;
-// Watched eigenvalues per block, at most (the nearest to 0): each costs a vector of m pairings.
+// Watched eigenvalues per block, at most (the nearest to 0): each keeps its eigenvector.
 constexpr size_t kMaxWatched = 64;
 // Conditions whose Gram matrix has a relative eigenvalue below this are dependent on c (or on
 // each other): the objective cannot stay constant while they move, and steering gives up.
@@ -37,9 +37,11 @@ struct Condition {
   double target = 0.0;
 };
 
-// A watched eigenvalue: lambda + g'd is its first-order value after the step d; tau the room.
+// A watched eigenvalue of block `block` with eigenvector v: lambda + v' A(d) v is its first-order
+// value after the step d; tau the room. Its condition's m pairings are formed only if it is held.
 struct Watched {
-  Eigen::VectorXd g;
+  size_t block = 0;
+  Eigen::VectorXd v;
   double lambda = 0.0, tau = 0.0;
   bool held = false;
 };
@@ -61,7 +63,7 @@ Eigen::VectorXd pairing(const SdpBlock& b, const Eigen::VectorXd& u, const Eigen
 // -kSteerAim room with their eigenvectors' span kept, V' F(x + d) V = diag(targets) to first order
 // (one condition per entry, pushed to *conds); those down to -kWatchWindow room are watched.
 // *clear: no eigenvalue above -room. false when more than kMaxSteered are.
-bool block_conditions(const SdpBlock& b, const Eigen::VectorXd& x, double room, int m,
+bool block_conditions(const SdpBlock& b, size_t block, const Eigen::VectorXd& x, double room, int m,
                       std::vector<Condition>* conds, std::vector<Watched>* watched, bool* clear) {
   const Eigen::MatrixXd F = b.value(x);
   const double tau = room * kRoundingFactor * std::numeric_limits<double>::epsilon() * F.norm();
@@ -94,8 +96,7 @@ bool block_conditions(const SdpBlock& b, const Eigen::VectorXd& x, double room, 
     near.resize(kMaxWatched);
   }
   for (const Eigen::Index k : near) {
-    const Eigen::VectorXd v = vec(k);
-    watched->push_back({pairing(b, v, v, m), lambda[k], tau, false});
+    watched->push_back({block, vec(k), lambda[k], tau, false});
   }
   for (size_t a = 0; a < hot.size(); ++a)
     for (size_t q = a; q < hot.size() && (q == a || !b.diagonal); ++q) {
@@ -128,18 +129,24 @@ Eigen::VectorXd least_step(const Eigen::VectorXd& c, const std::vector<Condition
 
 // One linearised step: the least-norm step for the conditions, with every watched eigenvalue that
 // it would raise above -tau held at -kSteerAim tau, until none is (kActiveRounds at most).
-Eigen::VectorXd active_set_step(const Eigen::VectorXd& c, std::vector<Condition> conds,
-                                std::vector<Watched> watched) {
+Eigen::VectorXd active_set_step(const SdpProblem& p, const std::vector<Eigen::MatrixXd>& F0,
+                                std::vector<Condition> conds, std::vector<Watched> watched) {
+  const int m = p.num_variables();
   Eigen::VectorXd d;
   for (int round = 0; round < kActiveRounds; ++round) {
-    d = least_step(c, conds);
+    d = least_step(p.c, conds);
     if (d.size() == 0) return d;
+    std::vector<Eigen::MatrixXd> Ad(p.blocks.size());  // A_j(d), formed for watched blocks
     bool added = false;
-    for (auto& w : watched)
-      if (!w.held && w.lambda + w.g.dot(d) > -w.tau) {
-        conds.push_back({w.g, -kSteerAim * w.tau - w.lambda});
+    for (auto& w : watched) {
+      if (w.held) continue;
+      const SdpBlock& b = p.blocks[w.block];
+      if (Ad[w.block].size() == 0) Ad[w.block] = b.value(d) - F0[w.block];
+      if (w.lambda + w.v.dot(Ad[w.block] * w.v) > -w.tau) {
+        conds.push_back({pairing(b, w.v, w.v, m), -kSteerAim * w.tau - w.lambda});
         w.held = added = true;
       }
+    }
     if (!added) return d;
   }
   return d;
@@ -152,15 +159,18 @@ std::optional<Eigen::VectorXd> steer_into_interior(const SdpProblem& p, const Ei
   const int m = p.num_variables();
   if (x0.size() != m || !x0.allFinite()) return std::nullopt;
   Eigen::VectorXd x = x0;
+  std::vector<Eigen::MatrixXd> F0;  // A_j(d) = F_j(d) - F_j(0)
+  for (const auto& b : p.blocks) F0.push_back(b.value(Eigen::VectorXd::Zero(m)));
   for (int round = 0; round <= kSteerRounds; ++round) {
     std::vector<Condition> conds;
     std::vector<Watched> watched;
     bool clear = true;
-    for (const auto& b : p.blocks)
-      if (!block_conditions(b, x, room, m, &conds, &watched, &clear)) return std::nullopt;
+    for (size_t j = 0; j < p.blocks.size(); ++j)
+      if (!block_conditions(p.blocks[j], j, x, room, m, &conds, &watched, &clear))
+        return std::nullopt;
     if (clear) return x;
     if (round == kSteerRounds) break;
-    const Eigen::VectorXd d = active_set_step(p.c, std::move(conds), std::move(watched));
+    const Eigen::VectorXd d = active_set_step(p, F0, std::move(conds), std::move(watched));
     if (d.size() != m || !d.allFinite()) return std::nullopt;
     x += d;
   }

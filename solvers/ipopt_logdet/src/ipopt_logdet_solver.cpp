@@ -1036,7 +1036,9 @@ bool LogDetRun::clear_for_return(const Eigen::VectorXd& xs) const {
 }
 
 // The certified gap of the point returned_point would choose if the main iteration stopped at x
-// with the iterates and certificates so far (EndgameOptions::returned_gap).
+// with the iterates and certificates so far (EndgameOptions::returned_gap), with its last
+// kReturnCandidates iterates as the centres: the pull towards every earlier one (each costs an
+// eigenvalue decomposition per block) cost thm1_n16 a fifth of its solve time.
 double LogDetRun::returned_gap(const Eigen::VectorXd& x,
                                const internal::EndgameResult& so_far) const {
   Path p;
@@ -1044,7 +1046,8 @@ double LogDetRun::returned_gap(const Eigen::VectorXd& x,
   p.bound = so_far.bound;
   p.certified = so_far.certified;
   p.floor = so_far.floor;
-  p.centres = so_far.iterates;
+  const size_t nc = std::min(so_far.iterates.size(), kReturnCandidates);
+  p.centres.assign(so_far.iterates.end() - long(nc), so_far.iterates.end());
   p.certificates = so_far.certificates;
   const Returned r = returned_point(p);
   return ps_.c.dot(r.x) - r.bound;
