@@ -29,7 +29,8 @@ namespace {
 // columns: the same sums as adding dense coefficient matrices, without forming one per variable
 // (for a Theorem-1 block of size 74 with 1809 variables, 80 MB of zeros per call).
 template <class Term>
-Eigen::MatrixXd accumulate(const SdpBlock& b, const Eigen::VectorXd& x, Term term) {
+Eigen::MatrixXd accumulate(const SdpBlock& b, const Eigen::VectorXd& x, Term term,
+                           bool with_constant = true) {
   const int m = int(b.data.cols()) - 1;
   Eigen::MatrixXd F = Eigen::MatrixXd::Zero(b.size, b.size);
   const auto add_column = [&](int i, double xi) {
@@ -40,7 +41,7 @@ Eigen::MatrixXd accumulate(const SdpBlock& b, const Eigen::VectorXd& x, Term ter
       if (r != c) F(c, r) += v;
     }
   };
-  add_column(m, 1.0);
+  if (with_constant) add_column(m, 1.0);
   for (int i = 0; i < m; ++i)
     if (x[i] != 0.0) add_column(i, x[i]);
   return F;
@@ -50,6 +51,11 @@ Eigen::MatrixXd accumulate(const SdpBlock& b, const Eigen::VectorXd& x, Term ter
 
 Eigen::MatrixXd SdpBlock::value(const Eigen::VectorXd& x) const {
   return accumulate(*this, x, [](double xi, double v) { return xi * v; });
+}
+
+Eigen::MatrixXd SdpBlock::linear_value(const Eigen::VectorXd& d) const {
+  return accumulate(
+      *this, d, [](double di, double v) { return di * v; }, false);
 }
 
 Eigen::MatrixXd SdpBlock::absolute_value_bound(const Eigen::VectorXd& x) const {

@@ -25,6 +25,9 @@ constexpr double kWatchWindow = 1e6;
 constexpr int kActiveRounds = 8;
 // More eigenvalues than this at rounding level: a face too thick for a few linear conditions.
 constexpr int kMaxSteered = 12;
+// A steered point farther than this (relative to 1 + ||x0||) from x0 is declined: the step is a
+// correction at rounding level, and a point moved far would be certified over a larger ball.
+constexpr double kMaxSteerShift = 1e-6;
 // Watched eigenvalues per block, at most (the nearest to 0): each keeps its eigenvector.
 constexpr size_t kMaxWatched = 64;
 // Conditions whose Gram matrix has a relative eigenvalue below this are dependent on c (or on
@@ -129,8 +132,8 @@ Eigen::VectorXd least_step(const Eigen::VectorXd& c, const std::vector<Condition
 
 // One linearised step: the least-norm step for the conditions, with every watched eigenvalue that
 // it would raise above -tau held at -kSteerAim tau, until none is (kActiveRounds at most).
-Eigen::VectorXd active_set_step(const SdpProblem& p, const std::vector<Eigen::MatrixXd>& F0,
-                                std::vector<Condition> conds, std::vector<Watched> watched) {
+Eigen::VectorXd active_set_step(const SdpProblem& p, std::vector<Condition> conds,
+                                std::vector<Watched> watched) {
   const int m = p.num_variables();
   Eigen::VectorXd d;
   for (int round = 0; round < kActiveRounds; ++round) {
@@ -141,7 +144,7 @@ Eigen::VectorXd active_set_step(const SdpProblem& p, const std::vector<Eigen::Ma
     for (auto& w : watched) {
       if (w.held) continue;
       const SdpBlock& b = p.blocks[w.block];
-      if (Ad[w.block].size() == 0) Ad[w.block] = b.value(d) - F0[w.block];
+      if (Ad[w.block].size() == 0) Ad[w.block] = b.linear_value(d);
       if (w.lambda + w.v.dot(Ad[w.block] * w.v) > -w.tau) {
         conds.push_back({pairing(b, w.v, w.v, m), -kSteerAim * w.tau - w.lambda});
         w.held = added = true;
@@ -159,8 +162,6 @@ std::optional<Eigen::VectorXd> steer_into_interior(const SdpProblem& p, const Ei
   const int m = p.num_variables();
   if (x0.size() != m || !x0.allFinite()) return std::nullopt;
   Eigen::VectorXd x = x0;
-  std::vector<Eigen::MatrixXd> F0;  // A_j(d) = F_j(d) - F_j(0)
-  for (const auto& b : p.blocks) F0.push_back(b.value(Eigen::VectorXd::Zero(m)));
   for (int round = 0; round <= kSteerRounds; ++round) {
     std::vector<Condition> conds;
     std::vector<Watched> watched;
@@ -170,9 +171,10 @@ std::optional<Eigen::VectorXd> steer_into_interior(const SdpProblem& p, const Ei
         return std::nullopt;
     if (clear) return x;
     if (round == kSteerRounds) break;
-    const Eigen::VectorXd d = active_set_step(p, F0, std::move(conds), std::move(watched));
+    const Eigen::VectorXd d = active_set_step(p, std::move(conds), std::move(watched));
     if (d.size() != m || !d.allFinite()) return std::nullopt;
     x += d;
+    if ((x - x0).norm() > kMaxSteerShift * (1.0 + x0.norm())) return std::nullopt;
   }
   return std::nullopt;
 }

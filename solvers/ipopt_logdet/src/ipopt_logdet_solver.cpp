@@ -1038,7 +1038,10 @@ bool LogDetRun::clear_for_return(const Eigen::VectorXd& xs) const {
 // The certified gap of the point returned_point would choose if the main iteration stopped at x
 // with the iterates and certificates so far (EndgameOptions::returned_gap), with its last
 // kReturnCandidates iterates as the centres: the pull towards every earlier one (each costs an
-// eigenvalue decomposition per block) cost thm1_n16 a fifth of its solve time.
+// eigenvalue decomposition per block) cost thm1_n16 a fifth of its solve time. An estimate that
+// only decides whether the finish goes on (classify takes every centre): it can be optimistic
+// where the fewer centres weaken bound_for's stale-ball test, or where no candidate clears and
+// the fallback's gap is given.
 double LogDetRun::returned_gap(const Eigen::VectorXd& x,
                                const internal::EndgameResult& so_far) const {
   Path p;

@@ -67,9 +67,6 @@ constexpr double kRecentre = 0.5;
 // Without the ball the endgame's bounds hold over max(min_radius, kCertificateRadius ||x||), the
 // main iteration's rule.
 constexpr double kBallDropRatio = 100.0;
-// The dual point certified besides the iterate lies this fraction of the way to the boundary
-// along the dual step (keep_long_dual).
-constexpr double kLongDualStep = 0.995;
 // Static regularisation of the Jacobi-scaled Schur complement (unit diagonal).
 constexpr double kStaticDelta = 1e-14;
 // Iterative refinement rounds on the Newton system, at most.
@@ -373,18 +370,35 @@ class Endgame {
     }
     return true;
   }
-  // Every block positive definite to working accuracy (Cholesky succeeds; diagonal blocks:
-  // entries > 0, or >= 0 with `semidefinite`, as a dual point may vanish on an LP row).
+  // Every block finite and positive definite to working accuracy (Cholesky succeeds; diagonal
+  // blocks: entries > 0, or >= 0 with `semidefinite`, as a dual point may vanish on an LP row).
+  // Eigen's LLT lets NaN pivots through, hence the finiteness test.
   bool factorable(const Blocks& X, bool semidefinite = false) const {
     for (int j = 0; j < nb_; ++j) {
       const Eigen::MatrixXd& b = X[size_t(j)];
       const bool ok =
-          op_.block_is_diagonal(j)
-              ? (semidefinite ? (b.col(0).array() >= 0.0).all() : (b.col(0).array() > 0.0).all())
-              : Eigen::LLT<Eigen::MatrixXd>(b).info() == Eigen::Success;
+          b.allFinite() &&
+          (op_.block_is_diagonal(j)
+               ? (semidefinite ? (b.col(0).array() >= 0.0).all() : (b.col(0).array() > 0.0).all())
+               : Eigen::LLT<Eigen::MatrixXd>(b).info() == Eigen::Success);
       if (!ok) return false;
     }
     return true;
+  }
+  // A dual point certifiably positive semidefinite: diagonal blocks entry-wise >= 0 (exact);
+  // dense blocks with their smallest eigenvalue above (N + 1) eps max_i |X_ii| (Cholesky of X
+  // minus that multiple of I succeeds), a margin over Cholesky's own backward error. A plain
+  // Cholesky success leaves a negative eigenvalue of that order possible, which would cost the
+  // bound up to that times tr(S), about 1e-9 on thm1_n32 (stop-23 review).
+  bool certifiably_psd(const Blocks& X) const {
+    Blocks shifted = X;
+    for (int j = 0; j < nb_; ++j) {
+      if (op_.block_is_diagonal(j)) continue;
+      Eigen::MatrixXd& b = shifted[size_t(j)];
+      b.diagonal().array() -= (op_.block_size(j) + 1) * std::numeric_limits<double>::epsilon() *
+                              b.diagonal().cwiseAbs().maxCoeff();
+    }
+    return factorable(shifted, true);
   }
 
   void factor_gram();
@@ -434,8 +448,6 @@ class Endgame {
   Eigen::VectorXd direction_qr(const Eigen::VectorXd& rD);
   Eigen::VectorXd scaled_corrector() const;
   void set_dY_from_scaled(const Eigen::VectorXd& dYh);
-  void keep_long_dual(double ad_max);
-  Blocks long_Y_;            // the last step's long dual point (keep_long_dual), empty if none
   int collapsed_steps_ = 0;  // consecutive iterations whose dual step fell below kCollapsedDualStep
   int sharpened_ = 0;        // iterations run past gap_target towards sharper_target
   SchurSolver schur_, gram_;
@@ -529,8 +541,7 @@ double Endgame::certify_current() {
     if (!g.allFinite()) break;
     for (int j = 0; j < nb_; ++j) Yp[size_t(j)] += op_.apply(j, g);
   }
-  if (factorable(Yp, true)) certify(Yp, residual(Yp), complementarity(Yp));
-  if (!long_Y_.empty() && feasible_) certify(long_Y_, residual(long_Y_), complementarity(long_Y_));
+  if (certifiably_psd(Yp)) certify(Yp, residual(Yp), complementarity(Yp));
   // An infeasible x has no gap: its c'x bounds nothing.
   gaps_.push_back(feasible_ ? res_.objective - res_.bound : kInf);
   if (o_.verbosity >= 1) {
@@ -562,12 +573,16 @@ bool Endgame::finished() {
     // Below the gap's rounding floor the bound no longer falls, but c'x still does, and the
     // point returned pays a pull into the interior: go on only while that pull would break the
     // target (thm1_n16_2: gap 1.1e-9 at its floor, pull 1.2e-9, target 1.9e-9, scaled units).
-    const bool worth_it =
-        best_gap > res_.floor ||
-        (o_.returned_gap && o_.returned_gap(x_, res_) > o_.gap_target(res_.objective));
-    if (o_.sharper_target && best_gap > o_.sharper_target(res_.objective) && worth_it && falling &&
-        !out_of_iterations && !out_of_time && sharpened_++ < kSharpenIterations)
+    // (Tested last: each call is a whole returned_point.)
+    const auto worth_it = [&] {
+      return best_gap > res_.floor ||
+             (o_.returned_gap && o_.returned_gap(x_, res_) > o_.gap_target(res_.objective));
+    };
+    if (o_.sharper_target && best_gap > o_.sharper_target(res_.objective) && falling &&
+        !out_of_iterations && !out_of_time && sharpened_ < kSharpenIterations && worth_it()) {
+      ++sharpened_;
       return false;
+    }
   } else if (best_gap <= res_.floor) {
     res_.detail = "gap at rounding level";
   } else if (out_of_iterations) {
@@ -863,7 +878,6 @@ bool Endgame::take_step(const Eigen::VectorXd& dx) {
   steps(&ap, &ad);
   if (o_.verbosity >= 2)
     std::fprintf(stderr, "   steps %.3e %.3e  delta %.1e\n", ap, ad, schur_.delta);
-  if (!has_ball_) keep_long_dual(ad);
   ap = std::min(1.0, kStepFraction * ap);
   ad = std::min(1.0, kStepFraction * ad);
   collapsed_steps_ = ad < kCollapsedDualStep ? collapsed_steps_ + 1 : 0;
@@ -878,20 +892,6 @@ bool Endgame::take_step(const Eigen::VectorXd& dx) {
   res_.x = x_;
   res_.objective = c_.dot(x_);
   return true;
-}
-
-// The dual point at kLongDualStep of the way to the boundary along dY (or at the full step), for
-// the next certificate only (certify_current): the iteration's own step stops at kStepFraction,
-// which leaves 10 % of the dual residual, so the residual falls only like mu, and the
-// certificate pays it kCertificateRadius ||x|| times (thm1_n32_1: ||r|| 1.2e-11 at mu 1.0e-11,
-// ||x|| 7e2: a gap of 8.6e-8 against a target of 2.8e-9). Kept if it is positive definite.
-void Endgame::keep_long_dual(double ad_max) {
-  long_Y_.clear();
-  const double a = std::min(1.0, kLongDualStep * ad_max);
-  if (!(a > kStepFraction * ad_max)) return;
-  Blocks Yl = Y_;
-  for (int j = 0; j < nb_; ++j) Yl[size_t(j)] += a * dY_[size_t(j)];
-  if (factorable(Yl)) long_Y_ = std::move(Yl);
 }
 
 // A feasible step: S is recomputed from x (so S = -F(x) holds exactly); a primal step whose

@@ -115,7 +115,8 @@ struct EndgameResult {
   int iterations = 0;         ///< Predictor-corrector iterations taken.
   std::vector<Eigen::VectorXd> iterates;  ///< Every strictly feasible primal iterate, in order.
   /// The certificate of every dual point the run certifies with (the iterate's Y, kept positive
-  /// definite by the step length, and its projection when a Cholesky factorisation shows it PSD);
+  /// definite by the step length, and its projection when a shifted Cholesky factorisation shows
+  /// it positive semidefinite beyond rounding);
   /// with a ball, each is taken without the ball's dual (it bounds the problem without the ball).
   /// The point returned can then be certified over a ball sized by its own norm (the caller's
   /// bound_for).

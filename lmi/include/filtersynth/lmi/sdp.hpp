@@ -37,6 +37,9 @@ struct SdpBlock {
   static std::pair<int, int> unpack_index(Eigen::Index p);
   /// Dense symmetric F0 + sum_i x_i F_i.
   Eigen::MatrixXd value(const Eigen::VectorXd& x) const;
+  /// Dense symmetric sum_i d_i F_i without F0 (the linear part: a direction's change of value(),
+  /// formed without the cancellation of value(d) - value(0)).
+  Eigen::MatrixXd linear_value(const Eigen::VectorXd& d) const;
   /// Entrywise |F0| + sum_i |x_i| |F_i|: what the rounding of value(x)'s entries is bounded by.
   Eigen::MatrixXd absolute_value_bound(const Eigen::VectorXd& x) const;
   /// Dense symmetric coefficient matrix of variable i (i == num_variables gives F0).

@@ -183,14 +183,16 @@ std::optional<PullBack> pull_into_interior(const SdpProblem& p,
 ///     V' F_j(x + d) V = V' F_j(x) V + V' A_j(d) V,   V: those eigenvectors of F_j(x),
 /// one linear condition per entry of V' A_j(d) V. The nearest eigenvalues below (down to -1e6
 /// room levels, 64 per block) are watched: one the step would raise above -room is held at -1.5
-/// room levels by one more condition (an active set). Then re-linearised at x + d, 4 rounds.
+/// room levels by one more condition (an active set). Then re-linearised at x + d (eigenvalues
+/// and rounding levels recomputed there), 4 rounds.
 /// Why it is cheap where pull_into_interior is not: on a degenerate LMI the last iterate of an
 /// interior-point method has the eigenvalues on the dual's range spread over decades (thm1_n24_1:
 /// 1e-13, 1e-9, 3e-9, ...), and only the few at rounding level must move. A step along c's null
 /// space trades them against the others at no cost in objective, while the pull towards a centre
 /// raises them all and pays about 2N room levels. nullopt when the conditions depend on c (no
 /// step at constant objective moves them: the point is a vertex of the optimal face), when more
-/// than 12 eigenvalues lie that near, or when the rounds do not end clear. Callers verify the
+/// than 12 eigenvalues of one block lie above -room, when the point would move more than
+/// 1e-6 (1 + ||x0||), or when the rounds do not end clear. Callers verify the
 /// point with compute_margins(), as after a pull.
 std::optional<Eigen::VectorXd> steer_into_interior(const SdpProblem& p, const Eigen::VectorXd& x0,
                                                    double room = kReturnedPointRoom);
