@@ -9,7 +9,6 @@
 #include "scaling.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,9 +57,6 @@ constexpr double kSharpenShare = 0.25;
 constexpr double kMinPullRoom = 1.0;
 constexpr double kMaxPullRoom = 64.0 * kReturnedPointRoom;
 constexpr int kRoomBisections = 5;
-// Rooms (solver's rounding levels) of the constant-objective steering tried before any pull
-// (steered_inside): the user's units can need more than the solver's, as for the pull.
-constexpr std::array<double, 1> kSteerRooms = {kReturnedPointRoom};
 // Centres, from the last, that compete to be the point returned (returned_point).
 constexpr size_t kReturnCandidates = 8;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
@@ -1056,19 +1052,19 @@ double LogDetRun::returned_gap(const Eigen::VectorXd& x,
   return ps_.c.dot(r.x) - r.bound;
 }
 
-// xs steered off the boundary at constant objective (steer_into_interior, lmi/solver.hpp), at the
-// least of kSteerRooms (solver's rounding levels) whose point passes the user's check; nullopt if
-// none does. It costs no objective, so it comes before any pull: on the Theorem-1 family the pull
-// towards a centre cost up to 80 % of the relative gap target (docs/solver.md, "Limits", stop 23).
+// xs steered off the boundary at constant objective (steer_into_interior, lmi/solver.hpp) with
+// kReturnedPointRoom solver's rounding levels, if that point passes the user's check (larger rooms
+// were tried and never passed where this one failed). It costs no objective, so it comes before
+// any pull: on the Theorem-1 family the pull towards a centre cost up to 80 % of the relative gap
+// target (docs/solver.md, "Limits", stop 23).
 std::optional<Eigen::VectorXd> LogDetRun::steered_inside(const Eigen::VectorXd& xs) const {
-  for (const double room : kSteerRooms) {
-    std::optional<Eigen::VectorXd> x = steer_into_interior(ps_, xs, room);
-    if (x && clear_for_return(*x)) return x;
-  }
+  std::optional<Eigen::VectorXd> x = steer_into_interior(ps_, xs, kReturnedPointRoom);
+  if (x && clear_for_return(*x)) return x;
   return std::nullopt;
 }
 
-// xs pulled into the interior towards the path's centres (pull_into_interior(), lmi/solver.hpp,
+// xs, if it is not clear already, steered (steered_inside) or else pulled into the interior
+// towards the centres (pull_into_interior(), lmi/solver.hpp,
 // in the solver's variables: the bound holds in any affine image of x), at the least room (in
 // the solver's rounding levels) whose point passes the user's check: doubled from kMinPullRoom
 // until it passes, then, with `refine`, bisected kRoomBisections times (in log scale) between the
