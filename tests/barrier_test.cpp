@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -274,6 +275,85 @@ TEST(Endgame, FarBallDoesNotLimitTheCertificate) {
   ASSERT_FALSE(eg.certificates.empty());
   for (const DualCertificate& cert : eg.certificates)
     EXPECT_LE(cert.bound(10.0 * eg.x.norm()), optimum + slack);
+}
+
+// GCC's 128-bit integer, for exact reference sums (__extension__: not ISO C++).
+__extension__ typedef __int128 Int128;
+
+// accurate_dual against exact integer arithmetic. Every coefficient and dual entry is a small
+// integer times 2^0, 2^30 or 2^60 (and 2^0 or 2^20), so each product is exact in double and every
+// sum is exact in __int128: the reference owes nothing to the code under test. The large terms
+// cancel, which plain double summation (add_adjoint) gets wrong by up to 2^60 eps |terms|.
+TEST(Barrier, AccurateDualIsExactWhereTermsCancel) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> small(-7, 7), pick(0, 2);
+  const int m = 6, N = 5;
+  const std::array<double, 3> fscale{1.0, std::ldexp(1.0, 30), std::ldexp(1.0, 60)};
+  SdpProblem p;
+  p.c = Eigen::VectorXd::Zero(m);
+  std::vector<Eigen::Triplet<double>> t;
+  // Exact integer copies of the data: F[i](r, c) for r <= c, i = m is F0.
+  std::vector<Eigen::Matrix<Int128, Eigen::Dynamic, Eigen::Dynamic>> F(
+      static_cast<size_t>(m + 1),
+      Eigen::Matrix<Int128, Eigen::Dynamic, Eigen::Dynamic>::Zero(N, N));
+  for (int i = 0; i <= m; ++i)
+    for (int c = 0; c < N; ++c)
+      for (int r = 0; r <= c; ++r) {
+        const int a = small(rng);
+        if (a == 0) continue;
+        const int k = pick(rng);
+        const double v = a * fscale[size_t(k)];
+        t.emplace_back(int(SdpBlock::packed_index(r, c)), i, v);
+        F[size_t(i)](r, c) = Int128(a) << (30 * k);
+      }
+  SdpBlock b;
+  b.name = "b";
+  b.size = N;
+  b.data.resize(Eigen::Index(N) * (N + 1) / 2, m + 1);
+  b.data.setFromTriplets(t.begin(), t.end());
+  p.blocks.push_back(b);
+  Eigen::MatrixXd Y(N, N);
+  Eigen::Matrix<Int128, Eigen::Dynamic, Eigen::Dynamic> Ye(N, N);
+  for (int c = 0; c < N; ++c)
+    for (int r = 0; r <= c; ++r) {
+      Ye(r, c) = Int128(small(rng)) << (20 * (r == c ? 1 : 0));
+      Y(r, c) = Y(c, r) = double(Ye(r, c));
+    }
+  const auto pairing = [&](int i) {
+    Int128 sum = 0;
+    for (int c = 0; c < N; ++c)
+      for (int r = 0; r <= c; ++r) sum += (r == c ? 1 : 2) * F[size_t(i)](r, c) * Ye(r, c);
+    return sum;
+  };
+  // c_i = -<F_i, Y> rounded to double: r_i = c_i + <F_i, Y> - shift_i is then the rounding
+  // difference, up to 2^-53 of the terms (2^80).
+  std::vector<Int128> c_exact(static_cast<size_t>(m)), shift_exact(static_cast<size_t>(m));
+  Eigen::VectorXd shift(m);
+  for (int i = 0; i < m; ++i) {
+    p.c[i] = -double(pairing(i));
+    c_exact[size_t(i)] = Int128(p.c[i]);  // an integer-valued double converts exactly
+    shift_exact[size_t(i)] = small(rng);
+    shift[i] = double(shift_exact[size_t(i)]);
+  }
+  LogDetBarrier bar(p, BarrierOptions{});
+  const LogDetBarrier::AccurateDual d = bar.accurate_dual(p.c, shift, {Y});
+  Eigen::VectorXd plain = p.c - shift;
+  bar.add_adjoint(0, Y, &plain);
+  const double eps = std::numeric_limits<double>::epsilon();
+  double err2 = 0.0, worst_plain = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double exact = double(c_exact[size_t(i)] - shift_exact[size_t(i)] + pairing(i));
+    // Within one rounding of the exact value (2 eps: the exact sum is first rounded to double).
+    EXPECT_LE(std::abs(d.r[i] - exact), 2.0 * eps * std::abs(exact)) << "r_" << i;
+    err2 += (d.r[i] - exact) * (d.r[i] - exact);
+    worst_plain =
+        std::max(worst_plain, std::abs(plain[i] - exact) / std::max(1.0, std::abs(exact)));
+  }
+  EXPECT_LE(std::sqrt(err2), d.r_error);  // the reported bound holds
+  EXPECT_GT(worst_plain, 1e-3);           // the data really defeat plain summation
+  const double t_exact = double(pairing(m));
+  EXPECT_LE(std::abs(d.f0_pairing - t_exact), 2.0 * eps * std::abs(t_exact));
+  EXPECT_LE(std::abs(d.f0_pairing - t_exact), d.f0_error);
 }
 
 TEST(Barrier, OutsideTheDomainIsReportedNotThrown) {

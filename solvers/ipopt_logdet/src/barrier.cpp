@@ -550,6 +550,78 @@ void LogDetBarrier::add_pairings(const Block& b, const Eigen::MatrixXd& Y,
   }
 }
 
+namespace {
+// A sum carried as value + error term by error-free transformations: TwoSum (Knuth) for each
+// addition, TwoProduct through fma for each product (Dot2, Ogita, Rump & Oishi 2005).
+struct CompensatedSum {
+  double sum = 0.0, err = 0.0, abs = 0.0;  // abs: sum of |terms|, for the error bound
+  int terms = 0;
+  void add(double a) {
+    const double t = sum + a, bp = t - sum;
+    err += (sum - (t - bp)) + (a - bp);
+    sum = t;
+    abs += std::abs(a);
+    ++terms;
+  }
+  void add_product(double a, double b) {
+    const double p = a * b;
+    err += std::fma(a, b, -p);
+    add(p);
+  }
+  double value() const { return sum + err; }
+  // |value() - exact| <= eps |value()| + 2 gamma_n^2 abs (Dot2's bound, with room for the final
+  // rounding of sum + err).
+  double error() const {
+    const double eps = std::numeric_limits<double>::epsilon();
+    const double g = terms * eps / (1.0 - terms * eps);
+    return eps * std::abs(value()) + 2.0 * g * g * abs;
+  }
+};
+}  // namespace
+
+LogDetBarrier::AccurateDual LogDetBarrier::accurate_dual(
+    const Eigen::VectorXd& c, const Eigen::VectorXd& shift,
+    const std::vector<Eigen::MatrixXd>& Y) const {
+  std::vector<CompensatedSum> r(static_cast<size_t>(m_));
+  for (int i = 0; i < m_; ++i) {
+    r[size_t(i)].add(c[i]);
+    if (shift.size() == m_) r[size_t(i)].add(-shift[i]);
+  }
+  CompensatedSum t;
+  for (size_t j = 0; j < blocks_.size(); ++j) {
+    const Block& b = blocks_[j];
+    const Eigen::MatrixXd& Yj = Y[j];
+    for (size_t l = 0; l < b.vars.size(); ++l) {
+      CompensatedSum& ri = r[size_t(b.vars[l])];
+      for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
+        const Entry& en = b.entries[size_t(e)];
+        // mult is 1 or 2: the product stays exact.
+        ri.add_product(b.diagonal ? Yj(en.r, 0) : mult(en.r, en.c) * Yj(en.r, en.c), en.v);
+      }
+    }
+    if (b.diagonal) {
+      for (int k = 0; k < b.N; ++k)
+        if (b.f0[k] != 0.0) t.add_product(b.f0[k], Yj(k, 0));
+    } else {
+      for (int cc = 0; cc < b.N; ++cc)
+        for (int rr = 0; rr <= cc; ++rr)
+          if (b.F0(rr, cc) != 0.0) t.add_product(mult(rr, cc) * b.F0(rr, cc), Yj(rr, cc));
+    }
+  }
+  AccurateDual out;
+  out.r.resize(m_);
+  double err2 = 0.0;
+  for (int i = 0; i < m_; ++i) {
+    out.r[i] = r[size_t(i)].value();
+    err2 += r[size_t(i)].error() * r[size_t(i)].error();
+  }
+  const double eps = std::numeric_limits<double>::epsilon();
+  out.r_error = std::sqrt(err2) + (m_ + 1) * eps * out.r.norm();  // ||.|| rounded too
+  out.f0_pairing = t.value();
+  out.f0_error = t.error();
+  return out;
+}
+
 void LogDetBarrier::add_adjoint(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* out) const {
   add_pairings<false>(blocks_[size_t(j)], Y, out);
 }

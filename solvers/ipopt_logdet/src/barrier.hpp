@@ -90,6 +90,22 @@ class LogDetBarrier {
   /// size m): eps times these bound the rounding of tr(Y S_j) and of A_j^*(Y). Y as for apply()
   /// (diagonal blocks: N x 1).
   double absolute_pairings(int j, const Eigen::MatrixXd& Y, Eigen::VectorXd* w) const;
+  /// A dual point's certificate terms summed with error-free transformations (Knuth's TwoSum and
+  /// an fma TwoProduct: the Dot2 of Ogita, Rump & Oishi, SIAM J. Sci. Comput. 26, 2005):
+  /// r = c - shift + sum_j A_j^*(Y_j) and t = sum_j tr(F_j0 Y_j). Each sum of n terms is then
+  /// within eps |value| + 2 gamma_n^2 sum |terms| of the exact one (gamma_n = n eps / (1 - n eps)),
+  /// where plain summation is within gamma_n sum |terms|: the bound t - R ||r|| of a dual point
+  /// is limited by ||r|| itself, not by R eps ||w|| (w as for absolute_pairings). `shift` (the
+  /// ball's dual) may be empty. Y as for apply() (diagonal blocks: N x 1); only Y's upper
+  /// triangle is read.
+  struct AccurateDual {
+    Eigen::VectorXd r;
+    double f0_pairing = 0.0;  ///< t = sum_j tr(F_j0 Y_j)
+    double r_error = 0.0;     ///< bound on ||r - r_exact||_2, the rounding of ||r|| included
+    double f0_error = 0.0;    ///< bound on |t - t_exact|
+  };
+  AccurateDual accurate_dual(const Eigen::VectorXd& c, const Eigen::VectorXd& shift,
+                             const std::vector<Eigen::MatrixXd>& Y) const;
   /// sum_kl |Y_kl| sqrt(S_kk S_ll) at the last evaluated x (dense kinds): N eps times this bounds
   /// the rounding of tr(Y S) = (N + tr(Z dF)) / t that comes from the computed inverse Z.
   double inverse_rounding(int j, const Eigen::MatrixXd& Y) const;

@@ -42,11 +42,13 @@ constexpr double kLooseGap = 1e-4;
 constexpr double kStallKeep = 1e-1;
 // Relative slack on the gap target when classifying (the target is met up to rounding).
 constexpr double kGapSlack = 1e-7;
-// The primal-dual iteration's sharper target (EndgameOptions::sharper_target), as a share of the
+// The barrier path's endgame's sharper target (EndgameOptions::sharper_target), as a share of the
 // relative target: the returned point is pulled into the interior (returned_point) at an objective
 // cost that on the Theorem-1 family reaches 70 % of the relative target (thm1_n8: 1.5e-9 of
 // 2.1e-9), so an iterate that just meets the target can leave a returned point that does not.
-// While the gap still falls the iteration goes on to this share (kSharpenIterations at most).
+// While the gap still falls fast the iteration goes on to this share (kSharpenIterations at most).
+// The main iteration asks instead what the returned point's gap would be (returned_gap), and its
+// sharper target is the relative target itself (the absolute part can be met first).
 constexpr double kSharpenShare = 0.25;
 // The interior pull-back of the returned point (returned_point, pulled_inside): rooms, in the
 // solver's rounding levels, from kMinPullRoom doubling up to kMaxPullRoom, and the bisections that
@@ -634,9 +636,7 @@ bool LogDetRun::primal_dual_main(Path* out) {
   std::vector<Eigen::MatrixXd> Y;
   cold_start(*bar2_, ps_.c, &eo.initial_slack, &Y);
   eo.gap_target = [&](double obj_scaled) { return sc_.sigma * gap_target(obj_scaled); };
-  eo.sharper_target = [&](double obj_scaled) {
-    return kSharpenShare * sc_.sigma * relative_target(obj_scaled);
-  };
+  eo.sharper_target = [&](double obj_scaled) { return sc_.sigma * relative_target(obj_scaled); };
   eo.returned_gap = [this](const Eigen::VectorXd& x, const internal::EndgameResult& so_far) {
     return returned_gap(x, so_far);
   };

@@ -56,6 +56,9 @@ constexpr double kQrSwitchDefect = 0.05;
 constexpr double kEntrywiseDefect = 1e-9;
 // A defect that asks for the QR finish has ended the entry-wise M too (scale() tries it first).
 static_assert(kEntrywiseDefect < kQrSwitchDefect);
+// Past the gap target, an iteration counts as still converging when it cut the gap at least by
+// this factor (Endgame::finished).
+constexpr double kSharpenFall = 0.5;
 // Below this smallest eig(Y S) / mu the corrector aims at a point nearer the central path.
 constexpr double kPoorCentrality = 1e-2;
 constexpr double kRecentre = 0.5;
@@ -402,7 +405,7 @@ class Endgame {
   }
 
   void factor_gram();
-  void certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c);
+  void certify(const Blocks& Yc);
   // The endgame goes on as if it had started without the ball (kBallDropRatio).
   void drop_ball() {
     has_ball_ = false;
@@ -472,40 +475,36 @@ void Endgame::factor_gram() {
   gram_.Ms.resize(0, 0);  // factored once: no scratch to keep
 }
 
-// The bound c'x - (tr(Y S) + z'u + x'r + R ||r||) of a dual point, kept if it is the best.
-void Endgame::certify(const Blocks& Yc, const Eigen::VectorXd& rr, double ys_c) {
+// The bound tr(F0 Y) - R (z0 + ||r||) of a dual point (z: the ball's dual; without a ball
+// tr(F0 Y) - R ||r||), kept if it is the best. For every x with F(x) <= 0 and ||x|| <= R,
+// c'x = r'x + tr(F0 Y) - tr(F(x) Y) + z_bar'x >= tr(F0 Y) - R ||r|| - z0 R (docs/solver.md,
+// "Dual bound"); both sums are formed with error-free transformations (accurate_dual), so the
+// rounding level is eps times their size, not eps times Y's pairings with the coefficients: the
+// latter, times R, had held thm1_n32_1 at 2e-8 relative (stop 24).
+void Endgame::certify(const Blocks& Yc) {
   // The ball's radius follows a feasible iterate; an infeasible one says nothing of where the
   // minimisers lie, so it certifies nothing.
   if (!feasible_) return;
   // The bound holds over ||x|| <= radius, at least kCertificateRadius times the iterate's norm.
-  // With S = -F(x) it equals tr(F0 Y) - R (z0 + ||r||) (z: the ball's dual, R its radius) whatever
-  // x is; written from x it avoids the cancellation. A ball the iterate presses against is thus
-  // paid for beyond it: (radius - R)(z0 + ||r||) more.
+  // A ball the iterate presses against is thus paid for beyond it: (radius - R)(z0 + ||r||).
   const double radius =
       std::max({has_ball_ ? ball_.R : 0.0, o_.min_radius, kCertificateRadius * x_.norm()});
-  const double beyond_ball = has_ball_ ? (radius - ball_.R) * (ball_.z[0] + rr.norm()) : 0.0;
-  // Rounding of tr(Y S) and x'r (fl) and of r itself (w), barrier.hpp absolute_pairings.
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(x_.size());
-  double fl = 0.0;
-  for (int j = 0; j < nb_; ++j) fl += op_.absolute_pairings(j, Yc[size_t(j)], &w);
-  fl += 2.0 * x_.cwiseAbs().dot(w);  // in tr(Y S) through F(x), and in x'r
-  const double eps_n = double(n_) * std::numeric_limits<double>::epsilon();
-  const double eps_r = std::sqrt(double(n_)) * std::numeric_limits<double>::epsilon();  // of r
-  const double ball_radius = has_ball_ ? ball_.R : radius;
-  const double intercept = c_.dot(x_) - (ys_c + x_.dot(rr));
-  const double bound = intercept - ball_radius * rr.norm() - beyond_ball;
-  const double floor = eps_n * fl + eps_r * radius * w.norm();  // radius: the ball paid for
-  if (has_ball_ && ball_.z[0] >= ball_.z.tail(m_).norm()) keep_bound(bound, radius, floor);
-  // The same Y without the ball's dual z: r' = r + z_bar, tr(Y S) without z'u (without a ball,
-  // the bound above). It bounds the problem without the ball over any radius (z need not lie in
-  // its cone); the ball's own R (the phase-I point's scale, up to 1e6 times the solution's on the
-  // INS sweep) is paid only by the bound above. Sized like the main iteration's,
-  // max(min_radius, kCertificateRadius ||x||), it reaches the gap target where the ball's bound
-  // stops at its rounding floor.
-  const Eigen::VectorXd r_free = has_ball_ ? Eigen::VectorXd(rr + tail(ball_.z)) : rr;
-  const double intercept_free =
-      has_ball_ ? c_.dot(x_) - (ys_c - ball_.z.dot(ball_.u(x_)) + x_.dot(r_free)) : intercept;
-  const DualCertificate no_ball{intercept_free, r_free.norm(), eps_n * fl, eps_r * w.norm()};
+  const LogDetBarrier::AccurateDual free = op_.accurate_dual(c_, Eigen::VectorXd(), Yc);
+  if (has_ball_ && ball_.z[0] >= ball_.z.tail(m_).norm()) {
+    const LogDetBarrier::AccurateDual ball = op_.accurate_dual(c_, tail(ball_.z), Yc);
+    const double slope = ball_.z[0] + ball.r.norm();
+    const double bound = ball.f0_pairing - radius * slope;
+    // z0 + ||r|| rounds once more (eps of it).
+    const double floor =
+        ball.f0_error + radius * (ball.r_error + std::numeric_limits<double>::epsilon() * slope);
+    keep_bound(bound, radius, floor);
+  }
+  // The same Y without the ball's dual z: r' = c + A*(Y), which bounds the problem without the
+  // ball over any radius (z need not lie in its cone); the ball's own R (the phase-I point's
+  // scale, up to 1e6 times the solution's on the INS sweep) is paid only by the bound above.
+  // Sized like the main iteration's, max(min_radius, kCertificateRadius ||x||), it reaches the
+  // gap target where the ball's bound stops at its rounding floor.
+  const DualCertificate no_ball{free.f0_pairing, free.r.norm(), free.f0_error, free.r_error};
   const double radius_free = std::max(o_.min_radius, kCertificateRadius * x_.norm());
   if (!std::isfinite(no_ball.bound(radius_free))) return;
   res_.certificates.push_back(no_ball);
@@ -534,14 +533,14 @@ double Endgame::certify_current() {
   }
   const Eigen::VectorXd r = residual(Y_);
   const double ys = complementarity(Y_);
-  certify(Y_, r, ys);
+  certify(Y_);
   Blocks Yp = Y_;
   for (int round = 0; round < 2; ++round) {
     const Eigen::VectorXd g = gram_.solve(-residual(Yp));
     if (!g.allFinite()) break;
     for (int j = 0; j < nb_; ++j) Yp[size_t(j)] += op_.apply(j, g);
   }
-  if (certifiably_psd(Yp)) certify(Yp, residual(Yp), complementarity(Yp));
+  if (certifiably_psd(Yp)) certify(Yp);
   // An infeasible x has no gap: its c'x bounds nothing.
   gaps_.push_back(feasible_ ? res_.objective - res_.bound : kInf);
   if (o_.verbosity >= 1) {
@@ -570,16 +569,23 @@ bool Endgame::finished() {
     // Only while the gap still falls: an iteration that raised it ends the run here, inside the
     // target, rather than later outside it.
     const bool falling = gaps_.size() < 2 || best_gap < gaps_[gaps_.size() - 2];
-    // Below the gap's rounding floor the bound no longer falls, but c'x still does, and the
-    // point returned pays a pull into the interior: go on only while that pull would break the
-    // target (thm1_n16_2: gap 1.1e-9 at its floor, pull 1.2e-9, target 1.9e-9, scaled units).
-    // (Tested last: each call is a whole returned_point.)
+    // Worth another iteration while the gap still falls fast above the sharper target (the
+    // absolute part of gap_target can be met long before its relative part), or while the point
+    // returned would break the target after its pull into the interior (thm1_n16_2: gap 1.1e-9,
+    // pull 1.2e-9, target 1.9e-9, scaled units). Once the gap stalls (the iterates drift along
+    // near-null directions of the Schur complement: thm1_n24, ||x|| 278 -> 2.7e4 over four
+    // iterations at a gap of 9e-10) more iterations only enlarge the ball the bound is paid over.
+    // (returned_gap is tested last: each call is a whole returned_point.)
+    const bool falling_fast =
+        gaps_.size() >= 2 && best_gap <= kSharpenFall * gaps_[gaps_.size() - 2];
     const auto worth_it = [&] {
-      return best_gap > res_.floor ||
-             (o_.returned_gap && o_.returned_gap(x_, res_) > o_.gap_target(res_.objective));
+      if (o_.sharper_target && best_gap > o_.sharper_target(res_.objective) && falling_fast &&
+          best_gap > res_.floor)
+        return true;
+      return o_.returned_gap && o_.returned_gap(x_, res_) > o_.gap_target(res_.objective);
     };
-    if (o_.sharper_target && best_gap > o_.sharper_target(res_.objective) && falling &&
-        !out_of_iterations && !out_of_time && sharpened_ < kSharpenIterations && worth_it()) {
+    if (falling && !out_of_iterations && !out_of_time && sharpened_ < kSharpenIterations &&
+        worth_it()) {
       ++sharpened_;
       return false;
     }

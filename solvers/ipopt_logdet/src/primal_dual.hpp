@@ -42,14 +42,14 @@ struct EndgameOptions {
   /// Stop once a certified gap is at most gap_target(c'x) (a relative tolerance depends on c'x).
   std::function<double(double)> gap_target = [](double) { return 0.0; };
   /// Optional: once gap_target is met, up to kSharpenIterations more iterations while the gap
-  /// is above sharper_target(c'x) and either above the rounding floor or too near the target for
-  /// the point returned to pay its pull into the interior. The absolute part of a target can
-  /// be met long before its relative part when the objective is small in solver units (the INS
-  /// H2 design: 2e-8, stopped at 2.4e-5 relative where two more iterations give 1.7e-6).
+  /// is above sharper_target(c'x) and above the rounding floor and still halves per iteration.
+  /// The absolute part of a target can be met long before its relative part when the objective
+  /// is small in solver units (the INS H2 design: 2e-8, stopped at 2.4e-5 relative where two more
+  /// iterations give 1.7e-6).
   std::function<double(double)> sharper_target;
   /// Optional: the certified gap of the point the caller would return if the run stopped at x
-  /// with what it has so far (its pull into the interior costs objective), so that the sharper
-  /// finish goes on below the rounding floor only while that gap breaks gap_target.
+  /// with what it has so far (its pull into the interior costs objective); once gap_target is met
+  /// the finish also goes on (kSharpenIterations at most) while that gap breaks gap_target.
   std::function<double(const Eigen::VectorXd& x, const struct EndgameResult& so_far)> returned_gap;
   /// The bound is on min c'x over ||x|| <= R, R = max(min_radius, 10 ||x||): the rule of the
   /// barrier's ball, which follows the iterates (docs/solver.md, "Bounded iterates").
