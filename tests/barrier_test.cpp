@@ -160,6 +160,12 @@ void check_operator(const SdpProblem& p, unsigned seed, Formula formula) {
   EXPECT_NEAR(w0, (b.coefficient(m).cwiseAbs().array() * W.cwiseAbs().array()).sum(),
               1e-12 * std::max(1.0, std::abs(w0)));
   EXPECT_TRUE(MatricesNear(M, Mref, 1e-12 * std::max(1.0, Mref.lpNorm<Eigen::Infinity>())));
+  // The Frobenius Gram matrix (W = I), from the sparse entries, against the dense traces.
+  Eigen::MatrixXd Fref(m, m);
+  for (int i = 0; i < m; ++i)
+    for (int k = 0; k < m; ++k) Fref(i, k) = (b.coefficient(i) * b.coefficient(k)).trace();
+  EXPECT_TRUE(MatricesNear(bar.frobenius_gram(), Fref,
+                           1e-12 * std::max(1.0, Fref.lpNorm<Eigen::Infinity>())));
   // The Gram form (the primal-dual Schur complement) is the same matrix by another route.
   Eigen::MatrixXd Mg;
   bar.scaled_gram({Gv}, &Mg);

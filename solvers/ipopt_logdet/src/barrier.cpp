@@ -677,6 +677,33 @@ void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,
   M->triangularView<Eigen::StrictlyUpper>() = M->transpose();
 }
 
+Eigen::MatrixXd LogDetBarrier::frobenius_gram() const {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m_, m_);
+  for (const Block& b : blocks_) {
+    const Eigen::Index nv = Eigen::Index(b.vars.size());
+    if (nv == 0) continue;
+    // tr(F_l F_k) = sum over the stored upper triangle of mult(r, c) F_l(r, c) F_k(r, c): one
+    // factor carries mult (1 or 2, exact), so P' Q sums exactly the products the dense formulas
+    // sum.
+    std::vector<Eigen::Triplet<double>> tp, tq;
+    for (Eigen::Index l = 0; l < nv; ++l)
+      for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
+        const Entry& en = b.entries[size_t(e)];
+        const int row = b.diagonal ? en.r : int(SdpBlock::packed_index(en.r, en.c));
+        tp.emplace_back(row, int(l), en.v);
+        tq.emplace_back(row, int(l), (b.diagonal ? 1.0 : mult(en.r, en.c)) * en.v);
+      }
+    Eigen::SparseMatrix<double> P(gram_rows(b), nv), Q(gram_rows(b), nv);
+    P.setFromTriplets(tp.begin(), tp.end());
+    Q.setFromTriplets(tq.begin(), tq.end());
+    const Eigen::SparseMatrix<double> Mj = Eigen::SparseMatrix<double>(P.transpose()) * Q;
+    for (Eigen::Index k = 0; k < Mj.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(Mj, k); it; ++it)
+        M(b.vars[size_t(it.row())], b.vars[size_t(it.col())]) += it.value();
+  }
+  return 0.5 * (M + M.transpose());
+}
+
 Eigen::Index LogDetBarrier::gram_rows(const Block& b) {
   return b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
 }

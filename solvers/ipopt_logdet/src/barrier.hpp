@@ -115,6 +115,10 @@ class LogDetBarrier {
   /// N x 1 column), full symmetric m x m. With W_j = S_j^{-1} this is the barrier Hessian; with the
   /// Nesterov-Todd scaling it is the primal-dual Schur complement.
   void scaled_hessian(const std::vector<Eigen::MatrixXd>& W, Eigen::MatrixXd* M) const;
+  /// The Frobenius Gram matrix [sum_j tr(F_ji F_jk)] (scaled_hessian with every W_j = I), formed
+  /// as a sparse product of the coefficients' packed entries: on thm1_n32 the dense formulas took
+  /// 0.3 s (5 % of the solve) for a matrix that is mostly structural zeros.
+  Eigen::MatrixXd frobenius_gram() const;
   /// The same M for W_j = G_j G_j', formed as the Gram matrix of the scaled coefficients
   /// vec(G_j' F_ji G_j) (diagonal blocks: G_j is the column g, w = g^2). Rounding then perturbs M
   /// by eps relative to the column norms of that Gram factor, so the computed M stays positive

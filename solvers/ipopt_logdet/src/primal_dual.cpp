@@ -463,14 +463,7 @@ class Endgame {
 
 // Gram matrix [tr(F_i F_k)] of the constraint map, for the dual projection of the certificate.
 void Endgame::factor_gram() {
-  Blocks I(static_cast<size_t>(nb_));
-  for (int j = 0; j < nb_; ++j) {
-    const int N = op_.block_size(j);
-    I[size_t(j)] = op_.block_is_diagonal(j) ? Eigen::MatrixXd(Eigen::MatrixXd::Ones(N, 1))
-                                            : Eigen::MatrixXd(Eigen::MatrixXd::Identity(N, N));
-  }
-  Eigen::MatrixXd Gm;
-  op_.scaled_hessian(I, &Gm);
+  const Eigen::MatrixXd Gm = op_.frobenius_gram();
   gram_.factor(Gm);
   gram_.Ms.resize(0, 0);  // factored once: no scratch to keep
 }
