@@ -665,7 +665,8 @@ double LogDetBarrier::inverse_rounding(int j, const Eigen::MatrixXd& Y) const {
 
 void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,
                                    Eigen::MatrixXd* M) const {
-  M->setZero(m_, m_);
+  resize_workspace(M, m_, m_);
+  M->setZero();
   for (size_t j = 0; j < blocks_.size(); ++j) {
     const Block& b = blocks_[j];
     if (b.diagonal) {
@@ -743,7 +744,8 @@ void LogDetBarrier::gram_column(const Block& b, int l, const Eigen::MatrixXd& G,
 }
 
 void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::MatrixXd* M) const {
-  M->setZero(m_, m_);
+  resize_workspace(M, m_, m_);
+  M->setZero();
   for (size_t j = 0; j < blocks_.size(); ++j) {
     const Block& b = blocks_[j];
     const Eigen::Index nv = Eigen::Index(b.vars.size());
@@ -751,11 +753,13 @@ void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::Ma
     // Kept between calls: at n >= 24 the factor exceeds glibc's mmap threshold (32 MB), and a
     // fresh one per iteration cost 1 GB of page faults (2 s of system time) on thm1_n32.
     Eigen::MatrixXd& A = b.gram_factor;
-    A.setZero(gram_rows(b), nv);
+    resize_workspace(&A, gram_rows(b), nv);
+    A.setZero();
     std::vector<int> pos(size_t(b.N), -1);
     for (Eigen::Index l = 0; l < nv; ++l) gram_column(b, int(l), G[j], pos, A.col(l));
     // The main iteration's dominant cost at n >= 16 (nv^2 N^2 / 2 flops): dense_blas.hpp.
-    const Eigen::MatrixXd Mj = gram(A);
+    gram(A, &b.gram_matrix);
+    const Eigen::MatrixXd& Mj = b.gram_matrix;
     for (Eigen::Index q = 0; q < nv; ++q)
       for (Eigen::Index p = 0; p < nv; ++p) (*M)(b.vars[size_t(p)], b.vars[size_t(q)]) += Mj(p, q);
   }
@@ -765,7 +769,8 @@ void LogDetBarrier::scaled_gram_factor(const std::vector<Eigen::MatrixXd>& G,
                                        Eigen::MatrixXd* A) const {
   Eigen::Index rows = 0;
   for (const Block& b : blocks_) rows += gram_rows(b);
-  A->setZero(rows, m_);
+  resize_workspace(A, rows, m_);
+  A->setZero();
   Eigen::Index off = 0;
   for (size_t j = 0; j < blocks_.size(); ++j) {
     const Block& b = blocks_[j];

@@ -161,6 +161,7 @@ class LogDetBarrier {
     Eigen::MatrixXd Fp;
     mutable Eigen::MatrixXd Wp;  // workspace of add_hessian_gemm, kept to avoid re-mapping pages
     mutable Eigen::MatrixXd gram_factor;  // workspace of scaled_gram, for the same reason
+    mutable Eigen::MatrixXd gram_matrix;  // its A'A, likewise
     // State at the last evaluated x.
     Eigen::MatrixXd S;  // -F(x) (dense kinds)
     Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt;

@@ -1,7 +1,10 @@
 #include "dense_blas.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 extern "C" {
@@ -21,16 +24,36 @@ namespace {
 // and the barrier path's hand-overs factor many (the INS LMI, m = 277: 3.3 s with dpotrf, 2.4 s
 // with Eigen; thm1_n24, m = 1021, and n32 are faster with dpotrf).
 constexpr int kBlasCholeskyMin = 1000;
+// Workspaces from this size on get huge-page advice (resize_workspace); the huge page size of
+// x86-64.
+constexpr size_t kHugePageWorkspace = size_t(8) << 20;
+constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
 }  // namespace
 
-Eigen::MatrixXd gram(const Eigen::MatrixXd& A) {
+void resize_workspace(Eigen::MatrixXd* M, Eigen::Index rows, Eigen::Index cols) {
+  if (M->rows() == rows && M->cols() == cols) return;
+  M->resize(rows, cols);
+  const size_t bytes = size_t(rows) * size_t(cols) * sizeof(double);
+  if (bytes < kHugePageWorkspace) return;
+  // Only whole huge pages inside the allocation can be backed by one.
+  const uintptr_t start = reinterpret_cast<uintptr_t>(M->data());
+  const uintptr_t begin = (start + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t end = (start + bytes) & ~(kHugePage - 1);
+  // Advice only: a kernel without transparent huge pages refuses it, and nothing changes.
+  if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+void gram(const Eigen::MatrixXd& A, Eigen::MatrixXd* C) {
   const int n = int(A.cols()), k = int(A.rows()), lda = std::max(1, k), ldc = std::max(1, n);
   const double one = 1.0, zero = 0.0;
   const char uplo = 'L', trans = 'T';
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
-  if (n > 0 && k > 0) dsyrk_(&uplo, &trans, &n, &k, &one, A.data(), &lda, &zero, C.data(), &ldc);
-  C.triangularView<Eigen::StrictlyUpper>() = C.transpose();
-  return C;
+  resize_workspace(C, n, n);
+  if (n > 0 && k > 0) {
+    dsyrk_(&uplo, &trans, &n, &k, &one, A.data(), &lda, &zero, C->data(), &ldc);
+  } else {
+    C->setZero();
+  }
+  C->triangularView<Eigen::StrictlyUpper>() = C->transpose();
 }
 
 bool cholesky_lower(Eigen::MatrixXd* A) {

@@ -12,8 +12,16 @@
 
 namespace filtersynth::synthesis::internal {
 
-/// A'A, both triangles filled (BLAS dsyrk on the lower one).
-Eigen::MatrixXd gram(const Eigen::MatrixXd& A);
+/// Resizes a workspace kept across iterations (a no-op at its present size) and, for large ones,
+/// asks the kernel for transparent huge pages before the first touch (madvise MADV_HUGEPAGE):
+/// on thm1_n24 and n32 the first touch of the 26-48 MB Schur complements and Gram factors cost
+/// 5-15 % of the solve in page faults, and dgemm on 4 KB pages pays TLB misses as well
+/// (docs/solver.md, "Limits", stop 24). The contents are unspecified after a resize.
+void resize_workspace(Eigen::MatrixXd* M, Eigen::Index rows, Eigen::Index cols);
+
+/// *C = A'A, both triangles filled (BLAS dsyrk on the lower one); *C is a workspace
+/// (resize_workspace).
+void gram(const Eigen::MatrixXd& A, Eigen::MatrixXd* C);
 
 /// In place: the lower Cholesky factor L of a symmetric matrix (its lower triangle is read; LAPACK
 /// dpotrf from order 1000, Eigen below, where OpenBLAS's threads cost more than they save), the

@@ -254,6 +254,8 @@ struct SchurSolver {
 
   bool factor(const Eigen::MatrixXd& M) {
     D = jacobi_scaling(M.diagonal());
+    resize_workspace(&Ms, M.rows(), M.cols());
+    resize_workspace(&L, M.rows(), M.cols());
     Ms = M;
     Ms.array().colwise() *= D.array();
     Ms.array().rowwise() *= D.transpose().array();
