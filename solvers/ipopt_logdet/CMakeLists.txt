@@ -14,3 +14,7 @@ filtersynth_library(ipopt_logdet
 # the team start-up and spin-waits made random_sdp_200_60 2.5x slower than one thread. Threads
 # stay where the work is large (the Hessian loop of barrier.cpp).
 target_compile_definitions(filtersynth_ipopt_logdet PRIVATE EIGEN_DONT_PARALLELIZE)
+# The certificate's compensated sums (LogDetBarrier::accurate_dual) need every product rounded
+# on its own: a compiler allowed to fuse sum + a * b into one fma (GCC's default contraction,
+# once FMA instructions are enabled) would break TwoSum's error term.
+set_source_files_properties(src/barrier.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
