@@ -310,7 +310,7 @@ TEST(Barrier, AccurateDualIsExactWhereTermsCancel) {
         const int k = pick(rng);
         const double v = a * fscale[size_t(k)];
         t.emplace_back(int(SdpBlock::packed_index(r, c)), i, v);
-        F[size_t(i)](r, c) = Int128(a) << (30 * k);
+        F[size_t(i)](r, c) = Int128(a) * (Int128(1) << (30 * k));
       }
   SdpBlock b;
   b.name = "b";
@@ -322,7 +322,7 @@ TEST(Barrier, AccurateDualIsExactWhereTermsCancel) {
   Eigen::Matrix<Int128, Eigen::Dynamic, Eigen::Dynamic> Ye(N, N);
   for (int c = 0; c < N; ++c)
     for (int r = 0; r <= c; ++r) {
-      Ye(r, c) = Int128(small(rng)) << (20 * (r == c ? 1 : 0));
+      Ye(r, c) = Int128(small(rng)) * (Int128(1) << (20 * (r == c ? 1 : 0)));
       Y(r, c) = Y(c, r) = double(Ye(r, c));
     }
   const auto pairing = [&](int i) {
