@@ -481,7 +481,7 @@ void Endgame::certify(const Blocks& Yc) {
   // minimisers lie, so it certifies nothing.
   if (!feasible_) return;
   // The bound holds over ||x|| <= radius, at least kCertificateRadius times the iterate's norm.
-  // A ball the iterate presses against is thus paid for beyond it: (radius - R)(z0 + ||r||).
+  // A ball the iterate presses against is paid for beyond it: (radius - R)(z0 + ||r||).
   const double radius =
       std::max({has_ball_ ? ball_.R : 0.0, o_.min_radius, kCertificateRadius * x_.norm()});
   const LogDetBarrier::AccurateDual free = op_.accurate_dual(c_, Eigen::VectorXd(), Yc);
@@ -526,7 +526,6 @@ double Endgame::certify_current() {
     res_.bound = -1e300;
     res_.certified = false;
   }
-  const Eigen::VectorXd r = residual(Y_);
   const double ys = complementarity(Y_);
   certify(Y_);
   Blocks Yp = Y_;
@@ -545,8 +544,8 @@ double Endgame::certify_current() {
     std::fprintf(stderr,
                  "endgame %2d  obj %+.12e  bound %+.12e  mu %.3e  dual-res %.2e  primal-res %.2e  "
                  "|x| %.2e  |Y| %.2e\n",
-                 res_.iterations, c_.dot(x_), res_.bound, ys / (n_ + (has_ball_ ? 1 : 0)), r.norm(),
-                 pres, x_.norm(), ynorm);
+                 res_.iterations, c_.dot(x_), res_.bound, ys / (n_ + (has_ball_ ? 1 : 0)),
+                 residual(Y_).norm(), pres, x_.norm(), ynorm);
   }
   return ys;
 }
