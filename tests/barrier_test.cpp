@@ -1,6 +1,7 @@
 // Exact derivatives of the log-det barrier against central finite differences, for dense,
 // diagonal (LP) and CHOLMOD-factorised blocks, and CHOLMOD against the dense path.
 #include "barrier.hpp"
+#include "dense_blas.hpp"
 #include "filtersynth/testing/matrix_compare.hpp"
 #include "primal_dual.hpp"
 
@@ -176,6 +177,74 @@ TEST(Barrier, EndgameOperatorMatchesDenseAssembly) {
   check_operator(random_problem(30, 12, false, 0.02, 7), 1, Formula::kEntryPair);
   check_operator(random_problem(8, 12, false, 0.9, 8), 2, Formula::kWFW);
   check_operator(random_problem(7, 10, true, 1.0, 9), 3, Formula::kDiagonal);
+}
+
+// The two-stage QR of the Gram factor (LogDetBarrier::gram_layout, Householder::split_row): a
+// block over all 12 variables and a second block over variables 3, 7, 9 only. Checked against
+// what a QR must satisfy, with the Schur complement of scaled_gram (itself checked against dense
+// traces above) as the independent reference: R'R = M in the layout's column order, Q'A = [R; 0],
+// Q orthogonal, and |diag R| equal to that of the one-stage factorisation of the same matrix.
+TEST(Barrier, TwoStageQrOfTheGramFactorIsAQrFactorisation) {
+  const int m = 12, N = 8;
+  SdpProblem p = random_problem(m, N, false, 0.9, 21);
+  SdpBlock small;
+  small.name = "small";
+  small.size = 3;
+  std::vector<Eigen::Triplet<double>> t;
+  std::mt19937 rng(22);
+  std::normal_distribution<double> nd;
+  const std::array<int, 3> vars{3, 7, 9};
+  for (int c = 0; c < 3; ++c) {
+    t.emplace_back(int(SdpBlock::packed_index(c, c)), m, -1.0);
+    for (int r = 0; r <= c; ++r)
+      for (const int v : vars) t.emplace_back(int(SdpBlock::packed_index(r, c)), v, nd(rng));
+  }
+  small.data.resize(6, m + 1);
+  small.data.setFromTriplets(t.begin(), t.end());
+  p.blocks.push_back(small);
+  LogDetBarrier bar(p, {});
+  const LogDetBarrier::GramLayout layout = bar.gram_layout();
+  ASSERT_EQ(layout.split_row, N * (N + 1) / 2);
+  ASSERT_EQ(layout.split_col, m - 3);
+  for (const int v : vars) EXPECT_GE(layout.column[size_t(v)], layout.split_col);
+  std::vector<Eigen::MatrixXd> G;
+  for (const int n : {N, 3}) {
+    Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, n);
+    G.push_back(
+        Eigen::LLT<Eigen::MatrixXd>(B * B.transpose() + Eigen::MatrixXd::Identity(n, n)).matrixL());
+  }
+  Eigen::MatrixXd M;
+  bar.scaled_gram(G, &M);
+  Householder two, one;
+  bar.scaled_gram_factor(G, layout, &two.qr);
+  const Eigen::MatrixXd A = two.qr;
+  one.qr = A;
+  two.split_row = layout.split_row;
+  two.split_col = layout.split_col;
+  ASSERT_TRUE(two.factor());
+  ASSERT_TRUE(one.factor());
+  const Eigen::MatrixXd R = two.R().triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd RtR = R.transpose() * R;
+  const double scale = M.lpNorm<Eigen::Infinity>();
+  for (int i = 0; i < m; ++i)
+    for (int k = 0; k < m; ++k)
+      EXPECT_NEAR(RtR(layout.column[size_t(i)], layout.column[size_t(k)]), M(i, k), 1e-12 * scale);
+  for (int k = 0; k < m; ++k) {
+    const Eigen::VectorXd qa = two.apply_qt(A.col(k));
+    EXPECT_TRUE(MatricesNear(qa.head(m), R.col(k), 1e-12 * A.norm()));
+    EXPECT_LT(qa.tail(A.rows() - m).norm(), 1e-12 * A.norm());
+  }
+  const Eigen::VectorXd v = Eigen::VectorXd::Random(A.rows());
+  EXPECT_NEAR(two.apply_qt(v).norm(), v.norm(), 1e-13 * v.norm());
+  EXPECT_TRUE(MatricesNear(two.apply_q(two.apply_qt(v)), v, 1e-13 * v.norm()));
+  EXPECT_TRUE(MatricesNear(Eigen::VectorXd(two.R().diagonal().cwiseAbs()),
+                           Eigen::VectorXd(one.R().diagonal().cwiseAbs()), 1e-12 * A.norm()));
+  // A first stage with fewer rows than columns cannot carry R: refused, not factored wrongly.
+  Householder short_first;
+  short_first.qr = A;
+  short_first.split_row = m - 1;
+  short_first.split_col = m - 3;
+  EXPECT_FALSE(short_first.factor());
 }
 
 // The rounding floor of dual_gap is entrywise, so a diagonal congruence F -> D F D of the block

@@ -681,28 +681,25 @@ void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,
 Eigen::MatrixXd LogDetBarrier::frobenius_gram() const {
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m_, m_);
   for (const Block& b : blocks_) {
-    const Eigen::Index nv = Eigen::Index(b.vars.size());
-    if (nv == 0) continue;
-    // tr(F_l F_k) = sum over the stored upper triangle of mult(r, c) F_l(r, c) F_k(r, c): one
-    // factor carries mult (1 or 2, exact), so P' Q sums exactly the products the dense formulas
-    // sum.
-    std::vector<Eigen::Triplet<double>> tp, tq;
-    for (Eigen::Index l = 0; l < nv; ++l)
-      for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
+    // tr(F_l F_k) = sum over the stored upper triangle of mult(r, c) F_l(r, c) F_k(r, c): per
+    // stored entry (r, c), every pair of variables with a coefficient there adds its product
+    // (one factor carries mult, 1 or 2: exact), as the dense formulas sum. The entries are
+    // grouped by position first; Eigen's sparse P'Q took 0.19 s of this on thm1_n32 for the
+    // 59363 coefficients' 6.9e5 products.
+    std::vector<std::vector<std::pair<int, double>>> at(size_t(gram_rows(b)));
+    std::vector<double> weight(at.size(), 1.0);
+    for (size_t l = 0; l < b.vars.size(); ++l)
+      for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
         const Entry& en = b.entries[size_t(e)];
-        const int row = b.diagonal ? en.r : int(SdpBlock::packed_index(en.r, en.c));
-        tp.emplace_back(row, int(l), en.v);
-        tq.emplace_back(row, int(l), (b.diagonal ? 1.0 : mult(en.r, en.c)) * en.v);
+        const size_t row = b.diagonal ? size_t(en.r) : size_t(SdpBlock::packed_index(en.r, en.c));
+        at[row].emplace_back(b.vars[l], en.v);
+        if (!b.diagonal) weight[row] = mult(en.r, en.c);
       }
-    Eigen::SparseMatrix<double> P(gram_rows(b), nv), Q(gram_rows(b), nv);
-    P.setFromTriplets(tp.begin(), tp.end());
-    Q.setFromTriplets(tq.begin(), tq.end());
-    const Eigen::SparseMatrix<double> Mj = Eigen::SparseMatrix<double>(P.transpose()) * Q;
-    for (Eigen::Index k = 0; k < Mj.outerSize(); ++k)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(Mj, k); it; ++it)
-        M(b.vars[size_t(it.row())], b.vars[size_t(it.col())]) += it.value();
+    for (size_t row = 0; row < at.size(); ++row)
+      for (const auto& [k, vk] : at[row])
+        for (const auto& [l, vl] : at[row]) M(l, k) += vl * (weight[row] * vk);
   }
-  return 0.5 * (M + M.transpose());
+  return M;
 }
 
 Eigen::Index LogDetBarrier::gram_rows(const Block& b) {
@@ -766,19 +763,46 @@ void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::Ma
 }
 
 void LogDetBarrier::scaled_gram_factor(const std::vector<Eigen::MatrixXd>& G,
-                                       Eigen::MatrixXd* A) const {
+                                       const GramLayout& layout, Eigen::MatrixXd* A) const {
   Eigen::Index rows = 0;
   for (const Block& b : blocks_) rows += gram_rows(b);
   resize_workspace(A, rows, m_);
   A->setZero();
   Eigen::Index off = 0;
-  for (size_t j = 0; j < blocks_.size(); ++j) {
-    const Block& b = blocks_[j];
+  for (const int j : layout.block_order) {
+    const Block& b = blocks_[size_t(j)];
     std::vector<int> pos(size_t(b.N), -1);
     for (size_t l = 0; l < b.vars.size(); ++l)
-      gram_column(b, int(l), G[j], pos, A->col(b.vars[l]).segment(off, gram_rows(b)));
+      gram_column(b, int(l), G[size_t(j)], pos,
+                  A->col(layout.column[size_t(b.vars[l])]).segment(off, gram_rows(b)));
     off += gram_rows(b);
   }
+}
+
+LogDetBarrier::GramLayout LogDetBarrier::gram_layout() const {
+  GramLayout out;
+  const int nb = int(blocks_.size());
+  for (int j = 0; j < nb; ++j) out.block_order.push_back(j);
+  int first = 0;
+  for (int j = 1; j < nb; ++j)
+    if (gram_rows(blocks_[size_t(j)]) > gram_rows(blocks_[size_t(first)])) first = j;
+  std::swap(out.block_order[0], out.block_order[size_t(first)]);
+  std::vector<char> later(size_t(m_), 0);
+  for (int j = 0; j < nb; ++j)
+    if (j != first)
+      for (const int v : blocks_[size_t(j)].vars) later[size_t(v)] = 1;
+  out.column.assign(size_t(m_), 0);
+  int next = 0;
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i = 0; i < m_; ++i)
+      if (later[size_t(i)] == pass) out.column[size_t(i)] = next++;
+  const Eigen::Index lead = std::count(later.begin(), later.end(), 0);
+  // One stage when the first block alone cannot carry R, or when nothing would be saved.
+  if (gram_rows(blocks_[size_t(first)]) >= m_ && lead > 0 && nb > 1) {
+    out.split_row = gram_rows(blocks_[size_t(first)]);
+    out.split_col = lead;
+  }
+  return out;
 }
 
 double LogDetBarrier::ray_max_eigenvalue(const Eigen::VectorXd& d) const {

@@ -125,10 +125,25 @@ class LogDetBarrier {
   /// semidefinite where the entry-wise formulas, summing terms of W's full range, lose it
   /// (docs/solver.md, "Primal-dual main iteration").
   void scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::MatrixXd* M) const;
-  /// The Gram factor itself, every block's rows stacked (block j at rows offset_j, packed
-  /// vec(G_j' F_ji G_j) with off-diagonal entries times sqrt 2; diagonal blocks g^2 f), one column
-  /// per variable: scaled_gram's M = A'A.
-  void scaled_gram_factor(const std::vector<Eigen::MatrixXd>& G, Eigen::MatrixXd* A) const;
+  /// An order of the Gram factor's rows and columns in which its QR factorisation takes two stages
+  /// (Householder::split_row, split_col): the block with the most rows first, when it has at least
+  /// m of them, and the variables that no other block touches as the leading columns. The other
+  /// blocks' rows are then zero on those columns, and the second stage works on the trailing
+  /// columns only. Theorem 1's P1 > 0 block touches P1's entries alone, 528 of thm1_n32's 1809
+  /// variables: the two stages cost about 3/4 of one dense QR of the 3303 x 1809 factor
+  /// (docs/solver.md, "Limits", stop 25).
+  struct GramLayout {
+    std::vector<int> block_order;  ///< blocks in row order
+    std::vector<int> column;       ///< column of variable i in the factor
+    Eigen::Index split_row = 0;    ///< rows of the first stage (0: one stage)
+    Eigen::Index split_col = 0;    ///< first column the later rows touch
+  };
+  GramLayout gram_layout() const;
+  /// The Gram factor itself, every block's rows stacked in layout.block_order (packed
+  /// vec(G_j' F_ji G_j) with off-diagonal entries times sqrt 2; diagonal blocks g^2 f), variable i
+  /// in column layout.column[i]: scaled_gram's M = A'A up to that permutation.
+  void scaled_gram_factor(const std::vector<Eigen::MatrixXd>& G, const GramLayout& layout,
+                          Eigen::MatrixXd* A) const;
 
   /// lambda_max of sum_i d_i F_ji over blocks, in units of its rounding level
   /// 64 eps sum_i |d_i| ||F_ji||_F: at most 1 means d is a recession direction to working accuracy.

@@ -16,6 +16,12 @@ void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, c
              double* b, const int* ldb, int* info);
 void dgeqrf_(const int* m, const int* n, double* a, const int* lda, double* tau, double* work,
              const int* lwork, int* info);
+void dtpqrt_(const int* m, const int* n, const int* l, const int* nb, double* a, const int* lda,
+             double* b, const int* ldb, double* t, const int* ldt, double* work, int* info);
+void dtpmqrt_(const char* side, const char* trans, const int* m, const int* n, const int* k,
+              const int* l, const int* nb, const double* v, const int* ldv, const double* t,
+              const int* ldt, double* a, const int* lda, double* b, const int* ldb, double* work,
+              int* info);
 }
 
 namespace filtersynth::synthesis::internal {
@@ -28,6 +34,8 @@ constexpr int kBlasCholeskyMin = 1000;
 // x86-64.
 constexpr size_t kHugePageWorkspace = size_t(8) << 20;
 constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
+// Block size of the second QR stage's block reflectors (dtpqrt's NB).
+constexpr int kSecondStageBlock = 64;
 }  // namespace
 
 void resize_workspace(Eigen::MatrixXd* M, Eigen::Index rows, Eigen::Index cols) {
@@ -79,28 +87,65 @@ void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b) {
 
 bool Householder::factor() {
   const int m = int(qr.rows()), n = int(qr.cols()), lda = std::max(1, m);
-  if (m < n) return false;
+  if (m < n || (split_row > 0 && split_row < n)) return false;
   tau.resize(n);
   if (n == 0) return true;
+  const int m1 = staged() ? int(split_row) : m;
   int info = 0, lwork = -1;
   double query = 0.0;
-  dgeqrf_(&m, &n, qr.data(), &lda, tau.data(), &query, &lwork, &info);
+  dgeqrf_(&m1, &n, qr.data(), &lda, tau.data(), &query, &lwork, &info);
   work.resize(size_t(std::max(1, int(query))));
   lwork = int(work.size());
-  dgeqrf_(&m, &n, qr.data(), &lda, tau.data(), work.data(), &lwork, &info);
+  dgeqrf_(&m1, &n, qr.data(), &lda, tau.data(), work.data(), &lwork, &info);
   if (info != 0) return false;
+  if (staged()) {
+    // [R22; B]: R's trailing k x k triangle and the later rows' trailing columns, in place.
+    const int s = int(split_col), k = n - s, m2 = m - m1, l = 0;
+    const int nb = std::min(kSecondStageBlock, k);
+    T.resize(nb, k);
+    std::vector<double> w(static_cast<size_t>(nb) * static_cast<size_t>(k));
+    dtpqrt_(&m2, &k, &l, &nb, &qr(s, s), &lda, &qr(m1, s), &lda, T.data(), &nb, w.data(), &info);
+    if (info != 0) return false;
+  }
   const Eigen::VectorXd d = qr.topRows(n).diagonal().cwiseAbs();
   return d.minCoeff() > 0.0 && std::isfinite(d.maxCoeff());
 }
 
 // The reflectors applied by Eigen, single-threaded: at these sizes OpenBLAS's dormqr on one vector
-// spends more on thread hand-offs than on arithmetic.
+// spends more on thread hand-offs than on arithmetic. Q' = Q2' Q1': the first stage acts on the
+// first split_row entries, the second on entries [split_col, n) and [split_row, m).
 Eigen::VectorXd Householder::apply_qt(const Eigen::VectorXd& v) const {
-  return Eigen::HouseholderSequence<Eigen::MatrixXd, Eigen::VectorXd>(qr, tau).adjoint() * v;
+  if (!staged())
+    return Eigen::HouseholderSequence<Eigen::MatrixXd, Eigen::VectorXd>(qr, tau).adjoint() * v;
+  Eigen::VectorXd out = v;
+  const auto Q1 = Eigen::householderSequence(qr.topRows(split_row), tau);
+  out.head(split_row) = Q1.adjoint() * v.head(split_row);
+  apply_second(true, &out);
+  return out;
 }
 
 Eigen::VectorXd Householder::apply_q(const Eigen::VectorXd& v) const {
-  return Eigen::HouseholderSequence<Eigen::MatrixXd, Eigen::VectorXd>(qr, tau) * v;
+  if (!staged()) return Eigen::HouseholderSequence<Eigen::MatrixXd, Eigen::VectorXd>(qr, tau) * v;
+  Eigen::VectorXd out = v;
+  apply_second(false, &out);
+  const auto Q1 = Eigen::householderSequence(qr.topRows(split_row), tau);
+  out.head(split_row) = Q1 * Eigen::VectorXd(out.head(split_row));
+  return out;
+}
+
+void Householder::apply_second(bool transpose, Eigen::VectorXd* v) const {
+  const int m = int(qr.rows()), n = int(qr.cols()), lda = std::max(1, m);
+  const int s = int(split_col), k = n - s, m1 = int(split_row), m2 = m - m1;
+  const int nb = int(T.rows()), one = 1, l = 0;
+  if (k == 0 || m2 == 0) return;
+  Eigen::VectorXd a = v->segment(s, k), b = v->tail(m2);
+  std::vector<double> w(static_cast<size_t>(nb));
+  int info = 0;
+  const char side = 'L', trans = transpose ? 'T' : 'N';
+  dtpmqrt_(&side, &trans, &m2, &one, &k, &l, &nb, &qr(m1, s), &lda, T.data(), &nb, a.data(), &k,
+           b.data(), &m2, w.data(), &info);
+  v->segment(s, k) = a;
+  v->tail(m2) = b;
 }
 
 }  // namespace filtersynth::synthesis::internal

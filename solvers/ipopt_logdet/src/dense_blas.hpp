@@ -32,7 +32,8 @@ bool cholesky_lower(Eigen::MatrixXd* A);
 /// Solves L L' y = b in place for the factor of cholesky_lower (LAPACK dpotrs).
 void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b);
 
-/// Householder QR A = Q [R; 0] of a tall matrix (LAPACK dgeqrf; Q applied by Eigen). Solving the
+/// Householder QR A = Q [R; 0] of a tall matrix (LAPACK dgeqrf, and dtpqrt for a second stage;
+/// the first stage's Q applied by Eigen). Solving the
 /// normal equations A'A x = b through R costs two triangular solves with R, whose condition is
 /// the square root of A'A's: the dual equation A'y = b is then met to eps cond(A), where a Cholesky
 /// factor of the formed A'A meets it only to eps cond(A)^2 (docs/solver.md, "Primal-dual main
@@ -40,14 +41,25 @@ void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b);
 struct Householder {
   Eigen::MatrixXd
       qr;  ///< A before factor(); after it R in the upper triangle, the reflectors below
-  Eigen::VectorXd tau;  ///< reflector scalars
+  /// Two stages when split_row > 0: rows [0, split_row) are factored first (dgeqrf), then the
+  /// rows below, which must be zero on the columns before split_col, are folded into R's trailing
+  /// columns (LAPACK dtpqrt on [R22; B]). Requires split_row >= the column count.
+  Eigen::Index split_row = 0, split_col = 0;
+  Eigen::VectorXd tau;  ///< reflector scalars (first stage)
+  Eigen::MatrixXd T;    ///< block reflector factors of the second stage
   std::vector<double> work;
   /// Factors qr in place. false: fewer rows than columns, or R has a zero or non-finite diagonal.
   bool factor();
-  Eigen::VectorXd apply_qt(const Eigen::VectorXd& v) const;  ///< Q' v (v: A's row count)
-  Eigen::VectorXd apply_q(const Eigen::VectorXd& v) const;   ///< Q v
+  /// Q' v (v: A's row count); its first n entries pair with R's rows.
+  Eigen::VectorXd apply_qt(const Eigen::VectorXd& v) const;
+  Eigen::VectorXd apply_q(const Eigen::VectorXd& v) const;  ///< Q v, the inverse of apply_qt
   /// R as a view (read with triangularView<Upper>).
   auto R() const { return qr.topRows(qr.cols()); }
+
+ private:
+  bool staged() const { return split_row > 0 && split_col < qr.cols(); }
+  // The second stage's Q' (transpose) or Q on the trailing entries [a; b] of a vector.
+  void apply_second(bool transpose, Eigen::VectorXd* v) const;
 };
 
 }  // namespace filtersynth::synthesis::internal

@@ -1109,20 +1109,8 @@ std::optional<Eigen::VectorXd> LogDetRun::pulled_inside(const Eigen::VectorXd& x
 // outside, so the ball then grows to hold that centre with the endgame's room (kStaleBound).
 std::pair<double, double> LogDetRun::bound_for(const Eigen::VectorXd& xs, const Path& ph2) const {
   if (ph2.certificates.empty()) return {ph2.bound, ph2.floor};
-  double radius = std::max(o_.variable_bound, internal::kCertificateRadius * xs.norm());
-  std::pair<double, double> best;
-  for (size_t pass = 0; pass <= ph2.centres.size(); ++pass) {
-    best = {-std::numeric_limits<double>::infinity(), 0.0};
-    for (const auto& cert : ph2.certificates)
-      if (cert.bound(radius) > best.first) best = {cert.bound(radius), cert.floor_at(radius)};
-    double needed = radius;
-    for (const auto& c : ph2.centres)
-      if (c.norm() > radius && ps_.c.dot(c) < best.first)
-        needed = std::max(needed, c.norm() / internal::kStaleBound);
-    if (needed == radius) break;
-    radius = needed;
-  }
-  return best;
+  return internal::best_bound_for(xs.norm(), o_.variable_bound, ph2.certificates, ph2.centres,
+                                  ps_.c);
 }
 
 // The point returned and its bound: of the path's last point and (with per-iterate certificates)

@@ -27,6 +27,9 @@ constexpr double kStepFraction = 0.9;
 // Gap reductions smaller than this factor over kStallWindow iterations count as a stall.
 constexpr double kStallFactor = 0.5;
 constexpr int kStallWindow = 4;
+// Earlier iterates that the newest certificates are tried on (Endgame::recent_gap): as many as the
+// point returned is chosen from (kReturnCandidates of ipopt_logdet_solver.cpp).
+constexpr size_t kRecentIterates = 8;
 // A dual step below kCollapsedDualStep has collapsed: Y, hence every later certificate, barely
 // moves. On degenerate LMIs (no dual interior) it collapses once the Newton system's rounding
 // reaches the face Y must vanish on; after kCollapsedSteps such steps in a row without a better
@@ -303,6 +306,9 @@ class Endgame {
       ball_.z = o.ball_dual;
     }
     factor_gram();
+    layout_ = op.gram_layout();
+    qr_.split_row = layout_.split_row;
+    qr_.split_col = layout_.split_col;
   }
 
   EndgameResult run() {
@@ -418,6 +424,7 @@ class Endgame {
   }
   void keep_bound(double bound, double radius, double floor);  // if it beats res_.bound
   double certify_current();
+  double recent_gap() const;
   bool finished();
   bool scale(double mu, double* lo);
   void form_dY(const Eigen::VectorXd& dx);
@@ -450,6 +457,7 @@ class Endgame {
   bool entrywise_ = false;  // set for a cold start, whose first iterations have mu large
   bool factor_entrywise();
   Householder qr_;
+  LogDetBarrier::GramLayout layout_;  // the QR form's row and column order (two stages)
   Eigen::VectorXd direction_qr(const Eigen::VectorXd& rD);
   Eigen::VectorXd scaled_corrector() const;
   void set_dY_from_scaled(const Eigen::VectorXd& dYh);
@@ -536,7 +544,7 @@ double Endgame::certify_current() {
   }
   if (certifiably_psd(Yp)) certify(Yp);
   // An infeasible x has no gap: its c'x bounds nothing.
-  gaps_.push_back(feasible_ ? res_.objective - res_.bound : kInf);
+  gaps_.push_back(feasible_ ? std::min(res_.objective - res_.bound, recent_gap()) : kInf);
   if (o_.verbosity >= 1) {
     double ynorm = 0.0, pres = 0.0;
     for (const auto& y : Y_) ynorm = std::max(ynorm, y.norm());
@@ -548,6 +556,26 @@ double Endgame::certify_current() {
                  residual(Y_).norm(), pres, x_.norm(), ynorm);
   }
   return ys;
+}
+
+// The least gap of the last kRecentIterates earlier iterates under every certificate so far, each
+// over the ball its own norm sizes (best_bound_for), where the caller returns the best of its last
+// iterates (EndgameOptions::returned_gap is set: the main iteration). Along a zero-cost recession
+// direction the iterates drift in the last steps, and the newest dual point then certifies an
+// earlier, smaller iterate better than the current one: thm1_n32, iteration 20, ||x|| 181 -> 909,
+// the current iterate's gap 2.3e-8 (R ||r|| alone 2.3e-8) against 5.8e-9 for its predecessor, with
+// a target of 8.7e-9 (scaled); five more iterations were spent there.
+double Endgame::recent_gap() const {
+  if (!o_.returned_gap || res_.certificates.empty()) return kInf;
+  const size_t n = res_.iterates.size();
+  double best = kInf;
+  for (size_t k = n > kRecentIterates ? n - kRecentIterates : 0; k < n; ++k) {
+    const Eigen::VectorXd& xk = res_.iterates[k];
+    const double bound =
+        best_bound_for(xk.norm(), o_.min_radius, res_.certificates, res_.iterates, c_).first;
+    best = std::min(best, c_.dot(xk) - bound);
+  }
+  return best;
 }
 
 // The stopping rule: gap target, rounding floor, limits, stall.
@@ -635,7 +663,7 @@ bool Endgame::scale(double mu, double* lo) {
   qr_in_use_ = false;
   if (entrywise_ && factor_entrywise()) return true;
   if (qr_wanted_) {
-    op_.scaled_gram_factor(G, &qr_.qr);
+    op_.scaled_gram_factor(G, layout_, &qr_.qr);
     qr_in_use_ = qr_.factor();
     qr_wanted_ = qr_in_use_;
     if (qr_in_use_) return true;
@@ -737,7 +765,7 @@ Eigen::VectorXd Endgame::direction(const Eigen::VectorXd& rD) {
 Eigen::VectorXd Endgame::scaled_corrector() const {
   Eigen::VectorXd h(qr_.qr.rows());
   Eigen::Index off = 0;
-  for (int j = 0; j < nb_; ++j) {
+  for (const int j : layout_.block_order) {
     const size_t k = size_t(j);
     const Scaling& s = sc_[k];
     if (s.diagonal) {
@@ -757,7 +785,7 @@ Eigen::VectorXd Endgame::scaled_corrector() const {
 // dY = G dY^ G' per block from the packed scaled direction (the inverse of scaled_corrector).
 void Endgame::set_dY_from_scaled(const Eigen::VectorXd& dYh) {
   Eigen::Index off = 0;
-  for (int j = 0; j < nb_; ++j) {
+  for (const int j : layout_.block_order) {
     const size_t k = size_t(j);
     const Scaling& s = sc_[k];
     const Eigen::Index N = Rc_[k].rows();
@@ -784,8 +812,13 @@ Eigen::VectorXd Endgame::direction_qr(const Eigen::VectorXd& rD) {
   const Eigen::VectorXd h = scaled_corrector();
   const Eigen::VectorXd qh = qr_.apply_qt(h).head(m_);
   const auto R = qr_.R();
-  const Eigen::VectorXd u = R.transpose().triangularView<Eigen::Lower>().solve(rD) - qh;
-  const Eigen::VectorXd dx = R.triangularView<Eigen::Upper>().solve(u);
+  // The factor's columns are the variables in layout_.column's order.
+  Eigen::VectorXd rDc(m_);
+  for (int i = 0; i < m_; ++i) rDc[layout_.column[size_t(i)]] = rD[i];
+  const Eigen::VectorXd u = R.transpose().triangularView<Eigen::Lower>().solve(rDc) - qh;
+  const Eigen::VectorXd dxc = R.triangularView<Eigen::Upper>().solve(u);
+  Eigen::VectorXd dx(m_);
+  for (int i = 0; i < m_; ++i) dx[i] = dxc[layout_.column[size_t(i)]];
   Eigen::VectorXd qu = Eigen::VectorXd::Zero(h.size());
   qu.head(m_) = u;
   set_dY_from_scaled(h + qr_.apply_q(qu));
@@ -935,6 +968,26 @@ bool Endgame::take_infeasible_step(const Eigen::VectorXd& dx, double ap) {
 EndgameResult primal_dual_endgame(const LogDetBarrier& op, const Eigen::VectorXd& c,
                                   const Eigen::VectorXd& x0, Blocks Y, const EndgameOptions& o) {
   return Endgame(op, c, x0, std::move(Y), o).run();
+}
+
+std::pair<double, double> best_bound_for(double norm, double min_radius,
+                                         const std::vector<DualCertificate>& certificates,
+                                         const std::vector<Eigen::VectorXd>& known,
+                                         const Eigen::VectorXd& c) {
+  double radius = std::max(min_radius, kCertificateRadius * norm);
+  std::pair<double, double> best;
+  for (size_t pass = 0; pass <= known.size(); ++pass) {
+    best = {-kInf, 0.0};
+    for (const auto& cert : certificates)
+      if (cert.bound(radius) > best.first) best = {cert.bound(radius), cert.floor_at(radius)};
+    double needed = radius;
+    for (const auto& x : known)
+      if (x.norm() > radius && c.dot(x) < best.first)
+        needed = std::max(needed, x.norm() / kStaleBound);
+    if (needed == radius) break;
+    radius = needed;
+  }
+  return best;
 }
 
 }  // namespace filtersynth::synthesis::internal

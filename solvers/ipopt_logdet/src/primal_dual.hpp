@@ -101,6 +101,16 @@ struct DualCertificate {
   [[nodiscard]] double floor_at(double radius) const { return floor + radius * floor_slope; }
 };
 
+/// The best of `certificates` as the bound (and its rounding level) that certifies a point of
+/// norm `norm`: over the ball kCertificateRadius norm, at least min_radius. The ball must not
+/// contradict what the solver knows: a strictly feasible point of `known` outside it with an
+/// objective c'x below the bound shows that the optimum lies outside, so the ball then grows to
+/// hold that point with the endgame's room (kStaleBound). {-inf, 0} without certificates.
+std::pair<double, double> best_bound_for(double norm, double min_radius,
+                                         const std::vector<DualCertificate>& certificates,
+                                         const std::vector<Eigen::VectorXd>& known,
+                                         const Eigen::VectorXd& c);
+
 /// Outcome of the endgame; x and bound are usable whenever `certified` is true.
 struct EndgameResult {
   bool certified = false;     ///< Some iterate had a PSD dual point (finite gap).
