@@ -32,7 +32,7 @@ bool cholesky_lower(Eigen::MatrixXd* A);
 /// Solves L L' y = b in place for the factor of cholesky_lower (LAPACK dpotrs).
 void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b);
 
-/// Householder QR A = Q [R; 0] of a tall matrix (LAPACK dgeqrf, and dtpqrt for a second stage;
+/// Householder QR A = Q [R; 0] of a tall matrix (LAPACK dgeqrt, and dtpqrt for a second stage;
 /// the first stage's Q applied by Eigen). Solving the
 /// normal equations A'A x = b through R costs two triangular solves with R, whose condition is
 /// the square root of A'A's: the dual equation A'y = b is then met to eps cond(A), where a Cholesky
@@ -41,11 +41,12 @@ void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b);
 struct Householder {
   Eigen::MatrixXd
       qr;  ///< A before factor(); after it R in the upper triangle, the reflectors below
-  /// Two stages when split_row > 0: rows [0, split_row) are factored first (dgeqrf), then the
+  /// Two stages when split_row > 0: rows [0, split_row) are factored first (dgeqrt), then the
   /// rows below, which must be zero on the columns before split_col, are folded into R's trailing
   /// columns (LAPACK dtpqrt on [R22; B]). Requires split_row >= the column count.
   Eigen::Index split_row = 0, split_col = 0;
   Eigen::VectorXd tau;  ///< reflector scalars (first stage)
+  Eigen::MatrixXd T1;   ///< block reflector factors of the first stage (dgeqrt)
   Eigen::MatrixXd T;    ///< block reflector factors of the second stage
   std::vector<double> work;
   /// Factors qr in place. false: fewer rows than columns, or R has a zero or non-finite diagonal.
