@@ -123,9 +123,9 @@ TEST_P(EveryBackend, BadInputIsInvalidInputNotACrash) {
 }
 
 // min x s.t. x >= 0 (SDPA: one 1x1 block x - 0 >= 0; canonical F(x) = -x <= 0). From the
-// boundary x = 0 towards x_k the step is t = level(x_k) / x_k with level(x_k) = 4 * 64 eps x_k
-// (kReturnedPointRoom times the rounding level 64 eps |F(x_k)|): x_k = 1 lands on x = 256 eps,
-// x_k = 3 (a 3x larger rounding level) on 768 eps at 3x the cost, so candidate 1 is taken
+// boundary x = 0 towards x_k the step is t = level(x_k) / x_k with level(x_k) = room * 64 eps x_k
+// (kReturnedPointRoom times the rounding level 64 eps |F(x_k)|): x_k = 1 lands on x = room * 64
+// eps, x_k = 3 (a 3x larger rounding level) on 3x that at 3x the cost, so candidate 1 is taken
 // (closed form, from the rule in the header).
 TEST(PullIntoInterior, MovesTheBoundaryPointByTheClosedFormStep) {
   const SdpProblem p = read_sdpa_text("1\n1\n1\n1.0\n1 1 1 1 1.0\n", "x >= 0");
@@ -156,7 +156,8 @@ TEST(PullIntoInterior, LeavesThePointAloneWithoutAnInteriorCandidate) {
 // >= 0 with Q a rotation by 0.3 rad (so the eigenvectors are not the coordinate axes), min
 // x1 + x2. At x0 = (0, 1) the eigenvalue of F = -S on q1 is 0 and the other -1; the least-norm
 // step along c's null space is d = t (1, -1), which moves the first to -t, and the target
-// -1.5 room levels gives t = 1.5 * 4 * 64 eps ||F(x0)||_F = 384 eps (||F(x0)||_F = 1).
+// -1.5 room levels gives t = 1.5 * room * 64 eps ||F(x0)||_F (||F(x0)||_F = 1; 192 eps for the
+// room kReturnedPointRoom = 2).
 TEST(SteerIntoInterior, MovesTheBoundaryEigenvalueAtConstantObjective) {
   const double co = std::cos(0.3), si = std::sin(0.3);
   char text[512];
@@ -169,15 +170,16 @@ TEST(SteerIntoInterior, MovesTheBoundaryEigenvalueAtConstantObjective) {
   const auto x = steer_into_interior(p, x0);
   ASSERT_TRUE(x.has_value());
   constexpr double kEps = std::numeric_limits<double>::epsilon();
-  EXPECT_NEAR((*x)[0], 384.0 * kEps, 1e-3 * 384.0 * kEps);
+  const double t = 1.5 * kReturnedPointRoom * 64.0 * kEps;
+  EXPECT_NEAR((*x)[0], t, 1e-3 * t);
   EXPECT_NEAR((*x)[0] + (*x)[1], 1.0, 2.0 * kEps);
   EXPECT_TRUE(clear_by(p, *x, kReturnedPointRoom));
 }
 
 // An LP block diag(x1, x2, x3) >= 0, min x1 + x2 + x3, from x0 = (0, 1.5 tau, 1) with tau the
-// room (4 * 64 eps ||F(x0)||_F): the least-norm step (1.5, -0.75, -0.75) tau would push the
-// second entry to 0.75 tau, inside the room, so it is held where it is (the active set), and
-// the step is (1.5, 0, -1.5) tau: x = (1.5 tau, 1.5 tau, 1 - 1.5 tau), c'x = c'x0.
+// room (kReturnedPointRoom * 64 eps ||F(x0)||_F): the least-norm step (1.5, -0.75, -0.75) tau would
+// push the second entry to 0.75 tau, inside the room, so it is held where it is (the active set),
+// and the step is (1.5, 0, -1.5) tau: x = (1.5 tau, 1.5 tau, 1 - 1.5 tau), c'x = c'x0.
 TEST(SteerIntoInterior, HoldsAnEigenvalueTheStepWouldPushInside) {
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const SdpProblem p =

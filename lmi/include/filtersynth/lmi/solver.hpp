@@ -63,8 +63,12 @@ struct LmiMargin {
 
 /// How far a back-end keeps the point it returns inside every LMI, in units of the rounding
 /// level: a point only just clear of rounding can fail a re-check that evaluates the same block
-/// another way (the Program-level check from the expressions; an H2 bound is tight at its optimum).
-inline constexpr double kReturnedPointRoom = 4.0;
+/// another way (the Program-level check from the expressions; an H2 bound is tight at its optimum:
+/// H2.RegionConstrainedOptimaSitOnTheNearestBoundary failed at 1). The pull into the interior
+/// costs objective in proportion (about room x rounding x tr(Y)): 4 until stop 24, 2 since stop 25
+/// (docs/solver.md, "Limits", stop 25: thm1_n16_1 and the held-out n16_3 end solved, n24 and n32_1
+/// two iterations sooner, every test and the INS sweep's 300 points as before).
+inline constexpr double kReturnedPointRoom = 2.0;
 
 /// What only one back-end produces (its iteration log, its native status codes), kept out of
 /// the generic result the way Drake keeps CsdpSolverDetails: each back-end derives its own
