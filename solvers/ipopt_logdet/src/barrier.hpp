@@ -138,6 +138,7 @@ class LogDetBarrier {
     Eigen::Index split_row = 0;    ///< rows of the first stage (0: one stage)
     Eigen::Index split_col = 0;    ///< first column the later rows touch
   };
+  /// The layout for this problem's blocks (one stage where two would not apply).
   GramLayout gram_layout() const;
   /// The Gram factor itself, every block's rows stacked in layout.block_order (packed
   /// vec(G_j' F_ji G_j) with off-diagonal entries times sqrt 2; diagonal blocks g^2 f), variable i
