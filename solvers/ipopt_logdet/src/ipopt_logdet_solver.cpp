@@ -59,11 +59,10 @@ constexpr double kSharpenShare = 0.25;
 constexpr double kMinPullRoom = 1.0;
 constexpr double kMaxPullRoom = 64.0 * kReturnedPointRoom;
 constexpr int kRoomBisections = 5;
-// Centres, from the last, that compete to be the point returned (returned_point).
-constexpr size_t kReturnCandidates = 8;
 // Phase I: a largest margin certified to lie within +-kPhase1Zero (scaled units) counts as 0.
 constexpr double kPhase1Zero = 1e-8;
 using internal::IpoptCentering;
+using internal::kReturnCandidates;
 using internal::LogDetBarrier;
 
 double seconds_since(Clock::time_point t0) {

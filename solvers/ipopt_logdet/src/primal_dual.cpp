@@ -27,9 +27,6 @@ constexpr double kStepFraction = 0.9;
 // Gap reductions smaller than this factor over kStallWindow iterations count as a stall.
 constexpr double kStallFactor = 0.5;
 constexpr int kStallWindow = 4;
-// Earlier iterates that the newest certificates are tried on (Endgame::recent_gap): as many as the
-// point returned is chosen from (kReturnCandidates of ipopt_logdet_solver.cpp).
-constexpr size_t kRecentIterates = 8;
 // A dual step below kCollapsedDualStep has collapsed: Y, hence every later certificate, barely
 // moves. On degenerate LMIs (no dual interior) it collapses once the Newton system's rounding
 // reaches the face Y must vanish on; after kCollapsedSteps such steps in a row without a better
@@ -558,18 +555,18 @@ double Endgame::certify_current() {
   return ys;
 }
 
-// The least gap of the last kRecentIterates earlier iterates under every certificate so far, each
-// over the ball its own norm sizes (best_bound_for), where the caller returns the best of its last
-// iterates (EndgameOptions::returned_gap is set: the main iteration). Along a zero-cost recession
-// direction the iterates drift in the last steps, and the newest dual point then certifies an
-// earlier, smaller iterate better than the current one: thm1_n32, iteration 20, ||x|| 181 -> 909,
-// the current iterate's gap 2.3e-8 (R ||r|| alone 2.3e-8) against 5.8e-9 for its predecessor, with
-// a target of 8.7e-9 (scaled); five more iterations were spent there.
+// The least gap of the last kReturnCandidates iterates (the current one among them) under every
+// certificate so far, each over the ball its own norm sizes (best_bound_for), where the caller
+// returns the best of those iterates (EndgameOptions::returned_gap is set: the main iteration).
+// Along a zero-cost recession direction the iterates drift in the last steps, and the newest dual
+// point then certifies an earlier, smaller iterate better than the current one: thm1_n32, iteration
+// 20, ||x|| 181 -> 909, the current iterate's gap 2.3e-8 (R ||r|| alone 2.3e-8) against 5.8e-9 for
+// its predecessor, with a target of 8.7e-9 (scaled); five more iterations were spent there.
 double Endgame::recent_gap() const {
   if (!o_.returned_gap || res_.certificates.empty()) return kInf;
   const size_t n = res_.iterates.size();
   double best = kInf;
-  for (size_t k = n > kRecentIterates ? n - kRecentIterates : 0; k < n; ++k) {
+  for (size_t k = n > kReturnCandidates ? n - kReturnCandidates : 0; k < n; ++k) {
     const Eigen::VectorXd& xk = res_.iterates[k];
     const double bound =
         best_bound_for(xk.norm(), o_.min_radius, res_.certificates, res_.iterates, c_).first;

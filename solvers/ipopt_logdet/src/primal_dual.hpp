@@ -85,6 +85,11 @@ inline constexpr double kCertificateRadius = 10.0;
 /// hold, with room, every strictly feasible point the solver has met, or one of them could lie
 /// below the bound.
 inline constexpr double kStaleBound = 0.5;
+/// The last iterates, the last one included, that compete to be the point returned
+/// (LogDetRun::returned_point) and on which the main iteration's stopping rule tries the newest
+/// certificates (Endgame::recent_gap): the same set, so the rule stops where a point can be
+/// returned.
+inline constexpr size_t kReturnCandidates = 8;
 
 /// One dual point's bound as a function of the ball it holds over: for every x with F(x) <= 0
 /// and ||x|| <= R (any R >= 0), c'x >= intercept - R slope. intercept = tr(F0 Y), written from the
