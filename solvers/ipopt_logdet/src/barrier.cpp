@@ -679,7 +679,11 @@ void LogDetBarrier::scaled_hessian(const std::vector<Eigen::MatrixXd>& W,
 }
 
 Eigen::MatrixXd LogDetBarrier::frobenius_gram() const {
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m_, m_);
+  Eigen::MatrixXd M;
+  // Huge-page advice before the first touch, which comes in scattered order below (on thm1_n32
+  // a third of the run's 4 KB page faults were here).
+  resize_workspace(&M, m_, m_);
+  M.setZero();
   for (const Block& b : blocks_) {
     // tr(F_l F_k) = sum over the stored upper triangle of mult(r, c) F_l(r, c) F_k(r, c): per
     // stored entry (r, c), every pair of variables with a coefficient there adds its product

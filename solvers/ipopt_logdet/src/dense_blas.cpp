@@ -30,9 +30,10 @@ namespace {
 // and the barrier path's hand-overs factor many (the INS LMI, m = 277: 3.3 s with dpotrf, 2.4 s
 // with Eigen; thm1_n24, m = 1021, and n32 are faster with dpotrf).
 constexpr int kBlasCholeskyMin = 1000;
-// Workspaces from this size on get huge-page advice (resize_workspace); the huge page size of
-// x86-64.
-constexpr size_t kHugePageWorkspace = size_t(8) << 20;
+// Workspaces from this size (one huge page) on get huge-page advice (resize_workspace). It was
+// 8 MB until stop 26, just above thm1_n24's 1021 x 1021 matrices (8.3e6 bytes < 8 MiB), which then
+// took 4 KB pages; the huge page size of x86-64.
+constexpr size_t kHugePageWorkspace = size_t(2) << 20;
 constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
 // Block sizes of the QR stages' block reflectors (dgeqrt's and dtpqrt's NB).
 constexpr int kFirstStageBlock = 128;
@@ -44,10 +45,14 @@ void resize_workspace(Eigen::MatrixXd* M, Eigen::Index rows, Eigen::Index cols) 
   M->resize(rows, cols);
   const size_t bytes = size_t(rows) * size_t(cols) * sizeof(double);
   if (bytes < kHugePageWorkspace) return;
-  // Only whole huge pages inside the allocation can be backed by one.
+  // The advice covers every huge page the allocation touches: the range may reach into a
+  // neighbour's memory or past the mapping (then madvise applies it to what is mapped and reports
+  // ENOMEM), which is harmless for advice. Until stop 26 only the whole huge pages inside the
+  // allocation were advised, which left up to 4 MB of each workspace on 4 KB pages. A huge page
+  // that already holds a touched 4 KB page (malloc's chunk header) still takes 4 KB pages.
   const uintptr_t start = reinterpret_cast<uintptr_t>(M->data());
-  const uintptr_t begin = (start + kHugePage - 1) & ~(kHugePage - 1);
-  const uintptr_t end = (start + bytes) & ~(kHugePage - 1);
+  const uintptr_t begin = start & ~(kHugePage - 1);
+  const uintptr_t end = (start + bytes + kHugePage - 1) & ~(kHugePage - 1);
   // Advice only: a kernel without transparent huge pages refuses it, and nothing changes.
   if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
