@@ -1,6 +1,6 @@
 # filtersynth::ipopt_logdet -- the log-det barrier back-end: Ipopt centerings, CHOLMOD/Eigen
 # factorisations of the barrier Hessian, the Nesterov-Todd primal-dual endgame.
-find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
 # The Schur complement's Gram product and Cholesky factor go to the system BLAS/LAPACK
 # (src/dense_blas.hpp).
 find_package(BLAS REQUIRED)
@@ -9,7 +9,7 @@ filtersynth_library(ipopt_logdet
   SOURCES src/ipopt_logdet_solver.cpp src/barrier.cpp src/primal_dual.cpp src/scaling.cpp
           src/ipopt_centering.cpp src/dense_blas.cpp
   PUBLIC filtersynth::lmi
-  PRIVATE PkgConfig::IPOPT CHOLMOD::CHOLMOD OpenMP::OpenMP_CXX LAPACK::LAPACK BLAS::BLAS)
+  PRIVATE PkgConfig::IPOPT CHOLMOD::CHOLMOD Threads::Threads LAPACK::LAPACK BLAS::BLAS)
 # Eigen's own OpenMP GEMM splits even 60 x 60 products across threads; on the 2-core CI machine
 # the team start-up and spin-waits made random_sdp_200_60 2.5x slower than one thread. Threads
 # stay where the work is large (the Hessian loop of barrier.cpp).
