@@ -7,12 +7,10 @@
 #include <cholmod.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-#include <thread>
 
 namespace filtersynth::synthesis::internal {
 
@@ -108,10 +106,6 @@ namespace {
 inline double mult(int r, int c) {
   return r == c ? 1.0 : 2.0;
 }
-// Hessian work (variables x rows^2) above which add_hessian runs on several threads.
-constexpr double kThreadedWork = 2e6;
-// Rows of the Hessian a worker of add_hessian claims at a time.
-constexpr int kHessianChunk = 4;
 // Union-pattern density and size (packed entries x variables) of blocks using add_hessian_gemm.
 constexpr double kGemmDensity = 0.5;
 constexpr double kGemmEntries = 2e7;
@@ -376,75 +370,60 @@ void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const 
     return;
   }
   const int N = b.N;
-  // Threads only pay off on large blocks: starting them costs more than a small block's work
-  // (on the Theorem-1 n = 4 benchmark, spinning threads took 45 % of the solve).
-  const bool threaded = double(nv) * double(N) * double(N) > kThreadedWork;
-  // One worker's pass over the rows it claims, kHessianChunk at a time (a dynamic schedule: the
-  // rows' costs differ), with its own scratch.
-  std::atomic<int> next{0};
-  const auto worker = [&] {
-    Eigen::MatrixXd Zc, Fsub, T, W;
-    std::vector<int> where(N, -1);
-    for (int first; (first = next.fetch_add(kHessianChunk)) < nv;)
-      for (int pos = first; pos < std::min(nv, first + kHessianChunk); ++pos) {
-        const int l = b.order[pos];
-        const int gi = b.vars[l];
-        if (b.dense_formula[pos]) {
-          const auto& idx = b.touched[l];
-          const int k = int(idx.size());
-          Zc.resize(N, k);
-          for (int q = 0; q < k; ++q) {
-            Zc.col(q) = Z.col(idx[q]);
-            where[idx[q]] = q;
-          }
-          Fsub.setZero(k, k);
-          for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
-            const Entry& en = b.entries[e];
-            Fsub(where[en.r], where[en.c]) += en.v;
-            if (en.r != en.c) Fsub(where[en.c], where[en.r]) += en.v;
-          }
-          for (int q = 0; q < k; ++q) where[idx[q]] = -1;
-          T.noalias() = Zc * Fsub;
-          W.noalias() = T * Zc.transpose();
-          for (int pos2 = pos; pos2 < nv; ++pos2) {
-            const int l2 = b.order[pos2];
-            double v = 0.0;
-            for (int e = b.start[l2]; e < b.start[l2 + 1]; ++e) {
-              const Entry& en = b.entries[e];
-              v += mult(en.r, en.c) * W(en.r, en.c) * en.v;
-            }
-            add(gi, b.vars[l2], v);
-          }
-        } else {
-          for (int pos2 = pos; pos2 < nv; ++pos2) {
-            const int l2 = b.order[pos2];
-            double v = 0.0;
-            for (int e1 = b.start[l]; e1 < b.start[l + 1]; ++e1) {
-              const Entry& p = b.entries[e1];
-              const double k1 = p.r == p.c ? 0.5 : 1.0;
-              for (int e2 = b.start[l2]; e2 < b.start[l2 + 1]; ++e2) {
-                const Entry& q = b.entries[e2];
-                const double k2 = q.r == q.c ? 0.5 : 1.0;
-                v += 2.0 * k1 * k2 * p.v * q.v *
-                     (Z(p.c, q.r) * Z(p.r, q.c) + Z(p.c, q.c) * Z(p.r, q.r));
-              }
-            }
-            add(gi, b.vars[l2], v);
+  // One thread: the OpenMP team this loop ran on until stop 26 spin-waited after its region and
+  // took the second core from OpenBLAS's threads in the Cholesky factorisation that follows
+  // (thm1_n24: 9 % of the solve, the gain of OMP_WAIT_POLICY=passive), and std::threads of the
+  // call, joined at its end, measured the same as one thread (thm1_n16..n32,
+  // random_sdp_200_60, the INS sweep; docs/solver.md, "Limits", stop 26).
+  Eigen::MatrixXd Zc, Fsub, T, W;
+  std::vector<int> where(N, -1);
+  for (int pos = 0; pos < nv; ++pos) {
+    const int l = b.order[pos];
+    const int gi = b.vars[l];
+    if (b.dense_formula[pos]) {
+      const auto& idx = b.touched[l];
+      const int k = int(idx.size());
+      Zc.resize(N, k);
+      for (int q = 0; q < k; ++q) {
+        Zc.col(q) = Z.col(idx[q]);
+        where[idx[q]] = q;
+      }
+      Fsub.setZero(k, k);
+      for (int e = b.start[l]; e < b.start[l + 1]; ++e) {
+        const Entry& en = b.entries[e];
+        Fsub(where[en.r], where[en.c]) += en.v;
+        if (en.r != en.c) Fsub(where[en.c], where[en.r]) += en.v;
+      }
+      for (int q = 0; q < k; ++q) where[idx[q]] = -1;
+      T.noalias() = Zc * Fsub;
+      W.noalias() = T * Zc.transpose();
+      for (int pos2 = pos; pos2 < nv; ++pos2) {
+        const int l2 = b.order[pos2];
+        double v = 0.0;
+        for (int e = b.start[l2]; e < b.start[l2 + 1]; ++e) {
+          const Entry& en = b.entries[e];
+          v += mult(en.r, en.c) * W(en.r, en.c) * en.v;
+        }
+        add(gi, b.vars[l2], v);
+      }
+    } else {
+      for (int pos2 = pos; pos2 < nv; ++pos2) {
+        const int l2 = b.order[pos2];
+        double v = 0.0;
+        for (int e1 = b.start[l]; e1 < b.start[l + 1]; ++e1) {
+          const Entry& p = b.entries[e1];
+          const double k1 = p.r == p.c ? 0.5 : 1.0;
+          for (int e2 = b.start[l2]; e2 < b.start[l2 + 1]; ++e2) {
+            const Entry& q = b.entries[e2];
+            const double k2 = q.r == q.c ? 0.5 : 1.0;
+            v +=
+                2.0 * k1 * k2 * p.v * q.v * (Z(p.c, q.r) * Z(p.r, q.c) + Z(p.c, q.c) * Z(p.r, q.r));
           }
         }
+        add(gi, b.vars[l2], v);
       }
-  };
-  // Threads of this call only, which block in join() and are gone after it: the OpenMP team used
-  // here until stop 26 spin-waited after its region and took the second core from OpenBLAS's
-  // threads in the Cholesky factorisation that follows (thm1_n24: 9 % of the solve, measured as
-  // the gain of OMP_WAIT_POLICY=passive). Each entry of H belongs to one pair (pos, pos2 >= pos),
-  // so to one worker.
-  std::vector<std::thread> helpers;
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  if (threaded)
-    for (unsigned t = 1; t < cores; ++t) helpers.emplace_back(worker);
-  worker();
-  for (auto& t : helpers) t.join();
+    }
+  }
 }
 
 // H_ik += tr(Z F_i Z F_k) = <packed(Z F_i Z), Fp_k> for all pairs at once (lower triangle of H).
