@@ -46,6 +46,36 @@ SdpProblem random_problem(int m, int N, bool diagonal, double density, unsigned 
   return p;
 }
 
+// Theorem-1-shaped coefficients: F_i has two full rows a, b (P_ab entering as E_ab A + A' E_ab)
+// and a diagonal entry (its alpha E_ab term), so two hubs cover each (hub_form.hpp); F0 = -I - 0.1
+// diag(random) keeps x = 0 strictly feasible.
+SdpProblem arrow_problem(int m, int N, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nd;
+  std::uniform_int_distribution<int> row(0, N - 1);
+  SdpProblem p;
+  p.c = Eigen::VectorXd::Zero(m);
+  SdpBlock b;
+  b.name = "arrow";
+  b.size = N;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < m; ++i) {
+    const int a = row(rng), c = (a + 1 + row(rng) % (N - 1)) % N;
+    for (int k = 0; k < N; ++k) {
+      t.emplace_back(int(SdpBlock::packed_index(std::min(a, k), std::max(a, k))), i, 0.3 * nd(rng));
+      if (k != a)
+        t.emplace_back(int(SdpBlock::packed_index(std::min(c, k), std::max(c, k))), i,
+                       0.3 * nd(rng));
+    }
+  }
+  for (int r = 0; r < N; ++r)
+    t.emplace_back(int(SdpBlock::packed_index(r, r)), m, -1.0 - 0.1 * std::abs(nd(rng)));
+  b.data.resize(Eigen::Index(N) * (N + 1) / 2, m + 1);
+  b.data.setFromTriplets(t.begin(), t.end());  // duplicates (the (a, c) entry) are summed
+  p.blocks.push_back(b);
+  return p;
+}
+
 void check_derivatives(const SdpProblem& p, const BarrierOptions& o, int expect_sparse) {
   LogDetBarrier bar(p, o);
   EXPECT_EQ(bar.num_sparse_blocks(), expect_sparse);
@@ -103,7 +133,7 @@ TEST(Barrier, CholmodBlockDerivativesAndAgreementWithDense) {
 // The operator the primal-dual endgame uses, against dense assembly from SdpBlock (an independent
 // path through the packed data): S = -F(x), A(d) = sum d_i F_i, A*(Y)_i = tr(F_i Y), and
 // scaled_hessian(W)_ik = tr(F_i W F_k W) for a random symmetric positive definite W.
-enum class Formula { kEntryPair, kWFW, kDiagonal };
+enum class Formula { kEntryPair, kWFW, kHubs, kDiagonal };
 void check_operator(const SdpProblem& p, unsigned seed, Formula formula) {
   LogDetBarrier bar(p, {});
   const SdpBlock& b = p.blocks[0];
@@ -117,6 +147,17 @@ void check_operator(const SdpProblem& p, unsigned seed, Formula formula) {
   }
   if (formula == Formula::kWFW) {
     EXPECT_EQ(wfw, vars);
+  }
+  // Arrow coefficients take the hub form, and (but the last few, where the entry pairs are
+  // cheaper) the W F W formula through it; dense random ones mostly do not (a few rows cover no
+  // more than half the touched rows).
+  const int hubs = bar.hub_form_count(0);
+  if (formula == Formula::kHubs) {
+    EXPECT_EQ(hubs, vars);
+    EXPECT_GT(2 * wfw, vars) << wfw << " of " << vars;
+  }
+  if (formula == Formula::kWFW) {
+    EXPECT_LT(2 * hubs, vars) << hubs << " of " << vars;
   }
   std::mt19937 rng(seed);
   std::normal_distribution<double> nd;
@@ -177,6 +218,53 @@ TEST(Barrier, EndgameOperatorMatchesDenseAssembly) {
   check_operator(random_problem(30, 12, false, 0.02, 7), 1, Formula::kEntryPair);
   check_operator(random_problem(8, 12, false, 0.9, 8), 2, Formula::kWFW);
   check_operator(random_problem(7, 10, true, 1.0, 9), 3, Formula::kDiagonal);
+  check_operator(arrow_problem(40, 9, 10), 4, Formula::kHubs);
+}
+
+// The hub form against the dense congruence G' F G of the matrix it was built from (Eigen's
+// product: an independent route), on an arrow (two hubs) with a diagonal entry on a hub and one off
+// them, for a general G (gram_column's factor) and a symmetric one (the barrier's Z).
+TEST(Barrier, HubFormIsTheCongruenceOfItsMatrix) {
+  const int N = 7;
+  std::vector<SymmetricEntry> e;
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(N, N);
+  const auto add = [&](int r, int c, double v) {
+    e.push_back({std::min(r, c), std::max(r, c), v});
+    F(r, c) += v;
+    if (r != c) F(c, r) += v;
+  };
+  for (int k = 0; k < N; ++k) add(2, k, 0.5 + k);
+  for (int k = 0; k < N; ++k)
+    if (k != 2) add(5, k, 1.5 - 0.25 * k);
+  HubForm hub;
+  ASSERT_TRUE(hub.build(e.data(), e.data() + e.size(), 2));
+  EXPECT_EQ(hub.hubs.size(), 2u);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> nd;
+  Eigen::MatrixXd G(N, N), U, out;
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < N; ++c) G(r, c) = nd(rng);
+  const Eigen::MatrixXd T = G.transpose() * F * G;
+  hub.congruence(G.transpose(), &U, &out);
+  EXPECT_TRUE(MatricesNear(out, T, 1e-13 * T.lpNorm<Eigen::Infinity>()));
+  Eigen::VectorXd packed(N * (N + 1) / 2);
+  hub.congruence_packed(G.transpose(), &U, packed);
+  for (int c = 0, q = 0; c < N; ++c)
+    for (int r = 0; r <= c; ++r, ++q)
+      EXPECT_NEAR(packed[q], (r == c ? 1.0 : std::sqrt(2.0)) * T(r, c),
+                  1e-13 * T.lpNorm<Eigen::Infinity>());
+  const Eigen::MatrixXd Z = G * G.transpose();
+  hub.congruence(Z, &U, &out);
+  const Eigen::MatrixXd ZFZ = Z * F * Z;
+  EXPECT_TRUE(MatricesNear(out, ZFZ, 1e-13 * ZFZ.lpNorm<Eigen::Infinity>()));
+  // A diagonal entry off both hubs needs a third; with at most two the form declines, empty.
+  add(0, 0, 2.0);
+  EXPECT_FALSE(hub.build(e.data(), e.data() + e.size(), 2));
+  EXPECT_TRUE(hub.hubs.empty() && hub.spokes.empty());
+  ASSERT_TRUE(hub.build(e.data(), e.data() + e.size(), 3));
+  hub.congruence(G.transpose(), &U, &out);
+  const Eigen::MatrixXd T3 = G.transpose() * F * G;
+  EXPECT_TRUE(MatricesNear(out, T3, 1e-13 * T3.lpNorm<Eigen::Infinity>()));
 }
 
 // The two-stage QR of the Gram factor (LogDetBarrier::gram_layout, Householder::split_row): a

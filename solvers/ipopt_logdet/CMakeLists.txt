@@ -6,7 +6,7 @@ find_package(BLAS REQUIRED)
 find_package(LAPACK REQUIRED)
 filtersynth_library(ipopt_logdet
   SOURCES src/ipopt_logdet_solver.cpp src/barrier.cpp src/primal_dual.cpp src/scaling.cpp
-          src/ipopt_centering.cpp src/dense_blas.cpp
+          src/ipopt_centering.cpp src/dense_blas.cpp src/hub_form.cpp
   PUBLIC filtersynth::lmi
   PRIVATE PkgConfig::IPOPT CHOLMOD::CHOLMOD LAPACK::LAPACK BLAS::BLAS)
 # The back-end runs on one thread of its own (BLAS may use more): Eigen's OpenMP GEMM split even

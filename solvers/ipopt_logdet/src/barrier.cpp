@@ -170,6 +170,12 @@ LogDetBarrier::LogDetBarrier(const SdpProblem& p, const BarrierOptions& options)
         t.erase(std::unique(t.begin(), t.end()), t.end());
         nnz[l] = b.start[l + 1] - b.start[l];
       }
+      b.hub_forms.resize(size_t(nv));
+      for (int l = 0; l < nv; ++l) {
+        const Entry* first = b.entries.data() + b.start[l];
+        const int max_hubs = std::max(1, int(b.touched[size_t(l)].size()) / 2);
+        b.hub_forms[size_t(l)].build(first, b.entries.data() + b.start[l + 1], max_hubs);
+      }
       b.order.resize(nv);
       std::iota(b.order.begin(), b.order.end(), 0);
       std::stable_sort(b.order.begin(), b.order.end(),
@@ -209,6 +215,11 @@ LogDetBarrier::~LogDetBarrier() = default;
 int LogDetBarrier::dense_formula_count(int j) const {
   const auto& f = blocks_[size_t(j)].dense_formula;
   return int(std::count(f.begin(), f.end(), char(1)));
+}
+
+int LogDetBarrier::hub_form_count(int j) const {
+  const auto& h = blocks_[size_t(j)].hub_forms;
+  return int(std::count_if(h.begin(), h.end(), [](const HubForm& f) { return !f.hubs.empty(); }));
 }
 
 int LogDetBarrier::num_sparse_blocks() const {
@@ -340,7 +351,26 @@ bool LogDetBarrier::derivatives(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
   return true;
 }
 
-// Lower triangle of H += [tr(F_i Z F_k Z)]; diagonal blocks use z (Z = diag(z)).
+namespace {
+// H_{gi, k} += <W, F_k> = tr(Z F_l Z F_k) for the variables k from position pos on in b.order, W
+// = Z F_l Z (the dense formula of add_hessian).
+template <typename Block, typename Add>
+void add_pairings_with(const Block& b, int pos, const Eigen::MatrixXd& W, int gi, Add& add) {
+  for (size_t pos2 = size_t(pos); pos2 < b.vars.size(); ++pos2) {
+    const int l2 = b.order[pos2];
+    double v = 0.0;
+    for (int e = b.start[size_t(l2)]; e < b.start[size_t(l2) + 1]; ++e) {
+      const auto& en = b.entries[size_t(e)];
+      v += mult(en.r, en.c) * W(en.r, en.c) * en.v;
+    }
+    add(gi, b.vars[size_t(l2)], v);
+  }
+}
+}  // namespace
+
+// Lower triangle of H += [tr(F_i Z F_k Z)]; diagonal blocks use z (Z = diag(z)). The W = Z F_i Z
+// formula goes through F_i's hub form where it has one (hub_form.hpp: thm1_n24 and n32 11-13 %
+// faster with gram_column's, docs/solver.md, "Limits", stop 27).
 void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
                                 Eigen::MatrixXd& H) const {
   const int nv = int(b.vars.size());
@@ -375,12 +405,16 @@ void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const 
   // (thm1_n24: 9 % of the solve, the gain of OMP_WAIT_POLICY=passive), and std::threads of the
   // call, joined at its end, measured the same as one thread (thm1_n16..n32,
   // random_sdp_200_60, the INS sweep; docs/solver.md, "Limits", stop 26).
-  Eigen::MatrixXd Zc, Fsub, T, W;
+  Eigen::MatrixXd Zc, Fsub, T, W, U;
   std::vector<int> where(N, -1);
   for (int pos = 0; pos < nv; ++pos) {
     const int l = b.order[pos];
     const int gi = b.vars[l];
-    if (b.dense_formula[pos]) {
+    const HubForm& hub = b.hub_forms[size_t(l)];
+    if (b.dense_formula[pos] && !hub.hubs.empty()) {
+      hub.congruence(Z, &U, &W);  // Z F_l Z
+      add_pairings_with(b, pos, W, gi, add);
+    } else if (b.dense_formula[pos]) {
       const auto& idx = b.touched[l];
       const int k = int(idx.size());
       Zc.resize(N, k);
@@ -397,15 +431,7 @@ void LogDetBarrier::add_hessian(const Block& b, const Eigen::MatrixXd& Z, const 
       for (int q = 0; q < k; ++q) where[idx[q]] = -1;
       T.noalias() = Zc * Fsub;
       W.noalias() = T * Zc.transpose();
-      for (int pos2 = pos; pos2 < nv; ++pos2) {
-        const int l2 = b.order[pos2];
-        double v = 0.0;
-        for (int e = b.start[l2]; e < b.start[l2 + 1]; ++e) {
-          const Entry& en = b.entries[e];
-          v += mult(en.r, en.c) * W(en.r, en.c) * en.v;
-        }
-        add(gi, b.vars[l2], v);
-      }
+      add_pairings_with(b, pos, W, gi, add);
     } else {
       for (int pos2 = pos; pos2 < nv; ++pos2) {
         const int l2 = b.order[pos2];
@@ -706,22 +732,35 @@ Eigen::Index LogDetBarrier::gram_rows(const Block& b) {
   return b.diagonal ? b.N : Eigen::Index(b.N) * (b.N + 1) / 2;
 }
 
+LogDetBarrier::GramWork::GramWork(const Block& b, const Eigen::MatrixXd& factor)
+    : G(factor), pos(size_t(b.N), -1) {
+  if (!b.diagonal) Gt = G.transpose();
+}
+
 // Column l of the Gram factor A of one block. Dense: vec(G' F_l G), packed upper triangle with the
-// off-diagonal entries times sqrt(2), so that A'A sums tr(G'F_i G G'F_k G). F_l touches only the
-// k rows in touched[l], so G' F_l G = G(t,:)' (F_l G)(t,:) costs 2 N^2 k, not the N^3 of a dense
-// product (Theorem-1 coefficients touch a handful of rows). pos maps a row to its place in t (-1
-// elsewhere) and is left as it was found. Diagonal: g^2 f_l, added to col (which starts at 0).
-void LogDetBarrier::gram_column(const Block& b, int l, const Eigen::MatrixXd& G,
-                                std::vector<int>& pos, Eigen::Ref<Eigen::VectorXd> col) const {
+// off-diagonal entries times sqrt(2), so that A'A sums tr(G'F_i G G'F_k G). Through F_l's hub
+// form where it has one (hub_form.hpp), else as G(t,:)' (F_l G)(t,:) over the k rows in
+// touched[l], 2 N^2 k flops instead of the N^3 of a dense product. pos maps a row to its place in
+// t (-1 elsewhere) and is left as it was found. Diagonal: g^2 f_l, added to col (which starts at
+// 0).
+void LogDetBarrier::gram_column(const Block& b, int l, GramWork& w,
+                                Eigen::Ref<Eigen::VectorXd> col) const {
   if (b.diagonal) {
     for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
       const Entry& en = b.entries[size_t(e)];
-      col[en.r] += G(en.r, 0) * G(en.r, 0) * en.v;
+      col[en.r] += w.G(en.r, 0) * w.G(en.r, 0) * en.v;
     }
+    return;
+  }
+  const HubForm& hub = b.hub_forms[size_t(l)];
+  if (!hub.hubs.empty()) {
+    hub.congruence_packed(w.Gt, &w.U, col);
     return;
   }
   const std::vector<int>& t = b.touched[size_t(l)];
   const Eigen::Index k = Eigen::Index(t.size()), N = b.N;
+  std::vector<int>& pos = w.pos;
+  const Eigen::MatrixXd& G = w.G;
   for (Eigen::Index a = 0; a < k; ++a) pos[size_t(t[size_t(a)])] = int(a);
   Eigen::MatrixXd FG = Eigen::MatrixXd::Zero(k, N), Gt(k, N);
   for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
@@ -752,8 +791,8 @@ void LogDetBarrier::scaled_gram(const std::vector<Eigen::MatrixXd>& G, Eigen::Ma
     Eigen::MatrixXd& A = b.gram_factor;
     resize_workspace(&A, gram_rows(b), nv);
     A.setZero();
-    std::vector<int> pos(size_t(b.N), -1);
-    for (Eigen::Index l = 0; l < nv; ++l) gram_column(b, int(l), G[j], pos, A.col(l));
+    GramWork w(b, G[j]);
+    for (Eigen::Index l = 0; l < nv; ++l) gram_column(b, int(l), w, A.col(l));
     // The main iteration's dominant cost at n >= 16 (nv^2 N^2 / 2 flops): dense_blas.hpp.
     gram(A, &b.gram_matrix);
     const Eigen::MatrixXd& Mj = b.gram_matrix;
@@ -771,9 +810,9 @@ void LogDetBarrier::scaled_gram_factor(const std::vector<Eigen::MatrixXd>& G,
   Eigen::Index off = 0;
   for (const int j : layout.block_order) {
     const Block& b = blocks_[size_t(j)];
-    std::vector<int> pos(size_t(b.N), -1);
+    GramWork w(b, G[size_t(j)]);
     for (size_t l = 0; l < b.vars.size(); ++l)
-      gram_column(b, int(l), G[size_t(j)], pos,
+      gram_column(b, int(l), w,
                   A->col(layout.column[size_t(b.vars[l])]).segment(off, gram_rows(b)));
     off += gram_rows(b);
   }

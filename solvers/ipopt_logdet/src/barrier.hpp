@@ -10,6 +10,7 @@
 //   sparse: sum over entry pairs, 2 (Z_bc Z_ad + Z_bd Z_ac) for entries (a,b) of F_i, (c,d) of F_k.
 
 #include "filtersynth/lmi/sdp.hpp"
+#include "hub_form.hpp"
 
 #include <Eigen/Dense>
 
@@ -51,6 +52,9 @@ class LogDetBarrier {
   /// How many of block j's variables have their Hessian entries formed by the W = Z F_i Z
   /// formula (the others use the entry-pair formula; SDPA's F1/F3 choice, see the file comment).
   int dense_formula_count(int j) const;
+  /// How many of block j's variables have a hub form (hub_form.hpp), which gram_column and the
+  /// W = Z F_i Z formula then use.
+  int hub_form_count(int j) const;
   /// Number of variables that enter block j.
   int block_variable_count(int j) const { return int(blocks_[size_t(j)].vars.size()); }
 
@@ -151,10 +155,7 @@ class LogDetBarrier {
   double ray_max_eigenvalue(const Eigen::VectorXd& d) const;
 
  private:
-  struct Entry {
-    int r, c;  // r <= c
-    double v;
-  };
+  using Entry = SymmetricEntry;
   struct Block {
     int N = 0;
     bool diagonal = false;
@@ -170,6 +171,9 @@ class LogDetBarrier {
     std::vector<int> order;
     std::vector<char> dense_formula;
     std::vector<std::vector<int>> touched;  // sorted indices a row/column of F_i touches
+    // Per local variable, F_l through a few rows that cover its pattern (gram_column); empty where
+    // more than half the touched rows would be needed, and the matrix product is cheaper.
+    std::vector<HubForm> hub_forms;
     // Dense blocks whose every variable uses the W = Z F Z formula: the inner products with the
     // other F_k become one matrix product Wp' Fp (Fp: packed upper triangles, off-diagonal
     // entries doubled, one column per local variable).
@@ -186,9 +190,17 @@ class LogDetBarrier {
   };
   // Rows of block b in the Gram factor: N (diagonal) or N (N + 1) / 2 (packed).
   static Eigen::Index gram_rows(const Block& b);
-  // Column l of the Gram factor of block b (scaled_gram); pos: N entries of -1, workspace.
-  void gram_column(const Block& b, int l, const Eigen::MatrixXd& G, std::vector<int>& pos,
-                   Eigen::Ref<Eigen::VectorXd> col) const;
+  // One block's scaling factor G for gram_column, with G' (whose columns are G's rows: the hub
+  // form reads them) and the workspaces of its columns.
+  struct GramWork {
+    GramWork(const Block& b, const Eigen::MatrixXd& G);
+    const Eigen::MatrixXd& G;
+    Eigen::MatrixXd Gt;    // G' (dense blocks)
+    std::vector<int> pos;  // N entries of -1 between calls
+    Eigen::MatrixXd U;     // HubForm::congruence_packed's u_h
+  };
+  // Column l of the Gram factor of block b (scaled_gram).
+  void gram_column(const Block& b, int l, GramWork& w, Eigen::Ref<Eigen::VectorXd> col) const;
 
   bool factor(Block& b, const Eigen::VectorXd& x, double* logdet);
   void inverse(Block& b);

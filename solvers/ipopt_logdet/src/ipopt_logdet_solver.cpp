@@ -913,7 +913,7 @@ Path LogDetRun::phase2(const Eigen::VectorXd& x) {
       });
   // A path that stalls after a certified centre keeps that certificate, as a failed resumption
   // does (endgame_then_resume): with OpenBLAS's AVX-512 kernels the barrier path alone stalled
-  // on Design.WarmStartReachesTheColdOptimumInFewerSteps after a centre certified to 1.3e-8
+  // on Design.WarmStartSkipsPhaseOneAndReachesTheColdOptimum after a centre certified to 1.3e-8
   // (relative), and the solve ended numerical-error instead of with that bound.
   if (ph2.kind == Path::kFailed && ph2.certified) ph2.kind = Path::kCentre;
   const bool short_of_target =
