@@ -12,8 +12,8 @@ extern "C" {
 void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
             const double* a, const int* lda, const double* beta, double* c, const int* ldc);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
-void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
-             double* b, const int* ldb, int* info);
+void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a,
+            const int* lda, double* x, const int* incx);
 void dgeqrt_(const int* m, const int* n, const int* nb, double* a, const int* lda, double* t,
              const int* ldt, double* work, int* info);
 void dtpqrt_(const int* m, const int* n, const int* l, const int* nb, double* a, const int* lda,
@@ -84,11 +84,16 @@ bool cholesky_lower(Eigen::MatrixXd* A) {
   return true;
 }
 
+// Two triangular solves (BLAS dtrsv), not LAPACK dpotrs: for one right-hand side OpenBLAS's
+// dpotrs goes through its blocked dtrsm, which packs L on every call; dtrsv reads L once and is 4x
+// faster at m = 1021 and 1809 (0.55 -> 0.14 ms, 1.85 -> 0.43 ms; docs/solver.md, "Limits", stop
+// 27). The main iteration's refinement solves with the same factor many times per iteration.
 void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b) {
-  const int n = int(L.rows()), lda = std::max(1, n), nrhs = 1;
-  int info = 0;
-  const char uplo = 'L';
-  if (n > 0) dpotrs_(&uplo, &n, &nrhs, L.data(), &lda, b->data(), &lda, &info);
+  const int n = int(L.rows()), lda = std::max(1, n), inc = 1;
+  const char uplo = 'L', unit = 'N', plain = 'N', transposed = 'T';
+  if (n == 0) return;
+  dtrsv_(&uplo, &plain, &unit, &n, L.data(), &lda, b->data(), &inc);
+  dtrsv_(&uplo, &transposed, &unit, &n, L.data(), &lda, b->data(), &inc);
 }
 
 bool Householder::factor() {

@@ -29,7 +29,7 @@ void gram(const Eigen::MatrixXd& A, Eigen::MatrixXd* C);
 /// unusable.
 bool cholesky_lower(Eigen::MatrixXd* A);
 
-/// Solves L L' y = b in place for the factor of cholesky_lower (LAPACK dpotrs).
+/// Solves L L' y = b in place for the factor of cholesky_lower (two BLAS dtrsv).
 void cholesky_solve(const Eigen::MatrixXd& L, Eigen::VectorXd* b);
 
 /// Householder QR A = Q [R; 0] of a tall matrix (LAPACK dgeqrt, and dtpqrt for a second stage;
