@@ -248,23 +248,25 @@ struct SchurSolver {
   Eigen::MatrixXd L;  // lower Cholesky factor of D M D + delta I (LAPACK dpotrf)
   double delta = 0.0;
 
-  // D M D: scratch reused by every factorisation of the run (a fresh m x m matrix per iteration
-  // costs page faults once it passes glibc's mmap threshold, as in LogDetBarrier::scaled_gram).
-  Eigen::MatrixXd Ms;
-
   bool factor(const Eigen::MatrixXd& M) {
     D = jacobi_scaling(M.diagonal());
-    resize_workspace(&Ms, M.rows(), M.cols());
     resize_workspace(&L, M.rows(), M.cols());
-    Ms = M;
-    Ms.array().colwise() *= D.array();
-    Ms.array().rowwise() *= D.transpose().array();
     for (delta = kStaticDelta; delta < 1e-2; delta *= 100.0) {
-      L = Ms;
+      scaled_lower(M);
       L.diagonal().array() += delta;
       if (cholesky_lower(&L)) return true;
     }
     return false;
+  }
+
+  // L's lower triangle = that of D M D, the only one the factorisation reads: one pass over half
+  // of M. Until stop 27 D M D was formed whole in a scratch matrix and copied into L for every
+  // attempt, four passes over m^2 entries (thm1_n32: 26 MB each) per factorisation.
+  void scaled_lower(const Eigen::MatrixXd& M) {
+    const Eigen::Index n = M.rows();
+    for (Eigen::Index c = 0; c < n; ++c)
+      L.col(c).tail(n - c) =
+          (M.col(c).tail(n - c).array() * D.tail(n - c).array() * D[c]).matrix();
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
     Eigen::VectorXd y = D.asDiagonal() * b;
@@ -472,7 +474,6 @@ class Endgame {
 void Endgame::factor_gram() {
   const Eigen::MatrixXd Gm = op_.frobenius_gram();
   gram_.factor(Gm);
-  gram_.Ms.resize(0, 0);  // factored once: no scratch to keep
 }
 
 // The bound tr(F0 Y) - R (z0 + ||r||) of a dual point (z: the ball's dual; without a ball
