@@ -265,8 +265,7 @@ struct SchurSolver {
   void scaled_lower(const Eigen::MatrixXd& M) {
     const Eigen::Index n = M.rows();
     for (Eigen::Index c = 0; c < n; ++c)
-      L.col(c).tail(n - c) =
-          (M.col(c).tail(n - c).array() * D.tail(n - c).array() * D[c]).matrix();
+      L.col(c).tail(n - c) = (M.col(c).tail(n - c).array() * D.tail(n - c).array() * D[c]).matrix();
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
     Eigen::VectorXd y = D.asDiagonal() * b;
