@@ -1221,8 +1221,12 @@ SdpResult LogDetRun::classify_certified(const Path& ph2) {
                       std::to_string(res_.dual_bound) + ")");
   if (gap_ok && !near_zero && !gave_up_certificate_ && !ph2.at_ball)
     return finish(SolutionStatus::kSolved, "solved");
-  std::string why =
-      near_zero ? "a margin is within rounding of 0" : "the suboptimality bound is above tolerance";
+  const double tolerance = gap_target(ph2.objective) * (1.0 + kGapSlack);
+  char above[160];
+  std::snprintf(above, sizeof above,
+                "the suboptimality bound %.3e is above the tolerance %.3e (objective %.10e)",
+                res_.suboptimality, tolerance, res_.objective);
+  std::string why = near_zero ? "a margin is within rounding of 0" : above;
   if (!gap_ok && res_.suboptimality <= 10.0 * ph2.floor / sc_.sigma)
     why = "the dual certificate is limited by rounding";
   if (gave_up_certificate_) why = "no dual certificate reached the tolerance";
