@@ -7,7 +7,10 @@
 // Hessian entries use, per variable and block, the cheaper of two formulas (the choice Fujisawa,
 // Kojima and Nakata made for SDPA):
 //   dense : W = Z F_i Z from the columns F_i touches (cost N^2 k + N k^2), then <W, F_k>;
+//           through F_i's hub form where a few rows cover its pattern (2 |H| N^2, hub_form.hpp);
 //   sparse: sum over entry pairs, 2 (Z_bc Z_ad + Z_bd Z_ac) for entries (a,b) of F_i, (c,d) of F_k.
+// The choice between the two still uses the touched-rows cost (rewritten for the hub form, it
+// moved thm1_n24 from 21 to 22 iterations and no faster; docs/solver.md, "Limits", stop 27).
 
 #include "filtersynth/lmi/sdp.hpp"
 #include "hub_form.hpp"
