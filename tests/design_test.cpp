@@ -153,9 +153,6 @@ TEST(Design, WarmStartSkipsPhaseOneAndReachesTheColdOptimum) {
   barrier_only.primal_dual_endgame = false;
   IpoptLogDetSolver solver(barrier_only);
   const AugmentedSystem s = augment(small_plant());
-  const Design first = synthesize(s, o, solver);
-  ASSERT_TRUE(first.is_success()) << first.message;
-  ASSERT_GT(first.interior_point.size(), 0);
   // Phase-I centering steps of a solve (-1: no barrier details).
   const auto phase1_steps = [](const ProgramResult& r) {
     const auto* details = r.sdp.details_as<IpoptLogDetDetails>();
@@ -165,18 +162,21 @@ TEST(Design, WarmStartSkipsPhaseOneAndReachesTheColdOptimum) {
       if (h.phase == 1) steps += h.inner_iterations;
     return steps;
   };
-  const Eigen::VectorXd hint = first.interior_point;
+  // The solve at alpha = 0.5 (what synthesize runs), whose interior point is the hint.
   const DesignProgram same = build_design_program(s, o);
-  const ProgramResult cold_same = solve(same.theorem->program, solver),
-                      warm_same = solve(same.theorem->program, solver, hint);
-  ASSERT_TRUE(cold_same.is_success() && warm_same.is_success()) << warm_same.sdp.message;
+  const ProgramResult cold_same = solve(same.theorem->program, solver);
+  ASSERT_TRUE(cold_same.is_success()) << cold_same.sdp.message;
+  const Eigen::VectorXd hint = cold_same.sdp.warm_start_point();
+  ASSERT_GT(hint.size(), 0);
+  const ProgramResult warm_same = solve(same.theorem->program, solver, hint);
+  ASSERT_TRUE(warm_same.is_success()) << warm_same.sdp.message;
   EXPECT_GT(phase1_steps(cold_same), 0);
   EXPECT_EQ(phase1_steps(warm_same), 0);
   EXPECT_NEAR(warm_same.sdp.objective, cold_same.sdp.objective,
               1e-6 * std::abs(cold_same.sdp.objective));
   o.alpha = 0.55;
   const Design cold = synthesize(s, o, solver);
-  const Design warm = synthesize(s, o, solver, first.interior_point);
+  const Design warm = synthesize(s, o, solver, hint);
   ASSERT_TRUE(cold.is_success() && warm.is_success()) << cold.message << " / " << warm.message;
   EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * cold.objective);
   std::printf(
@@ -190,7 +190,7 @@ TEST(Design, WarmStartSkipsPhaseOneAndReachesTheColdOptimum) {
   // With the endgame the warm solve still reaches the cold optimum.
   const IpoptLogDetSolver with_endgame;
   const Design cold_e = synthesize(s, o, with_endgame),
-               warm_e = synthesize(s, o, with_endgame, first.interior_point);
+               warm_e = synthesize(s, o, with_endgame, hint);
   ASSERT_TRUE(cold_e.is_success() && warm_e.is_success())
       << cold_e.message << " / " << warm_e.message;
   EXPECT_NEAR(warm_e.objective, cold_e.objective, 1e-6 * cold_e.objective);

@@ -762,17 +762,17 @@ void LogDetBarrier::gram_column(const Block& b, int l, GramWork& w,
   std::vector<int>& pos = w.pos;
   const Eigen::MatrixXd& G = w.G;
   for (Eigen::Index a = 0; a < k; ++a) pos[size_t(t[size_t(a)])] = int(a);
-  Eigen::MatrixXd FG = Eigen::MatrixXd::Zero(k, N), Gt(k, N);
+  Eigen::MatrixXd FG = Eigen::MatrixXd::Zero(k, N), Grows(k, N);  // (F G)(t,:), G(t,:)
   for (int e = b.start[size_t(l)]; e < b.start[size_t(l) + 1]; ++e) {
     const Entry& en = b.entries[size_t(e)];
     FG.row(pos[size_t(en.r)]) += en.v * G.row(en.c);
     if (en.r != en.c) FG.row(pos[size_t(en.c)]) += en.v * G.row(en.r);
   }
   for (Eigen::Index a = 0; a < k; ++a) {
-    Gt.row(a) = G.row(t[size_t(a)]);
+    Grows.row(a) = G.row(t[size_t(a)]);
     pos[size_t(t[size_t(a)])] = -1;
   }
-  const Eigen::MatrixXd T = Gt.transpose() * FG;
+  const Eigen::MatrixXd T = Grows.transpose() * FG;
   Eigen::Index q = 0;
   for (Eigen::Index c = 0; c < N; ++c)
     for (Eigen::Index r = 0; r <= c; ++r, ++q)

@@ -66,38 +66,35 @@ void HubForm::spoke_images(const Eigen::MatrixXd& Gt, Eigen::MatrixXd* U) const 
       U->col(Eigen::Index(k)) += spokes[size_t(s)].second * Gt.col(spokes[size_t(s)].first);
 }
 
+void HubForm::add_column(const Eigen::MatrixXd& Gt, const Eigen::MatrixXd& U, Eigen::Index c,
+                         Eigen::Ref<Eigen::VectorXd> out) const {
+  const Eigen::Index n = out.size();
+  out.setZero();
+  for (size_t k = 0; k < hubs.size(); ++k) {
+    const int h = hubs[k].row;
+    out += U(c, Eigen::Index(k)) * Gt.col(h).head(n) + Gt(c, h) * U.col(Eigen::Index(k)).head(n);
+  }
+}
+
 void HubForm::congruence(const Eigen::MatrixXd& Gt, Eigen::MatrixXd* U,
                          Eigen::MatrixXd* out) const {
-  const Eigen::Index N = Gt.rows(), H = Eigen::Index(hubs.size());
+  const Eigen::Index N = Gt.rows();
   spoke_images(Gt, U);
   out->resize(N, N);
-  for (Eigen::Index c = 0; c < N; ++c) {
-    auto col = out->col(c);
-    col.setZero();
-    for (Eigen::Index k = 0; k < H; ++k) {
-      const int h = hubs[size_t(k)].row;
-      col += (*U)(c, k) * Gt.col(h) + Gt(c, h) * U->col(k);
-    }
-  }
+  for (Eigen::Index c = 0; c < N; ++c) add_column(Gt, *U, c, out->col(c));
 }
 
 void HubForm::congruence_packed(const Eigen::MatrixXd& Gt, Eigen::MatrixXd* U,
                                 Eigen::Ref<Eigen::VectorXd> out) const {
-  const Eigen::Index N = Gt.rows(), H = Eigen::Index(hubs.size());
+  const Eigen::Index N = Gt.rows();
   spoke_images(Gt, U);
   const double root2 = std::sqrt(2.0);
-  Eigen::Index q = 0;
-  for (Eigen::Index c = 0; c < N; ++c) {
+  for (Eigen::Index c = 0, q = 0; c < N; q += c + 1, ++c) {
     auto seg = out.segment(q, c + 1);
-    seg.setZero();
-    for (Eigen::Index k = 0; k < H; ++k) {
-      const int h = hubs[size_t(k)].row;
-      seg += (*U)(c, k) * Gt.col(h).head(c + 1) + Gt(c, h) * U->col(k).head(c + 1);
-    }
+    add_column(Gt, *U, c, seg);
     const double diagonal = seg[c];
     seg *= root2;
     seg[c] = diagonal;
-    q += c + 1;
   }
 }
 

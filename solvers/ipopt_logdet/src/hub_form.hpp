@@ -51,6 +51,10 @@ struct HubForm {
  private:
   // Column k of *U: u_h = G' w_h for the k-th hub.
   void spoke_images(const Eigen::MatrixXd& Gt, Eigen::MatrixXd* U) const;
+  // out = the first out.size() entries of column c of G' F G, sum_h (g_h u_h(c) + u_h g_h(c)):
+  // all N for congruence, the upper triangle's c + 1 for congruence_packed.
+  void add_column(const Eigen::MatrixXd& Gt, const Eigen::MatrixXd& U, Eigen::Index c,
+                  Eigen::Ref<Eigen::VectorXd> out) const;
 };
 
 }  // namespace filtersynth::synthesis::internal

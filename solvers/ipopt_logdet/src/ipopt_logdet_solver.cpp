@@ -1209,8 +1209,8 @@ SdpResult LogDetRun::classify_certified(const Path& ph2) {
     return finish(SolutionStatus::kNumericalError,
                   "independent check failed: " + margins.summary + ", above 0");
   const bool near_zero = margins.near_zero;
-  const bool gap_ok =
-      ph2.certified && res_.suboptimality <= gap_target(ph2.objective) * (1.0 + kGapSlack);
+  const double tolerance = gap_target(ph2.objective) * (1.0 + kGapSlack);
+  const bool gap_ok = ph2.certified && res_.suboptimality <= tolerance;
   if (!ph2.certified)
     return finish(SolutionStatus::kNumericalError,
                   "no dual certificate: the suboptimality of the returned point is unknown");
@@ -1221,7 +1221,6 @@ SdpResult LogDetRun::classify_certified(const Path& ph2) {
                       std::to_string(res_.dual_bound) + ")");
   if (gap_ok && !near_zero && !gave_up_certificate_ && !ph2.at_ball)
     return finish(SolutionStatus::kSolved, "solved");
-  const double tolerance = gap_target(ph2.objective) * (1.0 + kGapSlack);
   char above[160];
   std::snprintf(above, sizeof above,
                 "the suboptimality bound %.3e is above the tolerance %.3e (objective %.10e)",
